@@ -1,0 +1,159 @@
+//! From a search vector to a cost: decode, simulate, and sum the weighted cost terms
+//! C = Σ λ·term (seed Eq. 10). A failed simulation costs the scenario's `failure_cost` and is
+//! counted with its reason; it never stops the optimization.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimulationError;
+use crate::model::Task;
+use crate::simulate::{GoalProgram, Machine, Rollout, Simulator};
+use crate::traits::{CommandProgram, CostContext, CostTerm, SearchSpace};
+
+/// The weighted cost terms of a scenario.
+pub struct CostFunction {
+    terms: Vec<(f64, Box<dyn CostTerm>)>,
+}
+
+impl CostFunction {
+    /// Terms with their weights λ.
+    pub fn new(terms: Vec<(f64, Box<dyn CostTerm>)>) -> Self {
+        CostFunction { terms }
+    }
+
+    /// Σ λ·term for a rollout.
+    pub fn total(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
+        self.terms.iter().map(|(w, term)| w * term.evaluate(rollout, ctx)).sum()
+    }
+
+    /// Each term's unweighted value, by name.
+    pub fn terms(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> BTreeMap<String, f64> {
+        self.terms.iter().map(|(_, term)| (term.name().to_string(), term.evaluate(rollout, ctx))).collect()
+    }
+}
+
+/// What one evaluation found, as `result.json` records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// The total cost Σ λ·term.
+    pub cost: f64,
+    /// Time to goal, s (the horizon when the goal was not reached).
+    pub time_s: f64,
+    /// Whether the goal was reached.
+    pub reached: bool,
+    /// The search vector (unit box); empty for the direct command.
+    pub vector: Vec<f64>,
+    /// Unweighted value of each cost term.
+    pub terms: BTreeMap<String, f64>,
+    /// Why the simulation failed, when it did.
+    pub failure: Option<String>,
+}
+
+/// Evaluates search vectors of one scenario, reusing its buffers.
+pub struct Evaluator {
+    machine: Machine,
+    search: Arc<dyn SearchSpace>,
+    costs: CostFunction,
+    task: Task,
+    simulator: Simulator,
+    failure_cost: f64,
+    failures: usize,
+    last_failure: Option<String>,
+}
+
+impl Evaluator {
+    /// An evaluator for the given parts; `dt` is the simulation step.
+    pub fn new(machine: Machine, search: Arc<dyn SearchSpace>, costs: CostFunction, task: Task, dt: f64, failure_cost: f64) -> Self {
+        let simulator = Simulator::new(machine.joint_count(), dt);
+        Evaluator { machine, search, costs, task, simulator, failure_cost, failures: 0, last_failure: None }
+    }
+
+    /// The search space.
+    pub fn search(&self) -> &dyn SearchSpace {
+        self.search.as_ref()
+    }
+
+    /// The machine model.
+    pub fn machine(&self) -> &Machine {
+        &self.machine
+    }
+
+    /// The cost of search vector `v`: the fast path the optimizers call.
+    pub fn cost(&mut self, v: &[f64]) -> f64 {
+        match self.simulate(v) {
+            Ok(()) => {
+                let ctx = CostContext { linkage: self.machine.linkage.as_ref(), joints: self.machine.linkage.joints(), task: &self.task };
+                let cost = self.costs.total(self.simulator.rollout(), &ctx);
+                if cost.is_finite() { cost } else { self.fail(format!("cost is {cost}")) }
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    /// The full record of search vector `v`, with each term.
+    pub fn evaluate(&mut self, v: &[f64]) -> Evaluation {
+        let outcome = self.simulate(v);
+        self.record(v.to_vec(), outcome)
+    }
+
+    /// The full record of commanding the goal at once (no knots): the baseline.
+    pub fn evaluate_direct(&mut self) -> Evaluation {
+        let mut program = GoalProgram::new(&self.task.goal);
+        let outcome = self.simulator.run(&mut self.machine, &mut program, &self.task).map(|_| ());
+        self.record(Vec::new(), outcome)
+    }
+
+    /// Simulates `v` and returns its rollout, tip path included.
+    pub fn rollout(&mut self, v: Option<&[f64]>) -> Result<&Rollout, SimulationError> {
+        match v {
+            Some(v) => self.simulate(v)?,
+            None => {
+                let mut program = GoalProgram::new(&self.task.goal);
+                self.simulator.run(&mut self.machine, &mut program, &self.task)?;
+            }
+        }
+        self.simulator.compute_tip_path(&self.machine);
+        Ok(self.simulator.rollout())
+    }
+
+    /// Failed evaluations so far, and the reason of the last one.
+    pub fn failures(&self) -> (usize, Option<&str>) {
+        (self.failures, self.last_failure.as_deref())
+    }
+
+    fn simulate(&mut self, v: &[f64]) -> Result<(), SimulationError> {
+        let mut program: Box<dyn CommandProgram> = self.search.decode(v)?;
+        self.simulator.run(&mut self.machine, program.as_mut(), &self.task)?;
+        Ok(())
+    }
+
+    fn record(&mut self, vector: Vec<f64>, outcome: Result<(), SimulationError>) -> Evaluation {
+        match outcome {
+            Ok(()) => {
+                let rollout = self.simulator.rollout();
+                let ctx = CostContext { linkage: self.machine.linkage.as_ref(), joints: self.machine.linkage.joints(), task: &self.task };
+                Evaluation {
+                    cost: self.costs.total(rollout, &ctx),
+                    time_s: rollout.time_to_goal.unwrap_or(rollout.horizon),
+                    reached: rollout.reached,
+                    vector,
+                    terms: self.costs.terms(rollout, &ctx),
+                    failure: None,
+                }
+            }
+            Err(e) => {
+                let reason = e.to_string();
+                let cost = self.fail(reason.clone());
+                Evaluation { cost, time_s: self.task.horizon, reached: false, vector, terms: BTreeMap::new(), failure: Some(reason) }
+            }
+        }
+    }
+
+    fn fail(&mut self, reason: String) -> f64 {
+        self.failures += 1;
+        self.last_failure = Some(reason);
+        self.failure_cost
+    }
+}

@@ -1,0 +1,9 @@
+//! What every model shares: the joint table, the machine state and the task.
+
+mod joint;
+mod state;
+mod task;
+
+pub use joint::{Joint, JointKind};
+pub use state::MachineState;
+pub use task::Task;

@@ -1,0 +1,39 @@
+//! The task: where the machine starts, where it must go, and how close counts as there.
+
+use super::Joint;
+
+/// A point-to-point task in joint space, in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Task {
+    /// Start joint positions; the machine starts at rest.
+    pub start: Vec<f64>,
+    /// Goal joint positions.
+    pub goal: Vec<f64>,
+    /// Per joint: the goal is reached when every joint is within its tolerance (and the final
+    /// target is active).
+    pub goal_tolerance: Vec<f64>,
+    /// Simulated time after which a rollout that has not reached the goal stops, s.
+    pub horizon: f64,
+}
+
+impl Task {
+    /// The largest joint error relative to its tolerance: `<= 1` means every joint is within
+    /// tolerance of the goal.
+    pub fn goal_error_ratio(&self, q: &[f64]) -> f64 {
+        q.iter()
+            .zip(&self.goal)
+            .zip(&self.goal_tolerance)
+            .map(|((q, g), tol)| (q - g).abs() / tol)
+            .fold(0.0, f64::max)
+    }
+
+    /// How far the worst joint is outside its goal tolerance, in display units (0 when inside).
+    pub fn goal_excess_display(&self, joints: &[Joint], q: &[f64]) -> f64 {
+        joints
+            .iter()
+            .zip(q)
+            .zip(self.goal.iter().zip(&self.goal_tolerance))
+            .map(|((j, q), (g, tol))| j.to_display(((q - g).abs() - tol).max(0.0)))
+            .fold(0.0, f64::max)
+    }
+}

@@ -1,0 +1,83 @@
+//! The problem wrapper: every evaluation goes through it, so it counts them, enforces the
+//! budget and remembers the best point ever seen (optimizers need not).
+
+/// A cost function over the unit box with an evaluation budget.
+pub struct Problem<'a> {
+    objective: &'a mut dyn FnMut(&[f64]) -> f64,
+    dimension: usize,
+    budget: usize,
+    local_limit: Option<usize>,
+    evaluations: usize,
+    best_x: Vec<f64>,
+    best_f: f64,
+}
+
+impl<'a> Problem<'a> {
+    /// Wraps `objective` on `[0, 1]^dimension` with at most `budget` evaluations.
+    pub fn new(objective: &'a mut dyn FnMut(&[f64]) -> f64, dimension: usize, budget: usize) -> Self {
+        Problem { objective, dimension, budget, local_limit: None, evaluations: 0, best_x: vec![0.5; dimension], best_f: f64::INFINITY }
+    }
+
+    /// The number of coordinates.
+    pub fn dimension(&self) -> usize {
+        self.dimension
+    }
+
+    /// Evaluates the cost at `x` (each coordinate clamped into [0, 1]). A NaN cost counts as
+    /// +∞, so that no comparison is ever undefined.
+    pub fn evaluate(&mut self, x: &[f64]) -> f64 {
+        debug_assert_eq!(x.len(), self.dimension);
+        self.evaluations += 1;
+        let f = (self.objective)(x);
+        let f = if f.is_nan() { f64::INFINITY } else { f };
+        if f < self.best_f {
+            self.best_f = f;
+            self.best_x.clear();
+            self.best_x.extend(x.iter().map(|v| v.clamp(0.0, 1.0)));
+        }
+        f
+    }
+
+    /// Evaluations so far.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    /// The evaluation budget.
+    pub fn budget(&self) -> usize {
+        self.budget
+    }
+
+    /// Evaluations left in the budget.
+    pub fn remaining(&self) -> usize {
+        self.budget.saturating_sub(self.evaluations)
+    }
+
+    /// True once the budget, or the local limit a wrapping optimizer set, is spent: an
+    /// optimizer stops its step when it sees this.
+    pub fn exhausted(&self) -> bool {
+        self.budget_spent() || self.local_limit.is_some_and(|limit| self.evaluations >= limit)
+    }
+
+    /// True once the whole budget is spent.
+    pub fn budget_spent(&self) -> bool {
+        self.evaluations >= self.budget
+    }
+
+    /// Sets a limit on the evaluation count (total, not additional) below the budget, for
+    /// wrappers that share the budget out (restarts, a final polish); returns the previous one
+    /// so a nested user can put it back.
+    pub fn set_local_limit(&mut self, limit: Option<usize>) -> Option<usize> {
+        std::mem::replace(&mut self.local_limit, limit)
+    }
+
+    /// The local limit in force, if any.
+    pub fn local_limit(&self) -> Option<usize> {
+        self.local_limit
+    }
+
+    /// The best point ever evaluated, and its cost.
+    pub fn best(&self) -> (&[f64], f64) {
+        (&self.best_x, self.best_f)
+    }
+}

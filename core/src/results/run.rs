@@ -1,0 +1,107 @@
+//! One optimization of a scenario, from its initial point, and its `result.json` record.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::HexoptError;
+use crate::evaluate::Evaluation;
+use crate::optimize::{History, Observer, Observers, Outcome, Problem, StepRecord, minimize};
+use crate::rng;
+use crate::scenario::Scenario;
+use crate::traits::Termination;
+
+/// Overrides of a scenario's run settings from the command line.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOptions {
+    /// Replaces the scenario's seed.
+    pub seed: Option<u64>,
+    /// Replaces the scenario's evaluation budget.
+    pub budget: Option<usize>,
+}
+
+/// `result.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Scenario name.
+    pub scenario: String,
+    /// The optimizer's name.
+    pub optimizer: String,
+    /// The seed used.
+    pub seed: u64,
+    /// The evaluation budget.
+    pub budget: usize,
+    /// Cost evaluations used.
+    pub evaluations: usize,
+    /// Wall-clock time of the optimization, s.
+    pub wall_s: f64,
+    /// Why the optimizer stopped.
+    pub termination: Termination,
+    /// Evaluations whose simulation failed, and the last reason.
+    pub failed_evaluations: usize,
+    /// The reason of the last failed evaluation.
+    pub last_failure: Option<String>,
+    /// Names of the search vector's coordinates.
+    pub coordinates: Vec<String>,
+    /// The unoptimized initial point.
+    pub initial: Evaluation,
+    /// The best point found.
+    pub best: Evaluation,
+    /// Commanding the goal at once, with no knots.
+    pub direct: Evaluation,
+    /// One record per optimizer step.
+    pub history: Vec<StepRecord>,
+}
+
+/// A finished optimization: the record and the optimizer's outcome.
+pub struct RunOutput {
+    /// What `result.json` holds.
+    pub result: RunResult,
+    /// The optimizer's outcome.
+    pub outcome: Outcome,
+}
+
+/// Optimizes `scenario` from its initial point. `observer` sees every step (a progress bar).
+pub fn optimize(scenario: &Scenario, options: RunOptions, observer: &mut dyn Observer) -> Result<RunOutput, HexoptError> {
+    let seed = options.seed.unwrap_or(scenario.file.seed);
+    let budget = options.budget.unwrap_or(scenario.file.budget);
+    let mut optimizer = scenario.optimizer().map_err(|e| HexoptError::Scenario {
+        file: scenario.path.clone(),
+        key: e.key,
+        message: e.message,
+    })?;
+    let mut evaluator = scenario.evaluator();
+    let x0 = evaluator.search().initial_point();
+    let dimension = x0.len();
+    let mut history = History::default();
+    let clock = Instant::now();
+    let outcome = {
+        let mut objective = |x: &[f64]| evaluator.cost(x);
+        let mut problem = Problem::new(&mut objective, dimension, budget);
+        let mut rng = rng::seeded(seed);
+        let mut observers = Observers(vec![&mut history, observer]);
+        minimize(optimizer.as_mut(), &mut problem, &x0, &mut rng, &mut observers)
+    };
+    let wall_s = clock.elapsed().as_secs_f64();
+    let (failed_evaluations, last_failure) = {
+        let (n, last) = evaluator.failures();
+        (n, last.map(str::to_string))
+    };
+    let result = RunResult {
+        scenario: scenario.name().to_string(),
+        optimizer: optimizer.name().to_string(),
+        seed,
+        budget,
+        evaluations: outcome.evaluations,
+        wall_s,
+        termination: outcome.termination,
+        failed_evaluations,
+        last_failure,
+        coordinates: evaluator.search().coordinate_names(),
+        initial: evaluator.evaluate(&x0),
+        best: evaluator.evaluate(&outcome.best_x),
+        direct: evaluator.evaluate_direct(),
+        history: history.records,
+    };
+    Ok(RunOutput { result, outcome })
+}

@@ -1,0 +1,59 @@
+//! Trajectory CSV files (DESIGN.md): `t`, then per joint `<joint>`, `<joint>_vel`,
+//! `<joint>_cmd`, where the model has them `<joint>_spool` (mm) and `<joint>_force`, then
+//! `tip_x`, `tip_y`, `tip_z` (m). Angles in degrees.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::error::HexoptError;
+use crate::model::Joint;
+use crate::simulate::Rollout;
+use crate::traits::CommandKind;
+
+/// The CSV text of a rollout (its tip path must have been computed).
+pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind) -> String {
+    let spool = command == CommandKind::Spool;
+    let mut header = vec!["t".to_string()];
+    for j in joints {
+        header.push(j.name.clone());
+        header.push(format!("{}_vel", j.name));
+        header.push(format!("{}_cmd", j.name));
+        if spool {
+            header.push(format!("{}_spool", j.name));
+        }
+        if rollout.channels.force {
+            header.push(format!("{}_force", j.name));
+        }
+    }
+    header.extend(["tip_x", "tip_y", "tip_z"].map(String::from));
+    let mut out = header.join(",");
+    out.push('\n');
+    let n = joints.len();
+    for k in 0..rollout.len() {
+        let _ = write!(out, "{:.4}", rollout.t[k]);
+        for (i, j) in joints.iter().enumerate() {
+            let at = k * n + i;
+            let _ = write!(
+                out,
+                ",{:.6},{:.6},{:.6}",
+                j.to_display(rollout.q[at]),
+                j.to_display(rollout.qd[at]),
+                j.to_display(rollout.target[at])
+            );
+            if spool {
+                let _ = write!(out, ",{:.4}", rollout.command[at] * 1000.0);
+            }
+            if rollout.channels.force {
+                let _ = write!(out, ",{:.3}", rollout.force[at]);
+            }
+        }
+        let tip = rollout.tip.get(k).map(|p| [p.x, p.y, p.z]).unwrap_or([f64::NAN; 3]);
+        let _ = writeln!(out, ",{:.6},{:.6},{:.6}", tip[0], tip[1], tip[2]);
+    }
+    out
+}
+
+/// Writes `text` to `path`, naming the path in the error.
+pub fn write_text(path: &Path, text: &str) -> Result<(), HexoptError> {
+    std::fs::write(path, text).map_err(|e| HexoptError::io(path, e))
+}

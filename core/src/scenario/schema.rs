@@ -1,0 +1,85 @@
+//! The scenario file's schema. Every field has its default here, in one place; the resolved
+//! scenario written beside each result spells every one of them out.
+
+use serde::{Deserialize, Serialize};
+
+use crate::traits::{ActuatorConfig, ControllerConfig, CostTermConfig, LinkageConfig, OptimizerConfig, SearchSpaceConfig};
+
+/// A whole scenario file.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Name of the scenario; results go to `results/<name>` by default. Default: the file stem.
+    #[serde(default)]
+    pub name: String,
+    /// One paragraph on what the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// Seed of the optimizer's random number generator.
+    #[serde(default)]
+    pub seed: u64,
+    /// Cost evaluations the optimizer may spend.
+    #[serde(default = "default_budget")]
+    pub budget: usize,
+    /// Cost given to an evaluation whose simulation failed (NaN, divergence, rejected vector).
+    #[serde(default = "default_failure_cost")]
+    pub failure_cost: f64,
+    /// The machine model.
+    pub machine: MachineSection,
+    /// Start, goal and horizon.
+    pub task: TaskSection,
+    /// How a search vector becomes commands.
+    pub search: Box<dyn SearchSpaceConfig>,
+    /// The cost terms, summed with their weights.
+    pub costs: Vec<Box<dyn CostTermConfig>>,
+    /// The optimizer.
+    pub optimizer: Box<dyn OptimizerConfig>,
+}
+
+/// `[machine]`: the closed-loop machine model.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MachineSection {
+    /// Simulation step, s.
+    #[serde(default = "default_time_step")]
+    pub time_step: f64,
+    /// The links.
+    pub linkage: Box<dyn LinkageConfig>,
+    /// The actuators.
+    pub actuator: Box<dyn ActuatorConfig>,
+    /// The low-level controllers.
+    pub controller: Box<dyn ControllerConfig>,
+}
+
+/// `[task]`: where to start and where to go, in display units (degrees for revolute joints).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSection {
+    /// Start position of each joint, display units; the machine starts at rest.
+    pub start: Vec<f64>,
+    /// Goal position of each joint, display units.
+    pub goal: Vec<f64>,
+    /// The goal is reached when every joint is within this distance of it (display units) and
+    /// the final target is active.
+    #[serde(default = "default_goal_tolerance")]
+    pub goal_tolerance: f64,
+    /// Simulated time after which a rollout stops, s.
+    #[serde(default = "default_horizon")]
+    pub horizon: f64,
+}
+
+fn default_budget() -> usize {
+    10_000
+}
+fn default_failure_cost() -> f64 {
+    1000.0
+}
+fn default_time_step() -> f64 {
+    0.01
+}
+fn default_goal_tolerance() -> f64 {
+    2.0
+}
+fn default_horizon() -> f64 {
+    20.0
+}

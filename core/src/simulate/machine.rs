@@ -1,0 +1,44 @@
+//! A machine: a linkage, an actuator model and a controller, checked to fit together.
+
+use std::sync::Arc;
+
+use crate::error::BuildError;
+use crate::traits::{ActuatorModel, Controller, LinkageModel};
+
+/// The closed-loop machine model of seed Fig. 20.
+pub struct Machine {
+    /// The links.
+    pub linkage: Arc<dyn LinkageModel>,
+    /// The actuators.
+    pub actuator: Box<dyn ActuatorModel>,
+    /// The low-level controllers.
+    pub controller: Box<dyn Controller>,
+}
+
+impl Machine {
+    /// Puts the parts together; fails when the controller sends a command kind the actuator
+    /// model does not take.
+    pub fn new(
+        linkage: Arc<dyn LinkageModel>,
+        actuator: Box<dyn ActuatorModel>,
+        controller: Box<dyn Controller>,
+    ) -> Result<Self, BuildError> {
+        if controller.command_kind() != actuator.command_kind() {
+            return Err(BuildError::new(
+                "machine.controller",
+                format!(
+                    "this controller sends {:?} commands but actuator `{}` takes {:?} commands",
+                    controller.command_kind(),
+                    actuator.name(),
+                    actuator.command_kind()
+                ),
+            ));
+        }
+        Ok(Machine { linkage, actuator, controller })
+    }
+
+    /// The number of joints.
+    pub fn joint_count(&self) -> usize {
+        self.linkage.joints().len()
+    }
+}

@@ -1,0 +1,11 @@
+//! The simulation loop: the seed's serial scheme (Sec 6.2.2) around a command program.
+
+mod goal_program;
+mod machine;
+mod rollout;
+mod simulator;
+
+pub use goal_program::GoalProgram;
+pub use machine::Machine;
+pub use rollout::Rollout;
+pub use simulator::Simulator;

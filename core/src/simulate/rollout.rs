@@ -1,0 +1,84 @@
+//! The record of one rollout, stored column-wise so the simulator reuses its buffers.
+
+use nalgebra::Point3;
+
+use crate::model::Joint;
+use crate::traits::ActuatorChannels;
+
+/// Everything a rollout recorded, sample by sample. Per-joint series are flat, sample-major:
+/// the value of joint `j` at sample `k` is at `k * joints + j`.
+#[derive(Debug, Clone, Default)]
+pub struct Rollout {
+    /// Number of joints.
+    pub joints: usize,
+    /// Sample times, s.
+    pub t: Vec<f64>,
+    /// Joint positions (SI).
+    pub q: Vec<f64>,
+    /// Joint velocities (SI).
+    pub qd: Vec<f64>,
+    /// Active position targets (SI).
+    pub target: Vec<f64>,
+    /// Controller outputs (position targets or spool positions, SI).
+    pub command: Vec<f64>,
+    /// Actuator forces (N or N·m) where `channels.force`.
+    pub force: Vec<f64>,
+    /// Actuator displacements (m or rad) where `channels.displacement`.
+    pub displacement: Vec<f64>,
+    /// Tip positions, m.
+    pub tip: Vec<Point3<f64>>,
+    /// Which actuator series were recorded.
+    pub channels: ActuatorChannels,
+    /// Whether the goal was reached within the horizon.
+    pub reached: bool,
+    /// Time to goal, interpolated inside the step in which it was reached, s.
+    pub time_to_goal: Option<f64>,
+    /// How far the worst joint ended outside its goal tolerance, display units.
+    pub final_goal_excess: f64,
+    /// The task's horizon, s.
+    pub horizon: f64,
+}
+
+impl Rollout {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True before the first sample.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Joint positions at sample `k`.
+    pub fn q_at(&self, k: usize) -> &[f64] {
+        &self.q[k * self.joints..(k + 1) * self.joints]
+    }
+
+    /// One joint's series out of a flat per-joint buffer.
+    pub fn series<'a>(&self, flat: &'a [f64], joint: usize) -> impl Iterator<Item = f64> + 'a {
+        flat.iter().skip(joint).step_by(self.joints.max(1)).copied()
+    }
+
+    /// Empties the record for a new rollout, keeping the buffers.
+    pub fn clear(&mut self, joints: &[Joint], channels: ActuatorChannels, horizon: f64) {
+        self.joints = joints.len();
+        self.channels = channels;
+        self.horizon = horizon;
+        for v in [
+            &mut self.t,
+            &mut self.q,
+            &mut self.qd,
+            &mut self.target,
+            &mut self.command,
+            &mut self.force,
+            &mut self.displacement,
+        ] {
+            v.clear();
+        }
+        self.tip.clear();
+        self.reached = false;
+        self.time_to_goal = None;
+        self.final_goal_excess = 0.0;
+    }
+}

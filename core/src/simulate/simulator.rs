@@ -1,0 +1,136 @@
+//! The simulation loop. One step is the seed's serial scheme (Sec 6.2.2): the linkage gives the
+//! actuator loads for the current state (Step #1), the actuator model turns commands and loads
+//! into motion (Step #2) and advances the state (Step #3).
+
+use crate::error::SimulationError;
+use crate::model::{MachineState, Task};
+use crate::simulate::{Machine, Rollout};
+use crate::traits::{ActuatorStep, CommandProgram};
+
+/// Runs rollouts, reusing its buffers: nothing is allocated per step once the buffers have
+/// grown to the longest rollout.
+pub struct Simulator {
+    /// Step length, s.
+    pub dt: f64,
+    state: MachineState,
+    target: Vec<f64>,
+    command: Vec<f64>,
+    loads: Vec<f64>,
+    force: Vec<f64>,
+    displacement: Vec<f64>,
+    rollout: Rollout,
+}
+
+impl Simulator {
+    /// A simulator for `joints` joints with step `dt` (s).
+    pub fn new(joints: usize, dt: f64) -> Self {
+        Simulator {
+            dt,
+            state: MachineState::at_rest(&vec![0.0; joints]),
+            target: vec![0.0; joints],
+            command: vec![0.0; joints],
+            loads: vec![0.0; joints],
+            force: vec![0.0; joints],
+            displacement: vec![0.0; joints],
+            rollout: Rollout::default(),
+        }
+    }
+
+    /// The last rollout.
+    pub fn rollout(&self) -> &Rollout {
+        &self.rollout
+    }
+
+    /// Simulates `program` on `machine` from the task's start until the goal is reached or the
+    /// horizon passes, and returns the record.
+    pub fn run(
+        &mut self,
+        machine: &mut Machine,
+        program: &mut dyn CommandProgram,
+        task: &Task,
+    ) -> Result<&Rollout, SimulationError> {
+        let linkage = machine.linkage.clone();
+        let joints = linkage.joints();
+        let channels = machine.actuator.channels();
+        self.rollout.clear(joints, channels, task.horizon);
+        self.state.reset_to(&task.start);
+        machine.actuator.reset(&self.state);
+        machine.controller.reset();
+
+        let max_steps = (task.horizon / self.dt).ceil() as usize;
+        let mut previous: Option<(f64, bool)> = None;
+        for k in 0..=max_steps {
+            let final_active = program.update(&self.state, linkage.as_ref(), &mut self.target);
+            let error = task.goal_error_ratio(&self.state.q);
+            let reached = final_active && error <= 1.0;
+            let stop = reached || k == max_steps;
+            if !stop {
+                machine.controller.command(&self.target, &self.state, self.dt, &mut self.command);
+            }
+            self.record();
+            if reached {
+                self.rollout.reached = true;
+                self.rollout.time_to_goal = Some(match previous {
+                    // Interpolate the crossing of the tolerance inside the last step, so that the
+                    // time to goal is continuous in the search vector.
+                    Some((e0, true)) if e0 > 1.0 => self.state.t - self.dt * (1.0 - (e0 - 1.0) / (e0 - error)),
+                    _ => self.state.t,
+                });
+                break;
+            }
+            if stop {
+                break;
+            }
+            previous = Some((error, final_active));
+            let has_loads = linkage.actuator_loads(&self.state, &mut self.loads);
+            let input = ActuatorStep {
+                commands: &self.command,
+                loads: has_loads.then_some(self.loads.as_slice()),
+                linkage: linkage.as_ref(),
+                dt: self.dt,
+            };
+            machine.actuator.step(&input, &mut self.state, &mut self.force, &mut self.displacement)?;
+            self.state.t = (k + 1) as f64 * self.dt;
+            check_finite(&self.state, joints)?;
+        }
+        self.rollout.final_goal_excess = task.goal_excess_display(joints, &self.state.q);
+        Ok(&self.rollout)
+    }
+
+    fn record(&mut self) {
+        let r = &mut self.rollout;
+        r.t.push(self.state.t);
+        r.q.extend_from_slice(&self.state.q);
+        r.qd.extend_from_slice(&self.state.qd);
+        r.target.extend_from_slice(&self.target);
+        r.command.extend_from_slice(&self.command);
+        if r.channels.force {
+            r.force.extend_from_slice(&self.force);
+        }
+        if r.channels.displacement {
+            r.displacement.extend_from_slice(&self.displacement);
+        }
+    }
+
+    /// Fills in the tip path of the last rollout (kept out of the hot loop: only cost terms and
+    /// outputs that need it ask for it).
+    pub fn compute_tip_path(&mut self, machine: &Machine) {
+        let r = &mut self.rollout;
+        r.tip.clear();
+        for k in 0..r.t.len() {
+            let q = &r.q[k * r.joints..(k + 1) * r.joints];
+            r.tip.push(machine.linkage.tip(q));
+        }
+    }
+}
+
+fn check_finite(state: &MachineState, joints: &[crate::model::Joint]) -> Result<(), SimulationError> {
+    for (j, joint) in joints.iter().enumerate() {
+        for (quantity, value) in [("position", state.q[j]), ("velocity", state.qd[j])] {
+            if !value.is_finite() {
+                return Err(SimulationError::NonFinite { quantity, joint: joint.name.clone(), t: state.t });
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,74 @@
+//! `ActuatorModel`: from commands and actuator loads to motion. The toy first-order model, the
+//! analytic hydraulic model and the learned (LWR) model all sit behind it.
+
+use serde::{Deserialize, Serialize};
+
+use super::LinkageModel;
+use crate::error::{BuildError, SimulationError};
+use crate::model::MachineState;
+use crate::traits::BuildContext;
+
+/// What a controller sends and an actuator model takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CommandKind {
+    /// Joint position targets (SI), for models that include their closed loop (the toy model).
+    PositionTarget,
+    /// Valve spool positions, m (shown in mm).
+    Spool,
+}
+
+/// Which per-joint quantities an actuator model reports each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ActuatorChannels {
+    /// Actuator forces (N) or motor torques (N·m).
+    pub force: bool,
+    /// Actuator displacements (cylinder lengths, m, or motor angles, rad).
+    pub displacement: bool,
+}
+
+/// The inputs of one actuator step.
+pub struct ActuatorStep<'a> {
+    /// One command per joint, of the model's `CommandKind`.
+    pub commands: &'a [f64],
+    /// Actuator loads from the linkage dynamics (Step #1 of the seed's scheme), when it has them.
+    pub loads: Option<&'a [f64]>,
+    /// The linkage, for models that couple to its dynamics themselves.
+    pub linkage: &'a dyn LinkageModel,
+    /// Step length, s.
+    pub dt: f64,
+}
+
+/// An actuator model. It may keep internal state (pressures) and may sub-step; `step` advances
+/// the machine state by `input.dt`.
+pub trait ActuatorModel: Send {
+    /// The plugin name, for messages.
+    fn name(&self) -> &str;
+
+    /// The kind of command this model takes.
+    fn command_kind(&self) -> CommandKind;
+
+    /// The quantities it writes into `force` and `displacement` in `step`.
+    fn channels(&self) -> ActuatorChannels {
+        ActuatorChannels::default()
+    }
+
+    /// Resets internal state for a new rollout starting at `state`.
+    fn reset(&mut self, state: &MachineState);
+
+    /// Advances `state` by `input.dt`, writing forces and displacements where `channels` says so.
+    fn step(
+        &mut self,
+        input: &ActuatorStep<'_>,
+        state: &mut MachineState,
+        force: &mut [f64],
+        displacement: &mut [f64],
+    ) -> Result<(), SimulationError>;
+}
+
+/// Scenario configuration of an actuator model (`[machine.actuator]`).
+#[typetag::serde(tag = "type")]
+pub trait ActuatorConfig: std::fmt::Debug + Send + Sync {
+    /// Checks the values against the linkage and task, and builds the model.
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError>;
+}

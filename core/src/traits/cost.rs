@@ -1,0 +1,36 @@
+//! `CostTerm`: one named, weighted term of the cost C = Σ λ·term (seed Eq. 10).
+
+use super::BuildContext;
+use crate::error::BuildError;
+use crate::model::{Joint, Task};
+use crate::simulate::Rollout;
+use crate::traits::LinkageModel;
+
+/// What a cost term may look at besides the rollout.
+pub struct CostContext<'a> {
+    /// The linkage (for link segments and kinematics).
+    pub linkage: &'a dyn LinkageModel,
+    /// The joint table.
+    pub joints: &'a [Joint],
+    /// The task.
+    pub task: &'a Task,
+}
+
+/// A cost term computed from a rollout.
+pub trait CostTerm: Send + Sync {
+    /// The term's name, as it appears in `result.json` (`time`, `energy`).
+    fn name(&self) -> &str;
+
+    /// The term's value for a rollout (before weighting).
+    fn evaluate(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64;
+}
+
+/// Scenario configuration of a cost term (one `[[costs]]` table).
+#[typetag::serde(tag = "type")]
+pub trait CostTermConfig: std::fmt::Debug + Send + Sync {
+    /// The weight λ of this term.
+    fn weight(&self) -> f64;
+
+    /// Checks the values and builds the term.
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError>;
+}

@@ -1,0 +1,48 @@
+//! `SearchSpace`: how a point of the unit box becomes a command program (seed Sec 7.1).
+
+use crate::error::{BuildError, SimulationError};
+use crate::model::{Joint, MachineState, Task};
+use crate::traits::LinkageModel;
+
+/// What a plugin's `build` step may look at.
+pub struct BuildContext<'a> {
+    /// The linkage's joint table.
+    pub joints: &'a [Joint],
+    /// The task, in SI units.
+    pub task: &'a Task,
+    /// The linkage itself.
+    pub linkage: &'a dyn LinkageModel,
+}
+
+/// A stream of position targets, advanced by the simulation loop at every step.
+pub trait CommandProgram {
+    /// Writes the active target of each joint (SI) for `state` into `target`, advancing through
+    /// the program as the state allows. Returns `true` once the final target is active for
+    /// every joint.
+    fn update(&mut self, state: &MachineState, linkage: &dyn LinkageModel, target: &mut [f64]) -> bool;
+}
+
+/// A search space over the unit box `[0, 1]^d`.
+pub trait SearchSpace: Send + Sync {
+    /// The plugin name, for messages.
+    fn name(&self) -> &str;
+
+    /// The number of coordinates, d.
+    fn dimension(&self) -> usize;
+
+    /// A short name for each coordinate (`knot1.swing`), for tables and CSV headers.
+    fn coordinate_names(&self) -> Vec<String>;
+
+    /// The unoptimized starting point of the search.
+    fn initial_point(&self) -> Vec<f64>;
+
+    /// The command program that a point of the unit box stands for.
+    fn decode(&self, v: &[f64]) -> Result<Box<dyn CommandProgram>, SimulationError>;
+}
+
+/// Scenario configuration of a search space (`[search]`).
+#[typetag::serde(tag = "type")]
+pub trait SearchSpaceConfig: std::fmt::Debug + Send + Sync {
+    /// Checks the values against the linkage and task, and builds the search space.
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError>;
+}

@@ -1,0 +1,3 @@
+//! `ActuatorModel` plugins.
+
+pub mod first_order_two_joint;

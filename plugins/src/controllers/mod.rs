@@ -1,0 +1,3 @@
+//! `Controller` plugins.
+
+pub mod position_target;

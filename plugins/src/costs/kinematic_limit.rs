@@ -1,0 +1,108 @@
+//! `kinematic_limit`: the seed's kinematic limit factor K (Eq. 9): 1 when the path leaves the
+//! workspace, 0 otherwise. The workspace is the joint limits (positions and commanded targets)
+//! and, optionally, the ground under the tip. `mode = "depth"` grades it instead by the
+//! deepest violation (display units for joints, m for the ground), so that an optimizer sees
+//! which way is out.
+
+use hexopt_core::error::BuildError;
+use hexopt_core::simulate::Rollout;
+use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    CostTerm,
+    "kinematic_limit",
+    "Seed Eq. 9: 1 when the path leaves the joint limits or goes below the ground (or the depth of it)",
+    r#"type = "kinematic_limit"
+weight = 1.0
+mode = "indicator"      # "indicator" (seed Eq. 9: 0 or 1) or "depth" (deepest violation)
+# ground_height = 0.0   # m; when set, the tip must stay above it
+"#
+);
+
+/// How the violation is scored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitMode {
+    /// 1 when anything is violated, else 0 (seed Eq. 9).
+    Indicator,
+    /// The deepest violation: display units for joints, m for the ground.
+    Depth,
+}
+
+/// Configuration of the kinematic limit term.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KinematicLimitConfig {
+    /// Weight λ_kinematic.
+    #[serde(default = "super::default_weight")]
+    pub weight: f64,
+    /// Indicator or depth.
+    #[serde(default = "default_mode")]
+    pub mode: LimitMode,
+    /// Height the tip must stay above, m (no ground check when absent).
+    #[serde(default)]
+    pub ground_height: Option<f64>,
+}
+
+fn default_mode() -> LimitMode {
+    LimitMode::Indicator
+}
+
+#[typetag::serde(name = "kinematic_limit")]
+impl CostTermConfig for KinematicLimitConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+        if let Some(h) = self.ground_height {
+            if !h.is_finite() {
+                return Err(BuildError::new("ground_height", format!("must be a finite height in m, got {h}")));
+            }
+        }
+        Ok(Box::new(KinematicLimit { mode: self.mode, ground_height: self.ground_height }))
+    }
+}
+
+/// The kinematic limit term at run time.
+pub struct KinematicLimit {
+    mode: LimitMode,
+    ground_height: Option<f64>,
+}
+
+impl KinematicLimit {
+    /// The deepest violation along the rollout (0 when none).
+    pub fn deepest_violation(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
+        let n = ctx.joints.len();
+        let mut worst: f64 = 0.0;
+        for series in [&rollout.q, &rollout.target] {
+            for (i, &v) in series.iter().enumerate() {
+                let joint = &ctx.joints[i % n];
+                let outside = (joint.min - v).max(v - joint.max).max(0.0);
+                worst = worst.max(joint.to_display(outside));
+            }
+        }
+        if let Some(ground) = self.ground_height {
+            for k in 0..rollout.len() {
+                let tip = ctx.linkage.tip(rollout.q_at(k));
+                worst = worst.max(ground - tip.y);
+            }
+        }
+        worst
+    }
+}
+
+impl CostTerm for KinematicLimit {
+    fn name(&self) -> &str {
+        "kinematic_limit"
+    }
+
+    fn evaluate(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
+        let depth = self.deepest_violation(rollout, ctx);
+        match self.mode {
+            LimitMode::Indicator => f64::from(u8::from(depth > 1e-9)),
+            LimitMode::Depth => depth,
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! `CostTerm` plugins (seed Sec 7.2, Eq. 7–10).
+
+pub mod kinematic_limit;
+pub mod time;
+
+fn default_weight() -> f64 {
+    1.0
+}

@@ -1,0 +1,65 @@
+//! `time`: the time to reach the goal (seed Sec 7.2), interpolated inside the step in which the
+//! goal is reached. A rollout that does not reach the goal within the horizon costs the horizon
+//! plus a penalty that grows with how far it ended from the goal, so the cost stays continuous
+//! and still points an optimizer toward the goal.
+
+use hexopt_core::error::BuildError;
+use hexopt_core::simulate::Rollout;
+use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    CostTerm,
+    "time",
+    "Time to reach the goal, s; horizon plus a distance penalty when it is not reached",
+    r#"type = "time"
+weight = 1.0
+unreached_penalty = 0.1   # s per deg (per m) the worst joint ends outside its goal tolerance
+"#
+);
+
+/// Configuration of the time term.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeConfig {
+    /// Weight λ_time.
+    #[serde(default = "super::default_weight")]
+    pub weight: f64,
+    /// Seconds added per display unit the worst joint ends outside its goal tolerance.
+    #[serde(default = "default_unreached_penalty")]
+    pub unreached_penalty: f64,
+}
+
+fn default_unreached_penalty() -> f64 {
+    0.1
+}
+
+#[typetag::serde(name = "time")]
+impl CostTermConfig for TimeConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+        BuildError::check_non_negative("unreached_penalty", self.unreached_penalty)?;
+        Ok(Box::new(TimeToGoal { unreached_penalty: self.unreached_penalty }))
+    }
+}
+
+/// The time term at run time.
+pub struct TimeToGoal {
+    unreached_penalty: f64,
+}
+
+impl CostTerm for TimeToGoal {
+    fn name(&self) -> &str {
+        "time"
+    }
+
+    fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
+        match rollout.time_to_goal {
+            Some(t) => t,
+            None => rollout.horizon + self.unreached_penalty * rollout.final_goal_excess,
+        }
+    }
+}

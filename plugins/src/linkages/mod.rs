@@ -1,0 +1,3 @@
+//! `LinkageModel` plugins.
+
+pub mod two_joint_arm;

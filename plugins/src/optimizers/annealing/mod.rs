@@ -1,0 +1,361 @@
+//! `annealing`: simulated annealing as the seed runs it (Sec 7.4): the move set changes one
+//! coordinate at a time, the start temperature is White's, the cooling schedule is HRSV's, and
+//! each temperature lasts until quasi-equilibrium (Kirkpatrick's rule: enough accepted moves, or
+//! enough tries). It stops at steady state (the current and best costs unchanged beyond a
+//! tolerance over a number of temperatures), when frozen, or at the budget; an optional downhill-simplex polish
+//! starts from the best point (the seed's suggestion). The best point ever seen is the result.
+
+mod moves;
+mod schedule;
+
+use hexopt_core::Rng;
+use hexopt_core::error::BuildError;
+use hexopt_core::optimize::Problem;
+use hexopt_core::traits::{Optimizer, OptimizerConfig, StepReport, Termination};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+pub use moves::MoveSet;
+pub use schedule::{hrsv_next_temperature, standard_deviation, white_start_temperature};
+
+use super::simplex::{Simplex, SimplexConfig};
+
+register_plugin!(
+    Optimizer,
+    "annealing",
+    "Simulated annealing: White's start temperature, HRSV cooling, steady-state stop, optional simplex polish",
+    r#"type = "annealing"
+moves = "uniform"             # "uniform" (seed: one coordinate set anywhere in its range) or "local"
+local_step = 0.5              # local moves: half-width at T0 (unit box) ...
+local_step_exponent = 0.25    # ... times (T/T0)^exponent
+min_local_step = 0.01         # local moves: smallest half-width
+accept = 0.85                 # White: acceptance ratio wanted at T0
+infinity_moves = 50           # White: moves at infinite temperature to measure sigma
+cooling = 0.7                 # HRSV lambda
+min_cooling_factor = 0.5      # T(i+1) >= this * T(i)
+accepts_per_dimension = 10    # equilibrium: this many accepted moves per coordinate ...
+moves_per_dimension = 50      # ... or this many tries per coordinate, per temperature
+steady_temperatures = 8       # steady state: current and best cost unchanged over this many temperatures ...
+steady_tolerance = 1e-4       # ... beyond this relative change
+frozen_ratio = 1e-9           # stop when T < frozen_ratio * T0
+polish = false                # finish with a downhill simplex from the best point
+polish_budget = 500           # evaluations the polish may spend
+"#
+);
+
+/// Configuration of simulated annealing.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnnealingConfig {
+    /// The move set.
+    pub moves: MoveSet,
+    /// Half-width of a local move at the start temperature, unit-box coordinates.
+    pub local_step: f64,
+    /// A local move's half-width is `local_step·(T/T0)^local_step_exponent`.
+    pub local_step_exponent: f64,
+    /// Smallest half-width of a local move.
+    pub min_local_step: f64,
+    /// Acceptance ratio at the start temperature (White).
+    pub accept: f64,
+    /// Moves at infinite temperature used to measure σ∞ (White).
+    pub infinity_moves: usize,
+    /// λ of the HRSV schedule.
+    pub cooling: f64,
+    /// Lower bound of T(i+1)/T(i).
+    pub min_cooling_factor: f64,
+    /// Accepted moves per coordinate that end a temperature.
+    pub accepts_per_dimension: usize,
+    /// Tried moves per coordinate that end a temperature.
+    pub moves_per_dimension: usize,
+    /// Temperatures without a change of the current and best cost that count as steady state.
+    pub steady_temperatures: usize,
+    /// Relative change of the best cost below which it counts as unchanged.
+    pub steady_tolerance: f64,
+    /// Frozen when T falls below this fraction of T0.
+    pub frozen_ratio: f64,
+    /// Finish with a downhill simplex from the best point.
+    pub polish: bool,
+    /// Evaluations the polish may spend.
+    pub polish_budget: usize,
+}
+
+impl Default for AnnealingConfig {
+    fn default() -> Self {
+        AnnealingConfig {
+            moves: MoveSet::Uniform,
+            local_step: 0.5,
+            local_step_exponent: 0.25,
+            min_local_step: 0.01,
+            accept: 0.85,
+            infinity_moves: 50,
+            cooling: 0.7,
+            min_cooling_factor: 0.5,
+            accepts_per_dimension: 10,
+            moves_per_dimension: 50,
+            steady_temperatures: 8,
+            steady_tolerance: 1e-4,
+            frozen_ratio: 1e-9,
+            polish: false,
+            polish_budget: 500,
+        }
+    }
+}
+
+impl AnnealingConfig {
+    /// The run-time optimizer for `dimension` coordinates (unchecked; see `build`).
+    pub fn annealing(&self, dimension: usize) -> Annealing {
+        Annealing {
+            config: self.clone(),
+            dimension,
+            temperature: 0.0,
+            start_temperature: 0.0,
+            current: Vec::new(),
+            current_cost: f64::INFINITY,
+            best_cost: f64::INFINITY,
+            best: Vec::new(),
+            steady_count: 0,
+            steady_reference: [f64::INFINITY; 2],
+            candidate: Vec::new(),
+            accepted_costs: Vec::new(),
+            phase: Phase::Annealing,
+        }
+    }
+}
+
+#[typetag::serde(name = "annealing")]
+impl OptimizerConfig for AnnealingConfig {
+    fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
+        BuildError::check_range("accept", self.accept, 1e-6, 1.0 - 1e-6)?;
+        BuildError::check_count("infinity_moves", self.infinity_moves, 2)?;
+        BuildError::check_positive("cooling", self.cooling)?;
+        BuildError::check_range("min_cooling_factor", self.min_cooling_factor, 0.0, 1.0 - 1e-9)?;
+        BuildError::check_count("accepts_per_dimension", self.accepts_per_dimension, 1)?;
+        BuildError::check_count("moves_per_dimension", self.moves_per_dimension, 1)?;
+        BuildError::check_count("steady_temperatures", self.steady_temperatures, 1)?;
+        BuildError::check_non_negative("steady_tolerance", self.steady_tolerance)?;
+        BuildError::check_range("frozen_ratio", self.frozen_ratio, 0.0, 1.0)?;
+        BuildError::check_range("local_step", self.local_step, 0.0, 1.0)?;
+        BuildError::check_range("local_step_exponent", self.local_step_exponent, 0.0, 4.0)?;
+        BuildError::check_range("min_local_step", self.min_local_step, 0.0, 1.0)?;
+        if self.polish {
+            BuildError::check_count("polish_budget", self.polish_budget, dimension + 2)?;
+        }
+        Ok(Box::new(self.annealing(dimension)))
+    }
+}
+
+enum Phase {
+    Annealing,
+    Polishing { simplex: Box<Simplex>, outer_limit: Option<usize>, finished: Termination },
+    Done(Termination),
+}
+
+/// Simulated annealing at run time.
+pub struct Annealing {
+    config: AnnealingConfig,
+    dimension: usize,
+    temperature: f64,
+    start_temperature: f64,
+    current: Vec<f64>,
+    current_cost: f64,
+    best: Vec<f64>,
+    best_cost: f64,
+    steady_count: usize,
+    steady_reference: [f64; 2],
+    candidate: Vec<f64>,
+    accepted_costs: Vec<f64>,
+    phase: Phase,
+}
+
+impl Annealing {
+    fn local_radius(&self) -> f64 {
+        let c = &self.config;
+        (c.local_step * (self.temperature / self.start_temperature).powf(c.local_step_exponent)).max(c.min_local_step)
+    }
+
+    fn evaluate_candidate(&mut self, problem: &mut Problem<'_>) -> f64 {
+        let f = problem.evaluate(&self.candidate);
+        if f < self.best_cost {
+            self.best_cost = f;
+            self.best.clone_from(&self.candidate);
+        }
+        f
+    }
+
+    /// One temperature: moves until quasi-equilibrium; returns the accepted count.
+    fn anneal_one_temperature(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> usize {
+        let accept_target = self.config.accepts_per_dimension * self.dimension;
+        let move_target = self.config.moves_per_dimension * self.dimension;
+        self.accepted_costs.clear();
+        let (mut tries, mut accepted) = (0, 0);
+        while accepted < accept_target && tries < move_target && !problem.exhausted() {
+            let radius = self.local_radius();
+            moves::propose(self.config.moves, &self.current, radius, rng, &mut self.candidate);
+            let f = self.evaluate_candidate(problem);
+            tries += 1;
+            let uphill = f - self.current_cost;
+            if uphill <= 0.0 || rng.random::<f64>() < (-uphill / self.temperature).exp() {
+                std::mem::swap(&mut self.current, &mut self.candidate);
+                self.current_cost = f;
+                self.accepted_costs.push(f);
+                accepted += 1;
+            }
+        }
+        accepted
+    }
+
+    /// Steady state, frozen, or still going. Steady state: neither the current cost nor the best
+    /// cost has moved beyond the tolerance over `steady_temperatures` temperatures (at a high
+    /// temperature the current cost keeps moving, so the run goes on until the chain freezes).
+    fn finished(&mut self) -> Option<Termination> {
+        let tolerance = |reference: f64| self.config.steady_tolerance * reference.abs().max(f64::MIN_POSITIVE);
+        let [current_ref, best_ref] = self.steady_reference;
+        let moved = |now: f64, reference: f64| !reference.is_finite() || (now - reference).abs() > tolerance(reference);
+        if moved(self.current_cost, current_ref) || moved(self.best_cost, best_ref) {
+            self.steady_reference = [self.current_cost, self.best_cost];
+            self.steady_count = 0;
+        } else {
+            self.steady_count += 1;
+        }
+        if self.steady_count >= self.config.steady_temperatures {
+            Some(Termination::SteadyState)
+        } else if self.temperature < self.config.frozen_ratio * self.start_temperature {
+            Some(Termination::Frozen)
+        } else {
+            None
+        }
+    }
+
+    fn report(&self, temperature: Option<f64>, accepted: usize) -> StepReport {
+        StepReport { temperature, current: self.current_cost, best: self.best_cost, accepted, run: 0 }
+    }
+}
+
+impl Optimizer for Annealing {
+    fn name(&self) -> &str {
+        "annealing"
+    }
+
+    /// Evaluates `x0`, then measures σ∞ with `infinity_moves` moves that are all accepted (a
+    /// random walk at infinite temperature) and sets White's start temperature. The annealing
+    /// itself starts from `x0`.
+    fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng) {
+        self.phase = Phase::Annealing;
+        self.current = x0.to_vec();
+        self.candidate = x0.to_vec();
+        self.current_cost = self.evaluate_candidate(problem);
+        let mut walk = x0.to_vec();
+        let mut costs = vec![self.current_cost];
+        for _ in 0..self.config.infinity_moves {
+            if problem.exhausted() {
+                break;
+            }
+            moves::propose(self.config.moves, &walk, self.config.local_step, rng, &mut self.candidate);
+            costs.push(self.evaluate_candidate(problem));
+            walk.clone_from(&self.candidate);
+        }
+        let sigma = standard_deviation(&costs);
+        let scale = self.current_cost.abs().max(1.0);
+        // A flat cost gives σ∞ = 0; a tiny positive temperature then makes the run a descent.
+        self.start_temperature = white_start_temperature(sigma, self.config.accept).max(1e-12 * scale);
+        self.temperature = self.start_temperature;
+        self.steady_reference = [f64::INFINITY; 2];
+        self.steady_count = 0;
+    }
+
+    fn step(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> StepReport {
+        match &mut self.phase {
+            Phase::Annealing => {
+                let temperature = self.temperature;
+                let accepted = self.anneal_one_temperature(problem, rng);
+                let sigma = standard_deviation(&self.accepted_costs);
+                let c = &self.config;
+                self.temperature = hrsv_next_temperature(self.temperature, sigma, c.cooling, c.min_cooling_factor);
+                if let Some(finished) = self.finished() {
+                    self.phase = if self.config.polish && !problem.exhausted() {
+                        let limit = problem.evaluations() + self.config.polish_budget;
+                        let outer_limit = problem.set_local_limit(Some(problem.local_limit().map_or(limit, |l| l.min(limit))));
+                        let mut simplex = Box::new(SimplexConfig::default().simplex(self.dimension));
+                        simplex.start(problem, &self.best, rng);
+                        Phase::Polishing { simplex, outer_limit, finished }
+                    } else {
+                        Phase::Done(finished)
+                    };
+                }
+                self.report(Some(temperature), accepted)
+            }
+            Phase::Polishing { simplex, outer_limit, finished } => {
+                let report = simplex.step(problem, rng);
+                if report.best < self.best_cost {
+                    self.best_cost = report.best;
+                    self.current_cost = report.best;
+                }
+                if simplex.termination().is_some() || problem.exhausted() {
+                    problem.set_local_limit(*outer_limit);
+                    self.phase = Phase::Done(*finished);
+                }
+                StepReport { temperature: None, ..self.report(None, report.accepted) }
+            }
+            Phase::Done(_) => self.report(None, 0),
+        }
+    }
+
+    fn termination(&self) -> Option<Termination> {
+        match self.phase {
+            Phase::Done(t) => Some(t),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_functions::{rastrigin_on_box, run};
+
+    #[test]
+    fn finds_the_global_minimum_of_2d_rastrigin_for_most_seeds() {
+        let config = AnnealingConfig { moves: MoveSet::Local, polish: true, ..Default::default() };
+        let found = (0..20)
+            .filter(|&seed| {
+                let outcome = run(&mut config.annealing(2), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed);
+                outcome.best_f < 1e-3
+            })
+            .count();
+        assert!(found >= 18, "global minimum found for {found} of 20 seeds");
+    }
+
+    #[test]
+    fn the_seeds_uniform_move_set_gets_into_the_global_basin() {
+        // Uniform moves alone cannot resolve a minimum finely; the polish does.
+        let config = AnnealingConfig { polish: true, ..Default::default() };
+        let found = (0..20)
+            .filter(|&seed| run(&mut config.annealing(2), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed).best_f < 1e-3)
+            .count();
+        assert!(found >= 18, "global minimum found for {found} of 20 seeds");
+    }
+
+    #[test]
+    fn same_seed_same_result_bit_for_bit() {
+        let config = AnnealingConfig::default();
+        let a = run(&mut config.annealing(3), &mut rastrigin_on_box, &[0.2; 3], 5_000, 7);
+        let b = run(&mut config.annealing(3), &mut rastrigin_on_box, &[0.2; 3], 5_000, 7);
+        assert_eq!(a.best_f.to_bits(), b.best_f.to_bits());
+        assert_eq!(a.best_x, b.best_x);
+        let c = run(&mut config.annealing(3), &mut rastrigin_on_box, &[0.2; 3], 5_000, 8);
+        assert_ne!(a.best_x, c.best_x, "another seed takes another path");
+    }
+
+    #[test]
+    fn stops_at_steady_state_and_never_returns_worse_than_seen() {
+        let mut seen_best = f64::INFINITY;
+        let mut f = |x: &[f64]| {
+            let v = rastrigin_on_box(x);
+            seen_best = seen_best.min(v);
+            v
+        };
+        let outcome = run(&mut AnnealingConfig::default().annealing(2), &mut f, &[0.5, 0.5], 1_000_000, 3);
+        assert!(matches!(outcome.termination, Termination::SteadyState | Termination::Frozen), "{:?}", outcome.termination);
+        assert_eq!(outcome.best_f, seen_best);
+    }
+}

@@ -1,0 +1,105 @@
+//! `restarts`: runs an inner optimizer several times, the first from the scenario's initial
+//! point and each later one from a uniformly random point of the box, sharing the remaining
+//! budget evenly among the runs left; the best point over all runs is the result (the seed's
+//! recommendation for annealing, Sec 7.4).
+
+use hexopt_core::Rng;
+use hexopt_core::error::BuildError;
+use hexopt_core::optimize::Problem;
+use hexopt_core::traits::{Optimizer, OptimizerConfig, StepReport, Termination};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    Optimizer,
+    "restarts",
+    "Runs an inner optimizer from several start points (the initial one, then random) and keeps the best",
+    r#"type = "restarts"
+runs = 4                # the first from the initial point, the others from random points
+[optimizer.inner]
+type = "annealing"
+"#
+);
+
+/// Configuration of the restart wrapper.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RestartsConfig {
+    /// Number of runs.
+    #[serde(default = "default_runs")]
+    pub runs: usize,
+    /// The optimizer each run uses.
+    pub inner: Box<dyn OptimizerConfig>,
+}
+
+fn default_runs() -> usize {
+    4
+}
+
+#[typetag::serde(name = "restarts")]
+impl OptimizerConfig for RestartsConfig {
+    fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
+        BuildError::check_count("runs", self.runs, 1)?;
+        let first = self.inner.build(dimension).map_err(|e| e.within("inner"))?;
+        let mut inners = vec![first];
+        for _ in 1..self.runs {
+            inners.push(self.inner.build(dimension).map_err(|e| e.within("inner"))?);
+        }
+        let name = format!("restarts({}x {})", self.runs, inners[0].name());
+        Ok(Box::new(Restarts { name, inners, run: 0, started: false, x0: Vec::new(), last: None }))
+    }
+}
+
+/// The restart wrapper at run time.
+pub struct Restarts {
+    name: String,
+    inners: Vec<Box<dyn Optimizer>>,
+    run: usize,
+    started: bool,
+    x0: Vec<f64>,
+    last: Option<Termination>,
+}
+
+impl Restarts {
+    fn start_run(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) {
+        let left = (self.inners.len() - self.run) as usize;
+        let share = problem.remaining() / left.max(1);
+        problem.set_local_limit(Some(problem.evaluations() + share.max(1)));
+        let x0 = if self.run == 0 { self.x0.clone() } else { (0..self.x0.len()).map(|_| rng.random::<f64>()).collect() };
+        self.inners[self.run].start(problem, &x0, rng);
+        self.started = true;
+    }
+}
+
+impl Optimizer for Restarts {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng) {
+        self.x0 = x0.to_vec();
+        self.run = 0;
+        self.last = None;
+        self.start_run(problem, rng);
+    }
+
+    fn step(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> StepReport {
+        if !self.started {
+            self.start_run(problem, rng);
+        }
+        let mut report = self.inners[self.run].step(problem, rng);
+        report.run = self.run;
+        report.best = report.best.min(problem.best().1);
+        if let Some(t) = self.inners[self.run].termination().or(problem.exhausted().then_some(Termination::BudgetExhausted)) {
+            self.last = Some(t);
+            self.run += 1;
+            self.started = false;
+            problem.set_local_limit(None);
+        }
+        report
+    }
+
+    fn termination(&self) -> Option<Termination> {
+        if self.run >= self.inners.len() { self.last } else { None }
+    }
+}

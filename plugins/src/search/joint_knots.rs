@@ -1,0 +1,218 @@
+//! `joint_knots`: the seed's joint-space knots (Sec 7.1.1, Fig. 24). The search vector holds n
+//! knots, each a position of every joint in unit-box coordinates (0 = the joint's minimum,
+//! 1 = its maximum). Each joint advances through its knots on its own: it moves on to its next
+//! knot once it is within the knot tolerance of the current one, and to the goal after the last.
+
+use hexopt_core::error::{BuildError, SimulationError};
+use hexopt_core::traits::{BuildContext, CommandProgram, LinkageModel, SearchSpace, SearchSpaceConfig};
+use hexopt_core::{Joint, MachineState};
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    SearchSpace,
+    "joint_knots",
+    "Knots in joint space, each joint advancing through its own knots (seed Fig. 24)",
+    r#"type = "joint_knots"
+knots = 1               # intermediate knots between start and goal
+knot_tolerance = 2.0    # deg (m for prismatic joints): a joint moves on within this of its knot
+"#
+);
+
+/// Configuration of joint-space knots.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct JointKnotsConfig {
+    /// Number of intermediate knots.
+    pub knots: usize,
+    /// Distance to a knot at which a joint moves on, display units.
+    pub knot_tolerance: f64,
+}
+
+impl Default for JointKnotsConfig {
+    fn default() -> Self {
+        JointKnotsConfig { knots: 1, knot_tolerance: 2.0 }
+    }
+}
+
+#[typetag::serde(name = "joint_knots")]
+impl SearchSpaceConfig for JointKnotsConfig {
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
+        BuildError::check_count("knots", self.knots, 1)?;
+        if self.knots > 1000 {
+            return Err(BuildError::new("knots", format!("must be at most 1000, got {}", self.knots)));
+        }
+        BuildError::check_positive("knot_tolerance", self.knot_tolerance)?;
+        Ok(Box::new(JointKnots {
+            knots: self.knots,
+            joints: ctx.joints.to_vec(),
+            tolerance: ctx.joints.iter().map(|j| j.from_display(self.knot_tolerance)).collect(),
+            start: ctx.task.start.clone(),
+            goal: ctx.task.goal.clone(),
+        }))
+    }
+}
+
+/// Joint-space knots at run time.
+pub struct JointKnots {
+    knots: usize,
+    joints: Vec<Joint>,
+    tolerance: Vec<f64>,
+    start: Vec<f64>,
+    goal: Vec<f64>,
+}
+
+impl SearchSpace for JointKnots {
+    fn name(&self) -> &str {
+        "joint_knots"
+    }
+
+    fn dimension(&self) -> usize {
+        self.knots * self.joints.len()
+    }
+
+    fn coordinate_names(&self) -> Vec<String> {
+        (1..=self.knots).flat_map(|k| self.joints.iter().map(move |j| format!("knot{k}.{}", j.name))).collect()
+    }
+
+    /// The knots evenly spaced on the straight joint-space line from start to goal.
+    fn initial_point(&self) -> Vec<f64> {
+        (1..=self.knots)
+            .flat_map(|k| {
+                let s = k as f64 / (self.knots + 1) as f64;
+                self.joints.iter().enumerate().map(move |(j, joint)| {
+                    joint.to_unit(self.start[j] + s * (self.goal[j] - self.start[j])).clamp(0.0, 1.0)
+                })
+            })
+            .collect()
+    }
+
+    fn decode(&self, v: &[f64]) -> Result<Box<dyn CommandProgram>, SimulationError> {
+        let n = self.joints.len();
+        if v.len() != self.dimension() {
+            return Err(SimulationError::Decode {
+                search: self.name().into(),
+                reason: format!("expected {} coordinates, got {}", self.dimension(), v.len()),
+            });
+        }
+        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !(0.0..=1.0).contains(*x)) {
+            return Err(SimulationError::Decode {
+                search: self.name().into(),
+                reason: format!("coordinate {i} = {x} is outside [0, 1]"),
+            });
+        }
+        let mut targets: Vec<f64> = v.iter().enumerate().map(|(i, &u)| self.joints[i % n].from_unit(u)).collect();
+        targets.extend_from_slice(&self.goal);
+        Ok(Box::new(KnotProgram { joints: n, knots: self.knots, targets, tolerance: self.tolerance.clone(), next: vec![0; n] }))
+    }
+}
+
+/// The command program of one search vector: each joint's own index into its knots.
+pub struct KnotProgram {
+    joints: usize,
+    knots: usize,
+    /// `knots + 1` rows of joint targets (SI), the goal last.
+    targets: Vec<f64>,
+    tolerance: Vec<f64>,
+    next: Vec<usize>,
+}
+
+impl KnotProgram {
+    /// The index of the active knot of each joint (`knots` = the goal).
+    pub fn active_knots(&self) -> &[usize] {
+        &self.next
+    }
+}
+
+impl CommandProgram for KnotProgram {
+    fn update(&mut self, state: &MachineState, _linkage: &dyn LinkageModel, target: &mut [f64]) -> bool {
+        let mut all_final = true;
+        for j in 0..self.joints {
+            while self.next[j] < self.knots && (state.q[j] - self.targets[self.next[j] * self.joints + j]).abs() <= self.tolerance[j] {
+                self.next[j] += 1;
+            }
+            target[j] = self.targets[self.next[j] * self.joints + j];
+            all_final &= self.next[j] == self.knots;
+        }
+        all_final
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linkages::two_joint_arm::TwoJointArmConfig;
+    use hexopt_core::Task;
+    use hexopt_core::traits::LinkageConfig;
+    use proptest::prelude::*;
+
+    fn space(knots: usize) -> (Box<dyn LinkageModel>, Box<dyn SearchSpace>) {
+        let linkage = TwoJointArmConfig::default().build().unwrap();
+        let task = Task {
+            start: vec![0.0, (-90f64).to_radians()],
+            goal: vec![std::f64::consts::PI, (-90f64).to_radians()],
+            goal_tolerance: vec![2f64.to_radians(); 2],
+            horizon: 20.0,
+        };
+        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref() };
+        let space = JointKnotsConfig { knots, knot_tolerance: 2.0 }.build(&ctx).unwrap();
+        (linkage, space)
+    }
+
+    #[test]
+    fn initial_knots_are_evenly_spaced_on_the_straight_line() {
+        let (linkage, space) = space(3);
+        let joints = linkage.joints();
+        let v = space.initial_point();
+        let swing: Vec<f64> = v.iter().step_by(2).map(|&u| joints[0].to_display(joints[0].from_unit(u))).collect();
+        for (k, s) in swing.iter().enumerate() {
+            assert!((s - 45.0 * (k + 1) as f64).abs() < 1e-9, "{swing:?}");
+        }
+        assert!(v.iter().skip(1).step_by(2).all(|&u| (joints[1].to_display(joints[1].from_unit(u)) + 90.0).abs() < 1e-9));
+    }
+
+    #[test]
+    fn each_joint_advances_on_its_own_within_the_knot_tolerance() {
+        let (linkage, space) = space(2);
+        let j = linkage.joints();
+        let knot = |swing: f64, stick: f64| [j[0].to_unit(swing.to_radians()), j[1].to_unit(stick.to_radians())];
+        let v: Vec<f64> = [knot(60.0, -140.0), knot(120.0, -50.0)].concat();
+        let mut program = space.decode(&v).unwrap();
+        let mut target = [0.0; 2];
+        let deg = |a: f64, b: f64| MachineState { t: 0.0, q: vec![a.to_radians(), b.to_radians()], qd: vec![0.0; 2] };
+
+        assert!(!program.update(&deg(0.0, -90.0), linkage.as_ref(), &mut target));
+        assert!((target[0].to_degrees() - 60.0).abs() < 1e-9 && (target[1].to_degrees() + 140.0).abs() < 1e-9);
+        // The swing is 1.9° short of knot 1: it moves on; the stick is 2.1° short: it stays.
+        program.update(&deg(58.1, -137.9), linkage.as_ref(), &mut target);
+        assert!((target[0].to_degrees() - 120.0).abs() < 1e-9 && (target[1].to_degrees() + 140.0).abs() < 1e-9);
+        // The stick reaches knot 1 later and moves on to knot 2; only then are both on their
+        // last knot, and once both pass it the goal becomes the target and the program says so.
+        assert!(!program.update(&deg(90.0, -139.0), linkage.as_ref(), &mut target));
+        assert!((target[0].to_degrees() - 120.0).abs() < 1e-9 && (target[1].to_degrees() + 50.0).abs() < 1e-9);
+        assert!(program.update(&deg(121.0, -51.0), linkage.as_ref(), &mut target));
+        assert!((target[0].to_degrees() - 180.0).abs() < 1e-9 && (target[1].to_degrees() + 90.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn out_of_box_vectors_are_rejected_with_a_reason() {
+        let (_, space) = space(1);
+        assert!(matches!(space.decode(&[0.5, 1.5]), Err(SimulationError::Decode { .. })));
+        assert!(matches!(space.decode(&[0.5]), Err(SimulationError::Decode { .. })));
+        assert!(space.decode(&[0.5, f64::NAN]).is_err());
+    }
+
+    proptest! {
+        #[test]
+        fn every_target_lies_inside_the_joint_limits(v in proptest::collection::vec(0.0f64..=1.0, 6), a in 0.0f64..1.0, b in 0.0f64..1.0) {
+            let (linkage, space) = space(3);
+            let j = linkage.joints();
+            let mut program = space.decode(&v).unwrap();
+            let mut target = [0.0; 2];
+            let state = MachineState { t: 0.0, q: vec![j[0].from_unit(a), j[1].from_unit(b)], qd: vec![0.0; 2] };
+            program.update(&state, linkage.as_ref(), &mut target);
+            for (t, joint) in target.iter().zip(j) {
+                prop_assert!(*t >= joint.min - 1e-12 && *t <= joint.max + 1e-12);
+            }
+        }
+    }
+}

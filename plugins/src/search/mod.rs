@@ -1,0 +1,3 @@
+//! `SearchSpace` plugins.
+
+pub mod joint_knots;

@@ -1,0 +1,40 @@
+//! The commands of the `hexopt` binary (DESIGN.md's command-line contract).
+
+mod eval;
+mod plugins;
+mod run;
+mod simulate;
+mod validate;
+
+pub use eval::{EvalOptions, eval};
+pub use plugins::plugins;
+pub use run::{RunCommand, run};
+pub use simulate::{SimulateCommand, simulate};
+pub use validate::validate;
+
+use std::path::{Path, PathBuf};
+
+use hexopt_core::{HexoptError, Scenario};
+
+/// `results/<scenario name>` unless `out` says otherwise; created if missing.
+fn output_dir(out: Option<&Path>, scenario: &Scenario) -> Result<PathBuf, HexoptError> {
+    let dir = out.map(Path::to_path_buf).unwrap_or_else(|| Path::new("results").join(scenario.name()));
+    std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
+    Ok(dir)
+}
+
+/// Parses one search vector: numbers separated by spaces or commas, each in [0, 1].
+pub fn parse_vector(text: &str, dimension: usize) -> Result<Vec<f64>, String> {
+    let values: Vec<f64> = text
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse::<f64>().map_err(|_| format!("`{s}` is not a number")))
+        .collect::<Result<_, _>>()?;
+    if values.len() != dimension {
+        return Err(format!("expected {dimension} numbers (the search space's dimension), got {}", values.len()));
+    }
+    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !(0.0..=1.0).contains(*v)) {
+        return Err(format!("value {} = {v} is outside the unit box [0, 1]", i + 1));
+    }
+    Ok(values)
+}

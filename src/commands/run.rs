@@ -1,0 +1,99 @@
+//! `hexopt run`: optimize a scenario and write its results and plots.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use hexopt_core::optimize::Observer;
+use hexopt_core::results::{RunOptions, RunResult, optimize, trajectory_csv, write_text};
+use hexopt_core::{HexoptError, Rollout, Scenario};
+
+use crate::plot::{Motion, Style, plot_history, plot_joint_paths};
+use crate::progress::ProgressObserver;
+
+/// Options of `hexopt run`.
+#[derive(Debug, Clone, Default)]
+pub struct RunCommand {
+    /// Output directory (default `results/<scenario name>`).
+    pub out: Option<PathBuf>,
+    /// Seed override.
+    pub seed: Option<u64>,
+    /// Budget override.
+    pub budget: Option<usize>,
+    /// No progress bar and no summary.
+    pub quiet: bool,
+}
+
+struct Silent;
+impl Observer for Silent {}
+
+/// Optimizes `scenario`, writes `result.json`, `best.csv`, `initial.csv`, `direct.csv`, the
+/// resolved scenario and the plots; returns the result and the output directory.
+pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, PathBuf), HexoptError> {
+    let dir = super::output_dir(command.out.as_deref(), scenario)?;
+    let options = RunOptions { seed: command.seed, budget: command.budget };
+    let show_progress = !command.quiet && std::io::stderr().is_terminal();
+    let output = if show_progress {
+        optimize(scenario, options, &mut ProgressObserver::new(scenario.name()))?
+    } else {
+        optimize(scenario, options, &mut Silent)?
+    };
+    let result = output.result;
+    write_outputs(scenario, &result, &dir)?;
+    if !command.quiet {
+        print_summary(&result, &dir);
+    }
+    Ok((result, dir))
+}
+
+fn write_outputs(scenario: &Scenario, result: &RunResult, dir: &Path) -> Result<(), HexoptError> {
+    let json = serde_json::to_string_pretty(result)
+        .map_err(|e| HexoptError::Output { what: "result.json".into(), message: e.to_string() })?;
+    write_text(&dir.join("result.json"), &json)?;
+    write_text(&dir.join("scenario.resolved.toml"), &scenario.resolved_toml()?)?;
+
+    let mut evaluator = scenario.evaluator();
+    let kind = evaluator.machine().actuator.command_kind();
+    let joints = scenario.joints();
+    let mut rollouts: Vec<(&str, Rollout)> = Vec::new();
+    for (name, vector) in [("best", Some(&result.best.vector)), ("initial", Some(&result.initial.vector)), ("direct", None)] {
+        let rollout = evaluator.rollout(vector.map(Vec::as_slice)).map_err(|e| HexoptError::Output {
+            what: format!("{name}.csv"),
+            message: format!("its rollout failed: {e}"),
+        })?;
+        write_text(&dir.join(format!("{name}.csv")), &trajectory_csv(rollout, joints, kind))?;
+        rollouts.push((name, rollout.clone()));
+    }
+    let label = |name: &str, e: &hexopt_core::Evaluation| {
+        if e.reached { format!("{name} ({:.2} s)", e.time_s) } else { format!("{name} (not reached)") }
+    };
+    let labels = [label("optimized", &result.best), label("initial", &result.initial), label("goal at once", &result.direct)];
+    let styles = [Style::Solid, Style::Dashed, Style::Dashed];
+    let motions: Vec<Motion<'_>> = rollouts
+        .iter()
+        .zip(labels)
+        .zip(styles)
+        .map(|(((_, rollout), label), style)| Motion { label, rollout, style })
+        .collect();
+    plot_joint_paths(&dir.join("joint_paths.svg"), joints, &motions)?;
+    plot_history(&result.history, dir)?;
+    Ok(())
+}
+
+fn print_summary(result: &RunResult, dir: &Path) {
+    let line = |name: &str, e: &hexopt_core::Evaluation| {
+        let time = if e.reached { format!("{:8.3} s", e.time_s) } else { "not reached".to_string() };
+        println!("  {name:<14} cost {:10.4}   time to goal {time}", e.cost);
+    };
+    println!("{}: {} with seed {}", result.scenario, result.optimizer, result.seed);
+    line("goal at once", &result.direct);
+    line("initial", &result.initial);
+    line("best", &result.best);
+    if result.direct.reached && result.best.reached {
+        println!("  best reaches the goal {:.1}% sooner than commanding it at once", 100.0 * (1.0 - result.best.time_s / result.direct.time_s));
+    }
+    println!(
+        "  {} evaluations in {:.2} s ({:?}); {} failed",
+        result.evaluations, result.wall_s, result.termination, result.failed_evaluations
+    );
+    println!("  results in {}", dir.display());
+}

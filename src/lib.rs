@@ -1,0 +1,27 @@
+//! hexopt: optimal motions for power-limited hydraulic robots.
+//!
+//! The facade: re-exports `hexopt-core` and links every plugin of `hexopt-plugins`; holds the
+//! command-line commands and the plots, so tests and other programs can call them directly.
+
+pub mod commands;
+pub mod plot;
+pub mod progress;
+
+pub use hexopt_core as core;
+pub use hexopt_plugins as plugins;
+
+use std::path::Path;
+
+use hexopt_core::{HexoptError, Scenario};
+
+/// Loads a scenario file, with every plugin linked in.
+pub fn load_scenario(path: &Path) -> Result<Scenario, HexoptError> {
+    hexopt_plugins::link();
+    Scenario::load(path)
+}
+
+/// Parses a scenario from text, reporting errors against `path`, with every plugin linked in.
+pub fn scenario_from_toml(text: &str, path: &Path) -> Result<Scenario, HexoptError> {
+    hexopt_plugins::link();
+    Scenario::from_toml(text, path)
+}

@@ -1,0 +1,40 @@
+//! The optimizer's history: cost per step (seed Fig. 28), the cooling curve (Fig. 29) and the
+//! evaluations per step (Fig. 30).
+
+use std::path::{Path, PathBuf};
+
+use hexopt_core::HexoptError;
+use hexopt_core::optimize::StepRecord;
+
+use super::chart::{Panel, Series, Style, single_chart};
+
+/// Writes `cost_per_step.svg`, `evaluations_per_step.svg` and, when the optimizer has a
+/// temperature, `cooling_curve.svg` into `dir`; returns the files written.
+pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, HexoptError> {
+    let mut written = Vec::new();
+    let step = |r: &StepRecord| r.step as f64;
+    let series = |label: &str, color, f: &dyn Fn(&StepRecord) -> Option<f64>| Series {
+        label: label.into(),
+        points: records.iter().filter_map(|r| f(r).map(|y| (step(r), y))).collect(),
+        color,
+        style: Style::Solid,
+    };
+
+    let path = dir.join("cost_per_step.svg");
+    let panel = Panel { title: "Cost per step (seed Fig. 28)", x_label: "step", y_label: "cost", log_y: false };
+    single_chart(&path, &panel, &[series("current", 0, &|r| Some(r.current)), series("best", 1, &|r| Some(r.best))])?;
+    written.push(path);
+
+    if records.iter().any(|r| r.temperature.is_some()) {
+        let path = dir.join("cooling_curve.svg");
+        let panel = Panel { title: "Cooling curve (seed Fig. 29)", x_label: "step", y_label: "temperature", log_y: true };
+        single_chart(&path, &panel, &[series("temperature", 0, &|r| r.temperature)])?;
+        written.push(path);
+    }
+
+    let path = dir.join("evaluations_per_step.svg");
+    let panel = Panel { title: "Cost evaluations per step (seed Fig. 30)", x_label: "step", y_label: "evaluations", log_y: false };
+    single_chart(&path, &panel, &[series("evaluations", 0, &|r| Some(r.evaluations as f64))])?;
+    written.push(path);
+    Ok(written)
+}

@@ -1,0 +1,10 @@
+//! SVG plots of a run: the seed's Fig. 28–31. Drawn with plotters' SVG backend and a shipped
+//! font (DejaVu Sans), so no system font library is needed.
+
+mod chart;
+mod history;
+mod paths;
+
+pub use chart::{Series, Style};
+pub use history::plot_history;
+pub use paths::{Motion, plot_joint_paths};

@@ -1,0 +1,61 @@
+//! Joint paths of several motions against time, and in joint space (seed Fig. 31).
+
+use std::path::Path;
+
+use hexopt_core::{HexoptError, Joint, Rollout};
+use plotters::prelude::*;
+
+use super::chart::{Panel, Series, Style, draw_panel, plot_error, register_font};
+
+/// A motion to draw, with its legend label.
+pub struct Motion<'a> {
+    /// Legend label (`optimized (5.9 s)`).
+    pub label: String,
+    /// Its rollout.
+    pub rollout: &'a Rollout,
+    /// Line style.
+    pub style: Style,
+}
+
+/// Writes `path`: one panel per joint (position against time) and, for two or more joints, a
+/// panel of the second joint against the first.
+pub fn plot_joint_paths(path: &Path, joints: &[Joint], motions: &[Motion<'_>]) -> Result<(), HexoptError> {
+    register_font();
+    let panels = joints.len() + usize::from(joints.len() >= 2);
+    let root = SVGBackend::new(path, (480 * panels as u32, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    let areas = root.split_evenly((1, panels));
+    let display = |j: usize, r: &Rollout| -> Vec<f64> { r.series(&r.q, j).map(|v| joints[j].to_display(v)).collect() };
+    for (j, joint) in joints.iter().enumerate() {
+        let series: Vec<Series> = motions
+            .iter()
+            .enumerate()
+            .map(|(i, m)| Series {
+                label: m.label.clone(),
+                points: m.rollout.t.iter().copied().zip(display(j, m.rollout)).collect(),
+                color: i,
+                style: m.style,
+            })
+            .collect();
+        let title = format!("{} against time", joint.name);
+        let y_label = format!("{} ({})", joint.name, joint.display_unit());
+        draw_panel(&areas[j], &Panel { title: &title, x_label: "time (s)", y_label: &y_label, log_y: false }, &series, path)?;
+    }
+    if joints.len() >= 2 {
+        let series: Vec<Series> = motions
+            .iter()
+            .enumerate()
+            .map(|(i, m)| Series {
+                label: m.label.clone(),
+                points: display(0, m.rollout).into_iter().zip(display(1, m.rollout)).collect(),
+                color: i,
+                style: m.style,
+            })
+            .collect();
+        let x_label = format!("{} ({})", joints[0].name, joints[0].display_unit());
+        let y_label = format!("{} ({})", joints[1].name, joints[1].display_unit());
+        let panel = Panel { title: "joint space", x_label: &x_label, y_label: &y_label, log_y: false };
+        draw_panel(&areas[joints.len()], &panel, &series, path)?;
+    }
+    root.present().map_err(|e| plot_error(path, e))
+}
