@@ -146,8 +146,8 @@ fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Ta
                             "{v} {unit} is outside the limits of joint `{name}`: [{lo}, {hi}] {unit}",
                             unit = j.display_unit(),
                             name = j.name,
-                            lo = j.to_display(j.min),
-                            hi = j.to_display(j.max)
+                            lo = rounded(j.to_display(j.min)),
+                            hi = rounded(j.to_display(j.max))
                         ),
                     ))
                 }
@@ -158,4 +158,9 @@ fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Ta
     let goal = to_si("task.goal", &t.goal)?;
     let goal_tolerance = joints.iter().map(|j| j.from_display(t.goal_tolerance)).collect();
     Ok(Task { start, goal, goal_tolerance, horizon: t.horizon })
+}
+
+/// A limit shown without the noise of a degree–radian round trip.
+fn rounded(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
 }

@@ -16,10 +16,74 @@ pub fn parse(text: &str, file: &Path) -> Result<ScenarioFile, HexoptError> {
     })?;
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let key = e.path().to_string();
+        let message = e.inner().to_string();
+        // Inside a plugin's table typetag hides the path; find the key the message is about.
+        let key = text.parse::<toml::Table>().ok().and_then(|root| locate(&root, &key, &message)).unwrap_or(key);
         let key = if key == "." { "(top level)".to_string() } else { key };
-        let message = explain(&key, e.inner().to_string());
+        let message = explain(&key, message);
         HexoptError::Scenario { file: file.to_path_buf(), key, message }
     })
+}
+
+/// The full key path of what a serde `message` about the table at `path` names: an unknown
+/// field, a plugin `type` that is not registered, or a value of the wrong type.
+fn locate(root: &toml::Table, path: &str, message: &str) -> Option<String> {
+    let mut table = root;
+    let mut prefix = String::new();
+    for part in path.split('.').filter(|p| !p.is_empty() && *p != "?") {
+        let (name, index) = match part.split_once('[') {
+            Some((name, rest)) => (name, rest.trim_end_matches(']').parse::<usize>().ok()),
+            None => (part, None),
+        };
+        let value = table.get(name)?;
+        table = match (value, index) {
+            (toml::Value::Table(t), None) => t,
+            (toml::Value::Array(a), Some(i)) => a.get(i)?.as_table()?,
+            _ => return None,
+        };
+        prefix = if prefix.is_empty() { part.to_string() } else { format!("{prefix}.{part}") };
+    }
+    // The toml crate puts the line and a snippet first; serde's own words are the last line.
+    let message = message.trim_end().lines().last().unwrap_or_default();
+    let quoted = message.split('`').nth(1);
+    let found = if message.starts_with("unknown field") {
+        quoted.and_then(|field| find(table, &|k, _| k == field))
+    } else if message.starts_with("unknown variant") {
+        quoted.and_then(|name| find(table, &|k, v| k == "type" && v.as_str() == Some(name)))
+    } else if let Some(rest) = message.strip_prefix("invalid type: ") {
+        // "invalid type: string \"yes\", expected a boolean": find the value shown.
+        let shown = rest.split(", expected").next().unwrap_or(rest);
+        find(table, &|_, v| describe(v).as_deref() == Some(shown))
+    } else {
+        None
+    }?;
+    Some(if prefix.is_empty() { found } else { format!("{prefix}.{found}") })
+}
+
+/// Depth-first search for a key whose (key, value) satisfies `matches`; returns its path.
+fn find(table: &toml::Table, matches: &dyn Fn(&str, &toml::Value) -> bool) -> Option<String> {
+    for (key, value) in table {
+        if matches(key, value) {
+            return Some(key.clone());
+        }
+        if let toml::Value::Table(inner) = value {
+            if let Some(path) = find(inner, matches) {
+                return Some(format!("{key}.{path}"));
+            }
+        }
+    }
+    None
+}
+
+/// How serde shows a scalar in an "invalid type" message.
+fn describe(value: &toml::Value) -> Option<String> {
+    match value {
+        toml::Value::String(s) => Some(format!("string {s:?}")),
+        toml::Value::Integer(i) => Some(format!("integer `{i}`")),
+        toml::Value::Float(f) => Some(format!("floating point `{f}`")),
+        toml::Value::Boolean(b) => Some(format!("boolean `{b}`")),
+        _ => None,
+    }
 }
 
 /// Adds what is allowed to a serde message where serde does not say it: the registered plugin
