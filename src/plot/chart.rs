@@ -39,6 +39,8 @@ pub struct Panel<'a> {
     pub y_label: &'a str,
     /// Logarithmic y axis.
     pub log_y: bool,
+    /// Legend in the lower right corner instead of the upper right.
+    pub legend_lower: bool,
 }
 
 const PALETTE: [RGBColor; 5] =
@@ -97,7 +99,13 @@ pub fn draw_panel(
     macro_rules! draw_in {
         ($chart:expr) => {{
             let mut chart = $chart;
-            chart.configure_mesh().x_desc(panel.x_label).y_desc(panel.y_label).label_style(("sans-serif", 12)).draw().map_err(e)?;
+            let log_label = |v: &f64| format!("{v:.0e}");
+            let mut mesh = chart.configure_mesh();
+            mesh.x_desc(panel.x_label).y_desc(panel.y_label).label_style(("sans-serif", 12));
+            if panel.log_y {
+                mesh.y_label_formatter(&log_label);
+            }
+            mesh.draw().map_err(e)?;
             for s in series {
                 let color = PALETTE[s.color % PALETTE.len()];
                 let style = color.stroke_width(2);
@@ -114,7 +122,7 @@ pub fn draw_panel(
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 12))
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(if panel.legend_lower { SeriesLabelPosition::LowerRight } else { SeriesLabelPosition::UpperRight })
                     .draw()
                     .map_err(e)?;
             }

@@ -16,8 +16,12 @@ register_plugin!(
     "Runs an inner optimizer from several start points (the initial one, then random) and keeps the best",
     r#"type = "restarts"
 runs = 4                # the first from the initial point, the others from random points
-[optimizer.inner]
-type = "annealing"
+[optimizer.inner]       # any optimizer's table
+type = "simplex"
+adaptive = false
+initial_step = 0.1
+xatol = 1e-4
+fatol = 1e-4
 "#
 );
 

@@ -1,0 +1,121 @@
+//! The command-line contract (DESIGN.md), through the real binary.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+use super::support::{scenarios_dir, shipped, temp_dir};
+
+fn hexopt() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hexopt"))
+}
+
+fn default_scenario() -> std::path::PathBuf {
+    scenarios_dir().join("two_joint_swing.toml")
+}
+
+#[test]
+fn run_writes_every_result_file() {
+    let dir = temp_dir("run");
+    let status = hexopt()
+        .args(["run", default_scenario().to_str().unwrap(), "--seed", "1", "--budget", "600", "--quiet", "--out"])
+        .arg(&dir)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    for file in ["result.json", "best.csv", "initial.csv", "direct.csv", "scenario.resolved.toml", "joint_paths.svg", "cost_per_step.svg", "cooling_curve.svg", "evaluations_per_step.svg"] {
+        let path = dir.join(file);
+        assert!(path.metadata().map(|m| m.len() > 0).unwrap_or(false), "{file} missing");
+    }
+    let result: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
+    for key in ["scenario", "optimizer", "seed", "evaluations", "wall_s", "initial", "best", "direct", "history"] {
+        assert!(result.get(key).is_some(), "result.json lacks `{key}`");
+    }
+    for record in ["initial", "best", "direct"] {
+        for key in ["cost", "time_s", "reached", "vector", "terms"] {
+            assert!(result[record].get(key).is_some(), "result.json `{record}` lacks `{key}`");
+        }
+    }
+    assert_eq!(result["seed"], 1);
+    assert!(result["evaluations"].as_u64().unwrap() <= 600);
+    let svg = std::fs::read_to_string(dir.join("joint_paths.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("swing"), "the plot has its labels");
+}
+
+#[test]
+fn trajectory_csv_has_the_documented_columns() {
+    let dir = temp_dir("simulate");
+    let out = hexopt().args(["simulate", default_scenario().to_str().unwrap(), "--out"]).arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), "t,swing,swing_vel,swing_cmd,stick,stick_vel,stick_cmd,tip_x,tip_y,tip_z");
+    let first: Vec<f64> = lines.next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(first.len(), 10);
+    assert_eq!((first[0], first[1], first[4]), (0.0, 0.0, -90.0), "starts at the task's start, in degrees");
+    assert!(dir.join("trajectory.svg").exists());
+}
+
+#[test]
+fn eval_answers_each_line_in_order_with_the_libraries_cost() {
+    let vectors: Vec<[f64; 2]> = (0..50).map(|i| [(i as f64 * 0.37) % 1.0, (i as f64 * 0.11) % 1.0]).collect();
+    let input: String = vectors.iter().map(|v| format!("{} {}\n", v[0], v[1])).collect::<String>().replace("0.5 ", "0.5, ");
+    let mut child = hexopt().args(["eval", default_scenario().to_str().unwrap()]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let costs: Vec<f64> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
+    let mut evaluator = shipped("two_joint_swing").evaluator();
+    assert_eq!(costs.len(), vectors.len());
+    for (cost, v) in costs.iter().zip(&vectors) {
+        assert_eq!(cost.to_bits(), evaluator.cost(v).to_bits());
+    }
+}
+
+#[test]
+fn eval_json_writes_each_term() {
+    let mut child = hexopt().args(["eval", "--json", default_scenario().to_str().unwrap()]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(b"0.1,0.0\n").unwrap();
+    let out = child.wait_with_output().unwrap();
+    let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(line["terms"]["time"].as_f64().unwrap() > 0.0);
+    assert_eq!(line["terms"]["kinematic_limit"].as_f64(), Some(0.0));
+}
+
+#[test]
+fn eval_rejects_a_bad_line_naming_it() {
+    for (input, says) in [("0.5 0.5\n0.5\n", "line 2: expected 2 numbers"), ("0.5 x\n", "line 1: `x` is not a number"), ("0.5 1.5\n", "outside the unit box")] {
+        let mut child = hexopt().args(["eval", default_scenario().to_str().unwrap()]).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+        let out = child.wait_with_output().unwrap();
+        assert!(!out.status.success());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(says), "{stderr}");
+    }
+}
+
+#[test]
+fn validate_accepts_the_shipped_scenarios_and_rejects_a_broken_one() {
+    let out = hexopt().arg("validate").args(super::support::shipped_scenarios()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let dir = temp_dir("validate");
+    let broken = dir.join("broken.toml");
+    std::fs::write(&broken, std::fs::read_to_string(default_scenario()).unwrap().replace("knots = 1", "knots = -1")).unwrap();
+    let out = hexopt().arg("validate").arg(&broken).output().unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("broken.toml") && stderr.contains("search.knots"), "{stderr}");
+}
+
+#[test]
+fn plugins_lists_every_plugin_and_shows_an_example() {
+    let out = hexopt().arg("plugins").output().unwrap();
+    let listing = String::from_utf8(out.stdout).unwrap();
+    hexopt::plugins::link();
+    for d in hexopt::core::registry::plugins() {
+        assert!(listing.contains(d.name) && listing.contains(d.summary), "{}", d.name);
+    }
+    let out = hexopt().args(["plugins", "annealing"]).output().unwrap();
+    assert!(String::from_utf8(out.stdout).unwrap().contains("cooling = 0.7"));
+    let out = hexopt().args(["plugins", "anealing"]).output().unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("annealing"));
+}

@@ -1,0 +1,47 @@
+//! The same scenario and seed give the same result, bit for bit.
+
+use hexopt::core::optimize::History;
+use hexopt::core::results::{RunOptions, RunResult, optimize};
+use proptest::prelude::*;
+
+use super::support::shipped;
+
+fn result(name: &str, seed: u64, budget: usize) -> RunResult {
+    let mut r = optimize(&shipped(name), RunOptions { seed: Some(seed), budget: Some(budget) }, &mut History::default()).unwrap().result;
+    r.wall_s = 0.0;
+    r
+}
+
+#[test]
+fn same_seed_same_result_bit_for_bit() {
+    for name in ["two_joint_swing", "two_joint_swing_simplex"] {
+        let (a, b) = (result(name, 11, 3000), result(name, 11, 3000));
+        assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap(), "{name}");
+        assert_eq!(a.best.cost.to_bits(), b.best.cost.to_bits());
+    }
+}
+
+#[test]
+fn another_seed_takes_another_path() {
+    let (a, b) = (result("two_joint_swing", 1, 3000), result("two_joint_swing", 2, 3000));
+    assert_ne!(a.history, b.history);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn evaluating_a_vector_is_a_pure_function(u in 0.0f64..=1.0, v in 0.0f64..=1.0) {
+        let scenario = shipped("two_joint_swing");
+        let mut evaluator = scenario.evaluator();
+        let first = evaluator.evaluate(&[u, v]);
+        evaluator.evaluate(&[1.0 - u, 1.0 - v]);
+        let again = evaluator.evaluate(&[u, v]);
+        prop_assert_eq!(first.cost.to_bits(), again.cost.to_bits());
+        prop_assert_eq!(evaluator.cost(&[u, v]).to_bits(), first.cost.to_bits());
+        prop_assert!(first.cost.is_finite() && first.cost > 0.0);
+        if first.reached {
+            prop_assert!(first.time_s <= scenario.task.horizon);
+        }
+    }
+}

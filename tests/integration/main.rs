@@ -1,0 +1,9 @@
+//! hexopt's integration tests: one test crate, a module per area.
+
+mod cli;
+mod determinism;
+mod registry;
+mod scenario_errors;
+mod scenario_matrix;
+mod support;
+mod toy_task;

@@ -1,0 +1,77 @@
+//! The plugin registry: every plugin is registered, every example table works in a real
+//! scenario, and nothing typetag knows is missing a descriptor.
+
+use hexopt::core::registry::{self, PluginKind};
+
+use super::support::default_text;
+
+const EXPECTED: &[(PluginKind, &str)] = &[
+    (PluginKind::Linkage, "two_joint_arm"),
+    (PluginKind::Actuator, "first_order_two_joint"),
+    (PluginKind::Controller, "position_target"),
+    (PluginKind::SearchSpace, "joint_knots"),
+    (PluginKind::CostTerm, "time"),
+    (PluginKind::CostTerm, "kinematic_limit"),
+    (PluginKind::Optimizer, "simplex"),
+    (PluginKind::Optimizer, "annealing"),
+    (PluginKind::Optimizer, "restarts"),
+];
+
+#[test]
+fn every_expected_plugin_is_registered() {
+    hexopt::plugins::link();
+    for (kind, name) in EXPECTED {
+        let d = registry::find(name).unwrap_or_else(|| panic!("plugin `{name}` is not registered"));
+        assert_eq!(d.kind, *kind, "{name}");
+        assert!(!d.summary.is_empty() && d.summary.len() < 120, "{name}: one-line summary");
+    }
+    assert_eq!(registry::plugins().len(), EXPECTED.len(), "a registered plugin is missing from EXPECTED");
+}
+
+/// The default scenario with the table of `kind` replaced by `example`.
+fn scenario_with(kind: PluginKind, example: &str) -> String {
+    let mut root: toml::Table = default_text().parse().unwrap();
+    let header = if kind == PluginKind::CostTerm { "[[costs]]" } else { &format!("[{}]", kind.table()) };
+    let replacement: toml::Table = format!("{header}\n{example}").parse().unwrap_or_else(|e| panic!("{example}: {e}"));
+    match kind.table().split_once('.') {
+        Some((outer, inner)) => {
+            let table = root[outer].as_table_mut().unwrap();
+            table.insert(inner.into(), replacement[outer][inner].clone());
+        }
+        None => {
+            root.insert(kind.table().into(), replacement[kind.table()].clone());
+        }
+    }
+    toml::to_string(&root).unwrap()
+}
+
+#[test]
+fn every_example_table_loads_in_a_scenario_and_is_resolved_unchanged() {
+    hexopt::plugins::link();
+    for d in registry::plugins() {
+        let text = scenario_with(d.kind, d.example);
+        let path = std::path::Path::new(d.name).with_extension("toml");
+        let scenario = hexopt::scenario_from_toml(&text, &path).unwrap_or_else(|e| panic!("example of `{}`: {e}", d.name));
+        // The example spells out every option with its default: resolving it changes nothing.
+        let resolved: toml::Table = scenario.resolved_toml().unwrap().parse().unwrap();
+        let given: toml::Table = text.parse().unwrap();
+        let (r, g) = match d.kind.table().split_once('.') {
+            Some((a, b)) => (&resolved[a][b], &given[a][b]),
+            None => (&resolved[d.kind.table()], &given[d.kind.table()]),
+        };
+        assert_eq!(r, g, "the example of `{}` does not show every option with its default", d.name);
+    }
+}
+
+#[test]
+fn typetag_knows_no_plugin_without_a_descriptor() {
+    hexopt::plugins::link();
+    for kind in PluginKind::ALL {
+        let text = scenario_with(kind, "type = \"__no_such_plugin__\"\n");
+        let error = hexopt::scenario_from_toml(&text, std::path::Path::new("x.toml")).err().unwrap().to_string();
+        let listed = error.split("expected one of ").nth(1).or_else(|| error.split("expected ").nth(1)).unwrap();
+        let mut names: Vec<&str> = listed.split('`').skip(1).step_by(2).collect();
+        names.sort();
+        assert_eq!(names, registry::names(kind), "{kind:?}: {error}");
+    }
+}
