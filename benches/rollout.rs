@@ -1,1 +1,59 @@
-fn main() {}
+//! Speed of the toy model: one rollout (as a multiple of real time), 1000 evaluations (what
+//! `hexopt eval` does with 1000 lines), and one full optimization of the default scenario.
+//!
+//! `cargo bench --bench rollout`; the real-time multiple is printed after criterion's table.
+
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Instant;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hexopt::core::optimize::History;
+use hexopt::core::results::{RunOptions, optimize};
+
+fn default_scenario() -> hexopt::core::Scenario {
+    hexopt::load_scenario(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/two_joint_swing.toml")).unwrap()
+}
+
+fn rollouts(c: &mut Criterion) {
+    let scenario = default_scenario();
+    let mut evaluator = scenario.evaluator();
+    let x0 = evaluator.search().initial_point();
+    let best = [0.1296, 0.0];
+    c.bench_function("toy rollout: initial point (11.5 s simulated)", |b| b.iter(|| evaluator.cost(black_box(&x0))));
+    c.bench_function("toy rollout: optimized point (6.0 s simulated)", |b| b.iter(|| evaluator.cost(black_box(&best))));
+    let vectors: Vec<[f64; 2]> = (0..1000).map(|i| [(i as f64 * 0.618_034) % 1.0, (i as f64 * 0.414_214) % 1.0]).collect();
+    c.bench_function("1000 evaluations of spread-out vectors", |b| {
+        b.iter(|| vectors.iter().map(|v| evaluator.cost(black_box(v))).sum::<f64>())
+    });
+    real_time_multiple(&mut evaluator, &x0);
+}
+
+/// Simulated seconds per second of computation on one core, over repeated rollouts of `v`.
+fn real_time_multiple(evaluator: &mut hexopt::core::Evaluator, v: &[f64]) {
+    let simulated = evaluator.evaluate(v).time_s;
+    let runs = 2000;
+    let clock = Instant::now();
+    for _ in 0..runs {
+        black_box(evaluator.cost(black_box(v)));
+    }
+    let wall = clock.elapsed().as_secs_f64();
+    println!(
+        "toy rollout: {:.0}x real time ({} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
+        runs as f64 * simulated / wall,
+        runs
+    );
+}
+
+fn full_run(c: &mut Criterion) {
+    let scenario = default_scenario();
+    let mut group = c.benchmark_group("optimization");
+    group.sample_size(10);
+    group.bench_function("run two_joint_swing (seed 1, 20000-evaluation budget)", |b| {
+        b.iter(|| optimize(&scenario, RunOptions { seed: Some(1), budget: None }, &mut History::default()).unwrap().result.best.cost)
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rollouts, full_run);
+criterion_main!(benches);

@@ -95,8 +95,13 @@ fn execute(command: Command) -> Result<(), String> {
         }
         Command::Simulate { scenario, vector, direct, out } => {
             let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
-            let (evaluation, dir) = commands::simulate(&scenario, &SimulateCommand { vector, direct, out }).map_err(text)?;
-            let time = if evaluation.reached { format!("goal reached in {:.3} s", evaluation.time_s) } else { "goal not reached".into() };
+            let (evaluation, dir) =
+                commands::simulate(&scenario, &SimulateCommand { vector, direct, out }).map_err(text)?;
+            let time = if evaluation.reached {
+                format!("goal reached in {:.3} s", evaluation.time_s)
+            } else {
+                "goal not reached".into()
+            };
             println!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
         Command::Validate { scenarios } => {

@@ -65,7 +65,14 @@ pub struct Evaluator {
 
 impl Evaluator {
     /// An evaluator for the given parts; `dt` is the simulation step.
-    pub fn new(machine: Machine, search: Arc<dyn SearchSpace>, costs: CostFunction, task: Task, dt: f64, failure_cost: f64) -> Self {
+    pub fn new(
+        machine: Machine,
+        search: Arc<dyn SearchSpace>,
+        costs: CostFunction,
+        task: Task,
+        dt: f64,
+        failure_cost: f64,
+    ) -> Self {
         let simulator = Simulator::new(machine.joint_count(), dt);
         Evaluator { machine, search, costs, task, simulator, failure_cost, failures: 0, last_failure: None }
     }
@@ -84,7 +91,11 @@ impl Evaluator {
     pub fn cost(&mut self, v: &[f64]) -> f64 {
         match self.simulate(v) {
             Ok(()) => {
-                let ctx = CostContext { linkage: self.machine.linkage.as_ref(), joints: self.machine.linkage.joints(), task: &self.task };
+                let ctx = CostContext {
+                    linkage: self.machine.linkage.as_ref(),
+                    joints: self.machine.linkage.joints(),
+                    task: &self.task,
+                };
                 let cost = self.costs.total(self.simulator.rollout(), &ctx);
                 if cost.is_finite() { cost } else { self.fail(format!("cost is {cost}")) }
             }
@@ -133,7 +144,11 @@ impl Evaluator {
         match outcome {
             Ok(()) => {
                 let rollout = self.simulator.rollout();
-                let ctx = CostContext { linkage: self.machine.linkage.as_ref(), joints: self.machine.linkage.joints(), task: &self.task };
+                let ctx = CostContext {
+                    linkage: self.machine.linkage.as_ref(),
+                    joints: self.machine.linkage.joints(),
+                    task: &self.task,
+                };
                 Evaluation {
                     cost: self.costs.total(rollout, &ctx),
                     time_s: rollout.time_to_goal.unwrap_or(rollout.horizon),
@@ -146,7 +161,14 @@ impl Evaluator {
             Err(e) => {
                 let reason = e.to_string();
                 let cost = self.fail(reason.clone());
-                Evaluation { cost, time_s: self.task.horizon, reached: false, vector, terms: BTreeMap::new(), failure: Some(reason) }
+                Evaluation {
+                    cost,
+                    time_s: self.task.horizon,
+                    reached: false,
+                    vector,
+                    terms: BTreeMap::new(),
+                    failure: Some(reason),
+                }
             }
         }
     }

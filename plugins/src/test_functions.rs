@@ -23,7 +23,13 @@ pub fn rastrigin_on_box(x: &[f64]) -> f64 {
 }
 
 /// Runs `optimizer` on `f` from `x0` with `budget` evaluations and seed `seed`.
-pub fn run(optimizer: &mut dyn Optimizer, f: &mut dyn FnMut(&[f64]) -> f64, x0: &[f64], budget: usize, seed: u64) -> Outcome {
+pub fn run(
+    optimizer: &mut dyn Optimizer,
+    f: &mut dyn FnMut(&[f64]) -> f64,
+    x0: &[f64],
+    budget: usize,
+    seed: u64,
+) -> Outcome {
     let mut problem = Problem::new(f, x0.len(), budget);
     minimize(optimizer, &mut problem, x0, &mut rng::seeded(seed), &mut History::default())
 }

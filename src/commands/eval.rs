@@ -13,17 +13,24 @@ pub struct EvalOptions {
 }
 
 /// Reads vectors from `input` and writes one answer per line to `output`, flushed after each.
-pub fn eval(scenario: &Scenario, options: EvalOptions, input: impl BufRead, mut output: impl Write) -> Result<usize, HexoptError> {
+pub fn eval(
+    scenario: &Scenario,
+    options: EvalOptions,
+    input: impl BufRead,
+    mut output: impl Write,
+) -> Result<usize, HexoptError> {
     let mut evaluator = scenario.evaluator();
     let dimension = evaluator.search().dimension();
     let stdout_error = |e: std::io::Error| HexoptError::io("(standard output)", e);
     let mut count = 0;
     for (n, line) in input.lines().enumerate() {
         let line = line.map_err(|e| HexoptError::io("(standard input)", e))?;
-        let vector = super::parse_vector(&line, dimension).map_err(|m| HexoptError::Input(format!("standard input, line {}: {m}", n + 1)))?;
+        let vector = super::parse_vector(&line, dimension)
+            .map_err(|m| HexoptError::Input(format!("standard input, line {}: {m}", n + 1)))?;
         if options.json {
             let evaluation = evaluator.evaluate(&vector);
-            let text = serde_json::to_string(&evaluation).map_err(|e| HexoptError::Output { what: "an evaluation".into(), message: e.to_string() })?;
+            let text = serde_json::to_string(&evaluation)
+                .map_err(|e| HexoptError::Output { what: "an evaluation".into(), message: e.to_string() })?;
             writeln!(output, "{text}").map_err(stdout_error)?;
         } else {
             writeln!(output, "{}", evaluator.cost(&vector)).map_err(stdout_error)?;

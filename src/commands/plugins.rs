@@ -18,7 +18,15 @@ pub fn plugins(name: Option<&str>) -> Result<String, String> {
             Ok(out)
         }
         Some(name) => match registry::find(name) {
-            Some(d) => Ok(format!("{} ({}, in [{}])\n{}\n\n[{}]\n{}", d.name, d.kind.trait_name(), d.kind.table(), d.summary, d.kind.table(), d.example)),
+            Some(d) => Ok(format!(
+                "{} ({}, in [{}])\n{}\n\n[{}]\n{}",
+                d.name,
+                d.kind.trait_name(),
+                d.kind.table(),
+                d.summary,
+                d.kind.table(),
+                d.example
+            )),
             None => Err(format!(
                 "no plugin called `{name}`; registered: {}",
                 registry::plugins().iter().map(|d| d.name).collect::<Vec<_>>().join(", ")

@@ -55,7 +55,9 @@ fn write_outputs(scenario: &Scenario, result: &RunResult, dir: &Path) -> Result<
     let kind = evaluator.machine().actuator.command_kind();
     let joints = scenario.joints();
     let mut rollouts: Vec<(&str, Rollout)> = Vec::new();
-    for (name, vector) in [("best", Some(&result.best.vector)), ("initial", Some(&result.initial.vector)), ("direct", None)] {
+    for (name, vector) in
+        [("best", Some(&result.best.vector)), ("initial", Some(&result.initial.vector)), ("direct", None)]
+    {
         let rollout = evaluator.rollout(vector.map(Vec::as_slice)).map_err(|e| HexoptError::Output {
             what: format!("{name}.csv"),
             message: format!("its rollout failed: {e}"),
@@ -66,7 +68,8 @@ fn write_outputs(scenario: &Scenario, result: &RunResult, dir: &Path) -> Result<
     let label = |name: &str, e: &hexopt_core::Evaluation| {
         if e.reached { format!("{name} ({:.2} s)", e.time_s) } else { format!("{name} (not reached)") }
     };
-    let labels = [label("optimized", &result.best), label("initial", &result.initial), label("goal at once", &result.direct)];
+    let labels =
+        [label("optimized", &result.best), label("initial", &result.initial), label("goal at once", &result.direct)];
     let styles = [Style::Solid, Style::Dashed, Style::Dashed];
     let motions: Vec<Motion<'_>> = rollouts
         .iter()
@@ -89,7 +92,10 @@ fn print_summary(result: &RunResult, dir: &Path) {
     line("initial", &result.initial);
     line("best", &result.best);
     if result.direct.reached && result.best.reached {
-        println!("  best reaches the goal {:.1}% sooner than commanding it at once", 100.0 * (1.0 - result.best.time_s / result.direct.time_s));
+        println!(
+            "  best reaches the goal {:.1}% sooner than commanding it at once",
+            100.0 * (1.0 - result.best.time_s / result.direct.time_s)
+        );
     }
     println!(
         "  {} evaluations in {:.2} s ({:?}); {} failed",

@@ -20,13 +20,18 @@ pub struct SimulateCommand {
 
 /// Simulates one rollout and writes `trajectory.csv` and `trajectory.svg`; returns the
 /// evaluation and the directory.
-pub fn simulate(scenario: &Scenario, command: &SimulateCommand) -> Result<(hexopt_core::Evaluation, PathBuf), HexoptError> {
+pub fn simulate(
+    scenario: &Scenario,
+    command: &SimulateCommand,
+) -> Result<(hexopt_core::Evaluation, PathBuf), HexoptError> {
     let dir = super::output_dir(command.out.as_deref(), scenario)?;
     let mut evaluator = scenario.evaluator();
     let dimension = evaluator.search().dimension();
     let vector = match (&command.vector, command.direct) {
         (Some(_), true) => return Err(HexoptError::Input("give either --vector or --direct, not both".into())),
-        (Some(text), false) => Some(super::parse_vector(text, dimension).map_err(|m| HexoptError::Input(format!("--vector: {m}")))?),
+        (Some(text), false) => {
+            Some(super::parse_vector(text, dimension).map_err(|m| HexoptError::Input(format!("--vector: {m}")))?)
+        }
         (None, true) => None,
         (None, false) => Some(evaluator.search().initial_point()),
     };
@@ -37,10 +42,18 @@ pub fn simulate(scenario: &Scenario, command: &SimulateCommand) -> Result<(hexop
     let kind = evaluator.machine().actuator.command_kind();
     let rollout = evaluator
         .rollout(vector.as_deref())
-        .map_err(|e| HexoptError::Output { what: "trajectory.csv".into(), message: format!("the rollout failed: {e}") })?
+        .map_err(|e| HexoptError::Output {
+            what: "trajectory.csv".into(),
+            message: format!("the rollout failed: {e}"),
+        })?
         .clone();
     write_text(&dir.join("trajectory.csv"), &trajectory_csv(&rollout, scenario.joints(), kind))?;
-    let label = if evaluation.reached { format!("reached in {:.2} s", evaluation.time_s) } else { "goal not reached".into() };
-    plot_joint_paths(&dir.join("trajectory.svg"), scenario.joints(), &[Motion { label, rollout: &rollout, style: Style::Solid }])?;
+    let label =
+        if evaluation.reached { format!("reached in {:.2} s", evaluation.time_s) } else { "goal not reached".into() };
+    plot_joint_paths(
+        &dir.join("trajectory.svg"),
+        scenario.joints(),
+        &[Motion { label, rollout: &rollout, style: Style::Solid }],
+    )?;
     Ok((evaluation, dir))
 }

@@ -65,7 +65,10 @@ pub(crate) fn plot_error(path: &std::path::Path, e: impl std::fmt::Display) -> H
 }
 
 fn bounds(series: &[Series], log_y: bool) -> ((f64, f64), (f64, f64)) {
-    let points = series.iter().flat_map(|s| s.points.iter()).filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0));
+    let points = series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0));
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for &(x, y) in points {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
@@ -73,7 +76,9 @@ fn bounds(series: &[Series], log_y: bool) -> ((f64, f64), (f64, f64)) {
     if !x0.is_finite() {
         return ((0.0, 1.0), (if log_y { 0.1 } else { 0.0 }, 1.0));
     }
-    let pad = |lo: f64, hi: f64| if hi - lo < 1e-12 { (lo - 0.5 * lo.abs().max(1.0), hi + 0.5 * hi.abs().max(1.0)) } else { (lo, hi) };
+    let pad = |lo: f64, hi: f64| {
+        if hi - lo < 1e-12 { (lo - 0.5 * lo.abs().max(1.0), hi + 0.5 * hi.abs().max(1.0)) } else { (lo, hi) }
+    };
     let (x0, x1) = pad(x0, x1);
     let (y0, y1) = if log_y {
         (y0 / 2.0, y1 * 2.0)
@@ -109,11 +114,22 @@ pub fn draw_panel(
             for s in series {
                 let color = PALETTE[s.color % PALETTE.len()];
                 let style = color.stroke_width(2);
-                let points = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite() && (!panel.log_y || *y > 0.0));
-                let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2));
+                let points = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite() && (!panel.log_y || *y > 0.0));
+                let legend =
+                    move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2));
                 match s.style {
-                    Style::Solid => chart.draw_series(LineSeries::new(points, style)).map_err(e)?.label(&s.label).legend(legend),
-                    Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 6, 4, style)).map_err(e)?.label(&s.label).legend(legend),
+                    Style::Solid => {
+                        chart.draw_series(LineSeries::new(points, style)).map_err(e)?.label(&s.label).legend(legend)
+                    }
+                    Style::Dashed => chart
+                        .draw_series(DashedLineSeries::new(points, 6, 4, style))
+                        .map_err(e)?
+                        .label(&s.label)
+                        .legend(legend),
                 };
             }
             if series.len() > 1 {
@@ -122,7 +138,11 @@ pub fn draw_panel(
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 12))
-                    .position(if panel.legend_lower { SeriesLabelPosition::LowerRight } else { SeriesLabelPosition::UpperRight })
+                    .position(if panel.legend_lower {
+                        SeriesLabelPosition::LowerRight
+                    } else {
+                        SeriesLabelPosition::UpperRight
+                    })
                     .draw()
                     .map_err(e)?;
             }

@@ -21,18 +21,34 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
     };
 
     let path = dir.join("cost_per_step.svg");
-    let panel = Panel { title: "Cost per step (seed Fig. 28)", x_label: "step", y_label: "cost", log_y: false, legend_lower: false };
+    let panel = Panel {
+        title: "Cost per step (seed Fig. 28)",
+        x_label: "step",
+        y_label: "cost",
+        log_y: false,
+        legend_lower: false,
+    };
     single_chart(&path, &panel, &[series("current", 0, &|r| Some(r.current)), series("best", 1, &|r| Some(r.best))])?;
     written.push(path);
 
     if records.iter().any(|r| r.temperature.is_some()) {
         let path = dir.join("cooling_curve.svg");
-        let panel = Panel { title: "Cooling curve (seed Fig. 29)", x_label: "step", y_label: "temperature", log_y: true, legend_lower: false };
+        let panel = Panel {
+            title: "Cooling curve (seed Fig. 29)",
+            x_label: "step",
+            y_label: "temperature",
+            log_y: true,
+            legend_lower: false,
+        };
         let runs = records.iter().map(|r| r.run).max().unwrap_or(0) + 1;
         let per_run: Vec<Series> = (0..runs)
             .map(|run| Series {
                 label: format!("run {}", run + 1),
-                points: records.iter().filter(|r| r.run == run).filter_map(|r| r.temperature.map(|t| (step(r), t))).collect(),
+                points: records
+                    .iter()
+                    .filter(|r| r.run == run)
+                    .filter_map(|r| r.temperature.map(|t| (step(r), t)))
+                    .collect(),
                 color: run,
                 style: Style::Solid,
             })
@@ -42,7 +58,13 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
     }
 
     let path = dir.join("evaluations_per_step.svg");
-    let panel = Panel { title: "Cost evaluations per step (seed Fig. 30)", x_label: "step", y_label: "evaluations", log_y: false, legend_lower: false };
+    let panel = Panel {
+        title: "Cost evaluations per step (seed Fig. 30)",
+        x_label: "step",
+        y_label: "evaluations",
+        log_y: false,
+        legend_lower: false,
+    };
     single_chart(&path, &panel, &[series("evaluations", 0, &|r| Some(r.evaluations as f64))])?;
     written.push(path);
     Ok(written)

@@ -39,7 +39,12 @@ pub fn plot_joint_paths(path: &Path, joints: &[Joint], motions: &[Motion<'_>]) -
             .collect();
         let title = format!("{} against time", joint.name);
         let y_label = format!("{} ({})", joint.name, joint.display_unit());
-        draw_panel(&areas[j], &Panel { title: &title, x_label: "time (s)", y_label: &y_label, log_y: false, legend_lower: true }, &series, path)?;
+        draw_panel(
+            &areas[j],
+            &Panel { title: &title, x_label: "time (s)", y_label: &y_label, log_y: false, legend_lower: true },
+            &series,
+            path,
+        )?;
     }
     if joints.len() >= 2 {
         let series: Vec<Series> = motions
@@ -54,7 +59,8 @@ pub fn plot_joint_paths(path: &Path, joints: &[Joint], motions: &[Motion<'_>]) -
             .collect();
         let x_label = format!("{} ({})", joints[0].name, joints[0].display_unit());
         let y_label = format!("{} ({})", joints[1].name, joints[1].display_unit());
-        let panel = Panel { title: "joint space", x_label: &x_label, y_label: &y_label, log_y: false, legend_lower: true };
+        let panel =
+            Panel { title: "joint space", x_label: &x_label, y_label: &y_label, log_y: false, legend_lower: true };
         draw_panel(&areas[joints.len()], &panel, &series, path)?;
     }
     root.present().map_err(|e| plot_error(path, e))

@@ -22,11 +22,22 @@ fn run_writes_every_result_file() {
         .status()
         .unwrap();
     assert!(status.success());
-    for file in ["result.json", "best.csv", "initial.csv", "direct.csv", "scenario.resolved.toml", "joint_paths.svg", "cost_per_step.svg", "cooling_curve.svg", "evaluations_per_step.svg"] {
+    for file in [
+        "result.json",
+        "best.csv",
+        "initial.csv",
+        "direct.csv",
+        "scenario.resolved.toml",
+        "joint_paths.svg",
+        "cost_per_step.svg",
+        "cooling_curve.svg",
+        "evaluations_per_step.svg",
+    ] {
         let path = dir.join(file);
         assert!(path.metadata().map(|m| m.len() > 0).unwrap_or(false), "{file} missing");
     }
-    let result: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
     for key in ["scenario", "optimizer", "seed", "evaluations", "wall_s", "initial", "best", "direct", "history"] {
         assert!(result.get(key).is_some(), "result.json lacks `{key}`");
     }
@@ -58,8 +69,14 @@ fn trajectory_csv_has_the_documented_columns() {
 #[test]
 fn eval_answers_each_line_in_order_with_the_libraries_cost() {
     let vectors: Vec<[f64; 2]> = (0..50).map(|i| [(i as f64 * 0.37) % 1.0, (i as f64 * 0.11) % 1.0]).collect();
-    let input: String = vectors.iter().map(|v| format!("{} {}\n", v[0], v[1])).collect::<String>().replace("0.5 ", "0.5, ");
-    let mut child = hexopt().args(["eval", default_scenario().to_str().unwrap()]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    let input: String =
+        vectors.iter().map(|v| format!("{} {}\n", v[0], v[1])).collect::<String>().replace("0.5 ", "0.5, ");
+    let mut child = hexopt()
+        .args(["eval", default_scenario().to_str().unwrap()])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
     child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success());
@@ -73,7 +90,12 @@ fn eval_answers_each_line_in_order_with_the_libraries_cost() {
 
 #[test]
 fn eval_json_writes_each_term() {
-    let mut child = hexopt().args(["eval", "--json", default_scenario().to_str().unwrap()]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    let mut child = hexopt()
+        .args(["eval", "--json", default_scenario().to_str().unwrap()])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
     child.stdin.take().unwrap().write_all(b"0.1,0.0\n").unwrap();
     let out = child.wait_with_output().unwrap();
     let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -83,8 +105,18 @@ fn eval_json_writes_each_term() {
 
 #[test]
 fn eval_rejects_a_bad_line_naming_it() {
-    for (input, says) in [("0.5 0.5\n0.5\n", "line 2: expected 2 numbers"), ("0.5 x\n", "line 1: `x` is not a number"), ("0.5 1.5\n", "outside the unit box")] {
-        let mut child = hexopt().args(["eval", default_scenario().to_str().unwrap()]).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    for (input, says) in [
+        ("0.5 0.5\n0.5\n", "line 2: expected 2 numbers"),
+        ("0.5 x\n", "line 1: `x` is not a number"),
+        ("0.5 1.5\n", "outside the unit box"),
+    ] {
+        let mut child = hexopt()
+            .args(["eval", default_scenario().to_str().unwrap()])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
         child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
         let out = child.wait_with_output().unwrap();
         assert!(!out.status.success());
@@ -99,7 +131,8 @@ fn validate_accepts_the_shipped_scenarios_and_rejects_a_broken_one() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let dir = temp_dir("validate");
     let broken = dir.join("broken.toml");
-    std::fs::write(&broken, std::fs::read_to_string(default_scenario()).unwrap().replace("knots = 1", "knots = -1")).unwrap();
+    std::fs::write(&broken, std::fs::read_to_string(default_scenario()).unwrap().replace("knots = 1", "knots = -1"))
+        .unwrap();
     let out = hexopt().arg("validate").arg(&broken).output().unwrap();
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);

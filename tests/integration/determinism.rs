@@ -7,7 +7,10 @@ use proptest::prelude::*;
 use super::support::shipped;
 
 fn result(name: &str, seed: u64, budget: usize) -> RunResult {
-    let mut r = optimize(&shipped(name), RunOptions { seed: Some(seed), budget: Some(budget) }, &mut History::default()).unwrap().result;
+    let mut r =
+        optimize(&shipped(name), RunOptions { seed: Some(seed), budget: Some(budget) }, &mut History::default())
+            .unwrap()
+            .result;
     r.wall_s = 0.0;
     r
 }

@@ -51,7 +51,8 @@ fn every_example_table_loads_in_a_scenario_and_is_resolved_unchanged() {
     for d in registry::plugins() {
         let text = scenario_with(d.kind, d.example);
         let path = std::path::Path::new(d.name).with_extension("toml");
-        let scenario = hexopt::scenario_from_toml(&text, &path).unwrap_or_else(|e| panic!("example of `{}`: {e}", d.name));
+        let scenario =
+            hexopt::scenario_from_toml(&text, &path).unwrap_or_else(|e| panic!("example of `{}`: {e}", d.name));
         // The example spells out every option with its default: resolving it changes nothing.
         let resolved: toml::Table = scenario.resolved_toml().unwrap().parse().unwrap();
         let given: toml::Table = text.parse().unwrap();

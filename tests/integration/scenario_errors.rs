@@ -27,15 +27,30 @@ fn assert_mentions(error: &str, parts: &[&str]) {
 fn unknown_keys_are_errors_at_every_level() {
     assert_mentions(&error_for("seed = 1", "seed = 1\nseeed = 2"), &["`seeed`", "unknown field", "`budget`"]);
     assert_mentions(&error_for("horizon = 20.0", "horizon = 20.0\nhorizont = 3"), &["at `task.horizont`", "`horizon`"]);
-    assert_mentions(&error_for("knots = 1", "knotz = 1"), &["at `search.knotz`", "expected `knots` or `knot_tolerance`"]);
-    assert_mentions(&error_for("polish = true", "polish = true\npolsh = 3"), &["at `optimizer.inner.polsh`", "`polish`"]);
-    assert_mentions(&error_for("[machine.actuator]\ntype = \"first_order_two_joint\"", "[machine.actuator]\ntype = \"first_order_two_joint\"\ntau = 3"), &["at `machine.actuator.tau`", "`stick_tau`"]);
+    assert_mentions(
+        &error_for("knots = 1", "knotz = 1"),
+        &["at `search.knotz`", "expected `knots` or `knot_tolerance`"],
+    );
+    assert_mentions(
+        &error_for("polish = true", "polish = true\npolsh = 3"),
+        &["at `optimizer.inner.polsh`", "`polish`"],
+    );
+    assert_mentions(
+        &error_for(
+            "[machine.actuator]\ntype = \"first_order_two_joint\"",
+            "[machine.actuator]\ntype = \"first_order_two_joint\"\ntau = 3",
+        ),
+        &["at `machine.actuator.tau`", "`stick_tau`"],
+    );
 }
 
 #[test]
 fn an_unknown_plugin_type_lists_the_registered_names() {
     let e = error_for("type = \"annealing\"", "type = \"aneal\"");
-    assert_mentions(&e, &["at `optimizer.inner.type`", "unknown variant `aneal`", "`annealing`", "`restarts`", "`simplex`"]);
+    assert_mentions(
+        &e,
+        &["at `optimizer.inner.type`", "unknown variant `aneal`", "`annealing`", "`restarts`", "`simplex`"],
+    );
     let e = error_for("type = \"joint_knots\"", "type = \"joint_knot\"");
     assert_mentions(&e, &["at `search.type`", "`joint_knots`"]);
 }
@@ -59,8 +74,17 @@ fn a_value_of_the_wrong_type_names_its_key() {
 fn out_of_range_values_name_the_key_and_the_allowed_range() {
     assert_mentions(&error_for("knots = 1", "knots = 0"), &["at `search.knots`", ">= 1", "got 0"]);
     assert_mentions(&error_for("time_step = 0.01", "time_step = -0.01"), &["at `machine.time_step`", "> 0"]);
-    assert_mentions(&error_for("[machine.actuator]\ntype = \"first_order_two_joint\"", "[machine.actuator]\ntype = \"first_order_two_joint\"\nstick_tau = -1.0"), &["at `machine.actuator.stick_tau`", "> 0", "-1"]);
-    assert_mentions(&error_for("type = \"annealing\"", "type = \"annealing\"\naccept = 1.5"), &["at `optimizer.inner.accept`", "[0.000001, 0.999999]"]);
+    assert_mentions(
+        &error_for(
+            "[machine.actuator]\ntype = \"first_order_two_joint\"",
+            "[machine.actuator]\ntype = \"first_order_two_joint\"\nstick_tau = -1.0",
+        ),
+        &["at `machine.actuator.stick_tau`", "> 0", "-1"],
+    );
+    assert_mentions(
+        &error_for("type = \"annealing\"", "type = \"annealing\"\naccept = 1.5"),
+        &["at `optimizer.inner.accept`", "[0.000001, 0.999999]"],
+    );
     assert_mentions(&error_for("weight = 10.0", "weight = -10.0"), &["at `costs[1].weight`", ">= 0"]);
     assert_mentions(&error_for("budget = 20000", "budget = 0"), &["at `budget`", ">= 1"]);
 }
@@ -76,12 +100,18 @@ fn task_values_are_checked_against_the_joint_table() {
 
 #[test]
 fn missing_sections_and_broken_syntax_are_reported() {
-    assert_mentions(&error_for("[search]\ntype = \"joint_knots\"\nknots = 1\nknot_tolerance = 2.0", ""), &["missing field `search`"]);
+    assert_mentions(
+        &error_for("[search]\ntype = \"joint_knots\"\nknots = 1\nknot_tolerance = 2.0", ""),
+        &["missing field `search`"],
+    );
     let e = error_for("[machine]", "[machine");
     assert_mentions(&e, &["not valid TOML", "line"]);
     let text = default_text();
     let no_costs = text[..text.find("[[costs]]").unwrap()].to_string() + &text[text.find("[optimizer]").unwrap()..];
-    let e = hexopt::scenario_from_toml(&format!("costs = []\n{no_costs}"), Path::new("scenarios/broken.toml")).err().unwrap().to_string();
+    let e = hexopt::scenario_from_toml(&format!("costs = []\n{no_costs}"), Path::new("scenarios/broken.toml"))
+        .err()
+        .unwrap()
+        .to_string();
     assert_mentions(&e, &["at `costs`", "at least one"]);
 }
 

@@ -1,8 +1,8 @@
 //! The scenario matrix: every shipped scenario loads, runs on a small budget, and its best cost
 //! is never above its initial cost; its resolved file loads back to the same scenario.
 
-use hexopt::core::results::{RunOptions, optimize};
 use hexopt::core::optimize::History;
+use hexopt::core::results::{RunOptions, optimize};
 
 use super::support::shipped_scenarios;
 
@@ -12,7 +12,8 @@ fn every_shipped_scenario_runs_and_never_ends_worse_than_it_started() {
     assert!(files.len() >= 2, "{files:?}");
     for path in files {
         let scenario = hexopt::load_scenario(&path).unwrap_or_else(|e| panic!("{e}"));
-        let output = optimize(&scenario, RunOptions { seed: Some(3), budget: Some(400) }, &mut History::default()).unwrap();
+        let output =
+            optimize(&scenario, RunOptions { seed: Some(3), budget: Some(400) }, &mut History::default()).unwrap();
         let r = &output.result;
         assert!(r.evaluations <= 400, "{}: {} evaluations", path.display(), r.evaluations);
         assert!(r.best.cost <= r.initial.cost, "{}: best {} > initial {}", path.display(), r.best.cost, r.initial.cost);

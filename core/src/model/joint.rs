@@ -29,7 +29,12 @@ pub struct Joint {
 impl Joint {
     /// A revolute joint with limits given in degrees.
     pub fn revolute_deg(name: &str, min_deg: f64, max_deg: f64) -> Self {
-        Joint { name: name.to_string(), kind: JointKind::Revolute, min: min_deg.to_radians(), max: max_deg.to_radians() }
+        Joint {
+            name: name.to_string(),
+            kind: JointKind::Revolute,
+            min: min_deg.to_radians(),
+            max: max_deg.to_radians(),
+        }
     }
 
     /// Width of the joint range (rad or m).

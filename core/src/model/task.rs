@@ -20,11 +20,7 @@ impl Task {
     /// The largest joint error relative to its tolerance: `<= 1` means every joint is within
     /// tolerance of the goal.
     pub fn goal_error_ratio(&self, q: &[f64]) -> f64 {
-        q.iter()
-            .zip(&self.goal)
-            .zip(&self.goal_tolerance)
-            .map(|((q, g), tol)| (q - g).abs() / tol)
-            .fold(0.0, f64::max)
+        q.iter().zip(&self.goal).zip(&self.goal_tolerance).map(|((q, g), tol)| (q - g).abs() / tol).fold(0.0, f64::max)
     }
 
     /// How far the worst joint is outside its goal tolerance, in display units (0 when inside).

@@ -15,7 +15,15 @@ pub struct Problem<'a> {
 impl<'a> Problem<'a> {
     /// Wraps `objective` on `[0, 1]^dimension` with at most `budget` evaluations.
     pub fn new(objective: &'a mut dyn FnMut(&[f64]) -> f64, dimension: usize, budget: usize) -> Self {
-        Problem { objective, dimension, budget, local_limit: None, evaluations: 0, best_x: vec![0.5; dimension], best_f: f64::INFINITY }
+        Problem {
+            objective,
+            dimension,
+            budget,
+            local_limit: None,
+            evaluations: 0,
+            best_x: vec![0.5; dimension],
+            best_f: f64::INFINITY,
+        }
     }
 
     /// The number of coordinates.
@@ -79,5 +87,48 @@ impl<'a> Problem<'a> {
     /// The best point ever evaluated, and its cost.
     pub fn best(&self) -> (&[f64], f64) {
         (&self.best_x, self.best_f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn the_best_is_the_least_cost_ever_evaluated(points in proptest::collection::vec((0.0f64..=1.0, 0.0f64..=1.0), 1..50)) {
+            let mut f = |x: &[f64]| (x[0] - 0.3).powi(2) + (x[1] - 0.6).abs();
+            let expected = points.iter().map(|&(a, b)| f(&[a, b])).fold(f64::INFINITY, f64::min);
+            let mut problem = Problem::new(&mut f, 2, points.len());
+            for &(a, b) in &points {
+                problem.evaluate(&[a, b]);
+            }
+            prop_assert_eq!(problem.best().1, expected);
+            prop_assert!(problem.budget_spent());
+            prop_assert_eq!(problem.evaluations(), points.len());
+        }
+    }
+
+    #[test]
+    fn a_nan_cost_counts_as_infinite_and_never_becomes_the_best() {
+        let mut f = |x: &[f64]| if x[0] > 0.5 { f64::NAN } else { 1.0 };
+        let mut problem = Problem::new(&mut f, 1, 10);
+        assert_eq!(problem.evaluate(&[0.9]), f64::INFINITY);
+        problem.evaluate(&[0.1]);
+        assert_eq!(problem.best(), (&[0.1][..], 1.0));
+    }
+
+    #[test]
+    fn a_local_limit_ends_a_share_of_the_budget() {
+        let mut f = |_: &[f64]| 0.0;
+        let mut problem = Problem::new(&mut f, 1, 10);
+        assert_eq!(problem.set_local_limit(Some(3)), None);
+        for _ in 0..3 {
+            problem.evaluate(&[0.0]);
+        }
+        assert!(problem.exhausted() && !problem.budget_spent());
+        assert_eq!(problem.set_local_limit(None), Some(3));
+        assert!(!problem.exhausted());
     }
 }

@@ -62,7 +62,11 @@ pub struct RunOutput {
 }
 
 /// Optimizes `scenario` from its initial point. `observer` sees every step (a progress bar).
-pub fn optimize(scenario: &Scenario, options: RunOptions, observer: &mut dyn Observer) -> Result<RunOutput, HexoptError> {
+pub fn optimize(
+    scenario: &Scenario,
+    options: RunOptions,
+    observer: &mut dyn Observer,
+) -> Result<RunOutput, HexoptError> {
     let seed = options.seed.unwrap_or(scenario.file.seed);
     let budget = options.budget.unwrap_or(scenario.file.budget);
     let mut optimizer = scenario.optimizer().map_err(|e| HexoptError::Scenario {

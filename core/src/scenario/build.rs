@@ -107,12 +107,20 @@ impl Scenario {
     pub fn evaluator(&self) -> Evaluator {
         let machine = self.machine().expect("checked when the scenario was loaded");
         let costs = self.cost_function().expect("checked when the scenario was loaded");
-        Evaluator::new(machine, self.search.clone(), costs, self.task.clone(), self.file.machine.time_step, self.file.failure_cost)
+        Evaluator::new(
+            machine,
+            self.search.clone(),
+            costs,
+            self.task.clone(),
+            self.file.machine.time_step,
+            self.file.failure_cost,
+        )
     }
 
     /// The resolved scenario as TOML, every default written out.
     pub fn resolved_toml(&self) -> Result<String, HexoptError> {
-        toml::to_string(&self.file).map_err(|e| HexoptError::Output { what: "the resolved scenario".into(), message: e.to_string() })
+        toml::to_string(&self.file)
+            .map_err(|e| HexoptError::Output { what: "the resolved scenario".into(), message: e.to_string() })
     }
 }
 
@@ -121,14 +129,22 @@ fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Ta
     BuildError::check_positive("task.goal_tolerance", t.goal_tolerance)?;
     BuildError::check_positive("task.horizon", t.horizon)?;
     if t.horizon / file.machine.time_step > 1e7 {
-        return Err(BuildError::new("task.horizon", "more than 10^7 simulation steps: raise machine.time_step or lower the horizon"));
+        return Err(BuildError::new(
+            "task.horizon",
+            "more than 10^7 simulation steps: raise machine.time_step or lower the horizon",
+        ));
     }
     let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
     let to_si = |key: &str, values: &[f64]| -> Result<Vec<f64>, BuildError> {
         if values.len() != joints.len() {
             return Err(BuildError::new(
                 key,
-                format!("has {} values but linkage `{linkage}` has {} joints ({})", values.len(), joints.len(), names.join(", ")),
+                format!(
+                    "has {} values but linkage `{linkage}` has {} joints ({})",
+                    values.len(),
+                    joints.len(),
+                    names.join(", ")
+                ),
             ));
         }
         values

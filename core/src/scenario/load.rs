@@ -50,7 +50,9 @@ fn locate(root: &toml::Table, path: &str, message: &str) -> Option<String> {
         quoted.and_then(|field| find(table, &|k, _| k == field))
     } else if message.starts_with("unknown variant") {
         quoted.and_then(|name| find(table, &|k, v| k == "type" && v.as_str() == Some(name)))
-    } else if let Some(rest) = message.strip_prefix("invalid type: ").or_else(|| message.strip_prefix("invalid value: ")) {
+    } else if let Some(rest) =
+        message.strip_prefix("invalid type: ").or_else(|| message.strip_prefix("invalid value: "))
+    {
         // "invalid type: string \"yes\", expected a boolean": find the value shown.
         let shown = rest.split(", expected").next().unwrap_or(rest);
         find(table, &|_, v| describe(v).as_deref() == Some(shown))

@@ -3,7 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::traits::{ActuatorConfig, ControllerConfig, CostTermConfig, LinkageConfig, OptimizerConfig, SearchSpaceConfig};
+use crate::traits::{
+    ActuatorConfig, ControllerConfig, CostTermConfig, LinkageConfig, OptimizerConfig, SearchSpaceConfig,
+};
 
 /// A whole scenario file.
 #[derive(Debug, Serialize, Deserialize)]

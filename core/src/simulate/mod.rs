@@ -9,3 +9,6 @@ pub use goal_program::GoalProgram;
 pub use machine::Machine;
 pub use rollout::Rollout;
 pub use simulator::Simulator;
+
+#[cfg(test)]
+mod tests;

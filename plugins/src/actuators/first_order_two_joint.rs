@@ -67,7 +67,10 @@ impl ActuatorConfig for FirstOrderTwoJointConfig {
         if !(self.stick_tau_coupling.is_finite() && self.stick_tau_coupling.abs() < self.stick_tau) {
             return Err(BuildError::new(
                 "stick_tau_coupling",
-                format!("must be finite with |value| < stick_tau = {}, got {}", self.stick_tau, self.stick_tau_coupling),
+                format!(
+                    "must be finite with |value| < stick_tau = {}, got {}",
+                    self.stick_tau, self.stick_tau_coupling
+                ),
             ));
         }
         if ctx.joints.len() != 2 {
@@ -165,7 +168,14 @@ mod tests {
         (linkage, actuator)
     }
 
-    fn run(actuator: &mut dyn ActuatorModel, linkage: &dyn LinkageModel, state: &mut MachineState, cmd: [f64; 2], dt: f64, steps: usize) {
+    fn run(
+        actuator: &mut dyn ActuatorModel,
+        linkage: &dyn LinkageModel,
+        state: &mut MachineState,
+        cmd: [f64; 2],
+        dt: f64,
+        steps: usize,
+    ) {
         let (mut f, mut d) = ([0.0; 2], [0.0; 2]);
         for _ in 0..steps {
             let input = ActuatorStep { commands: &cmd, loads: None, linkage, dt };
@@ -177,7 +187,8 @@ mod tests {
     fn with_constant_time_constants_it_is_the_closed_form_exponential() {
         // Coupling off: both lags have constant time constants, so the response must match
         // q(t) = q_cmd + (q0 − q_cmd)·exp(−t/τ) whatever the step.
-        let config = FirstOrderTwoJointConfig { swing_tau_stick_out: 1.0, stick_tau_coupling: 0.0, ..Default::default() };
+        let config =
+            FirstOrderTwoJointConfig { swing_tau_stick_out: 1.0, stick_tau_coupling: 0.0, ..Default::default() };
         let (linkage, mut actuator) = model(config);
         for dt in [0.001, 0.01, 0.1] {
             let mut state = MachineState::at_rest(&[0.0, (-90f64).to_radians()]);

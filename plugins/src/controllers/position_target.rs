@@ -1,9 +1,9 @@
 //! `position_target`: sends the active target as the command, for actuator models that include
 //! their own closed loop (the toy first-order model is the closed-loop joint response).
 
+use hexopt_core::MachineState;
 use hexopt_core::error::BuildError;
 use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
-use hexopt_core::MachineState;
 use serde::{Deserialize, Serialize};
 
 register_plugin!(

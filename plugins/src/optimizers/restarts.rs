@@ -66,10 +66,11 @@ pub struct Restarts {
 
 impl Restarts {
     fn start_run(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) {
-        let left = (self.inners.len() - self.run) as usize;
+        let left = self.inners.len() - self.run;
         let share = problem.remaining() / left.max(1);
         problem.set_local_limit(Some(problem.evaluations() + share.max(1)));
-        let x0 = if self.run == 0 { self.x0.clone() } else { (0..self.x0.len()).map(|_| rng.random::<f64>()).collect() };
+        let x0 =
+            if self.run == 0 { self.x0.clone() } else { (0..self.x0.len()).map(|_| rng.random::<f64>()).collect() };
         self.inners[self.run].start(problem, &x0, rng);
         self.started = true;
     }
@@ -94,7 +95,9 @@ impl Optimizer for Restarts {
         let mut report = self.inners[self.run].step(problem, rng);
         report.run = self.run;
         report.best = report.best.min(problem.best().1);
-        if let Some(t) = self.inners[self.run].termination().or(problem.exhausted().then_some(Termination::BudgetExhausted)) {
+        if let Some(t) =
+            self.inners[self.run].termination().or(problem.exhausted().then_some(Termination::BudgetExhausted))
+        {
             self.last = Some(t);
             self.run += 1;
             self.started = false;

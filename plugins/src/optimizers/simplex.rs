@@ -4,10 +4,10 @@
 //! clipped into the box. It stops when the spread of the simplex's costs is within `fatol` and
 //! its vertices are within `xatol` of the best one (as SciPy's `fmin` tests), or at the budget.
 
+use hexopt_core::Rng;
 use hexopt_core::error::BuildError;
 use hexopt_core::optimize::Problem;
 use hexopt_core::traits::{Optimizer, OptimizerConfig, StepReport, Termination};
-use hexopt_core::Rng;
 use serde::{Deserialize, Serialize};
 
 register_plugin!(
@@ -47,7 +47,12 @@ impl SimplexConfig {
     pub fn simplex(&self, dimension: usize) -> Simplex {
         let n = dimension as f64;
         let coefficients = if self.adaptive && dimension > 1 {
-            Coefficients { reflect: 1.0, expand: 1.0 + 2.0 / n, contract: 0.75 - 1.0 / (2.0 * n), shrink: 1.0 - 1.0 / n }
+            Coefficients {
+                reflect: 1.0,
+                expand: 1.0 + 2.0 / n,
+                contract: 0.75 - 1.0 / (2.0 * n),
+                shrink: 1.0 - 1.0 / n,
+            }
         } else {
             Coefficients { reflect: 1.0, expand: 2.0, contract: 0.5, shrink: 0.5 }
         };
@@ -97,10 +102,8 @@ impl Simplex {
 
     fn converged(&self) -> bool {
         let best = &self.vertices[0];
-        let x_spread = self.vertices[1..]
-            .iter()
-            .flat_map(|v| v.iter().zip(best).map(|(a, b)| (a - b).abs()))
-            .fold(0.0, f64::max);
+        let x_spread =
+            self.vertices[1..].iter().flat_map(|v| v.iter().zip(best).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
         let f_spread = self.costs[1..].iter().map(|f| (f - self.costs[0]).abs()).fold(0.0, f64::max);
         x_spread <= self.config.xatol && f_spread <= self.config.fatol
     }

@@ -102,7 +102,13 @@ impl SearchSpace for JointKnots {
         }
         let mut targets: Vec<f64> = v.iter().enumerate().map(|(i, &u)| self.joints[i % n].from_unit(u)).collect();
         targets.extend_from_slice(&self.goal);
-        Ok(Box::new(KnotProgram { joints: n, knots: self.knots, targets, tolerance: self.tolerance.clone(), next: vec![0; n] }))
+        Ok(Box::new(KnotProgram {
+            joints: n,
+            knots: self.knots,
+            targets,
+            tolerance: self.tolerance.clone(),
+            next: vec![0; n],
+        }))
     }
 }
 
@@ -126,11 +132,12 @@ impl KnotProgram {
 impl CommandProgram for KnotProgram {
     fn update(&mut self, state: &MachineState, _linkage: &dyn LinkageModel, target: &mut [f64]) -> bool {
         let mut all_final = true;
-        for j in 0..self.joints {
-            while self.next[j] < self.knots && (state.q[j] - self.targets[self.next[j] * self.joints + j]).abs() <= self.tolerance[j] {
+        for (j, target) in target.iter_mut().enumerate().take(self.joints) {
+            let knot = |k: usize| self.targets[k * self.joints + j];
+            while self.next[j] < self.knots && (state.q[j] - knot(self.next[j])).abs() <= self.tolerance[j] {
                 self.next[j] += 1;
             }
-            target[j] = self.targets[self.next[j] * self.joints + j];
+            *target = knot(self.next[j]);
             all_final &= self.next[j] == self.knots;
         }
         all_final
@@ -167,7 +174,9 @@ mod tests {
         for (k, s) in swing.iter().enumerate() {
             assert!((s - 45.0 * (k + 1) as f64).abs() < 1e-9, "{swing:?}");
         }
-        assert!(v.iter().skip(1).step_by(2).all(|&u| (joints[1].to_display(joints[1].from_unit(u)) + 90.0).abs() < 1e-9));
+        assert!(
+            v.iter().skip(1).step_by(2).all(|&u| (joints[1].to_display(joints[1].from_unit(u)) + 90.0).abs() < 1e-9)
+        );
     }
 
     #[test]

@@ -274,7 +274,8 @@ impl Optimizer for Annealing {
                 if let Some(finished) = self.finished() {
                     self.phase = if self.config.polish && !problem.exhausted() {
                         let limit = problem.evaluations() + self.config.polish_budget;
-                        let outer_limit = problem.set_local_limit(Some(problem.local_limit().map_or(limit, |l| l.min(limit))));
+                        let outer_limit =
+                            problem.set_local_limit(Some(problem.local_limit().map_or(limit, |l| l.min(limit))));
                         let mut simplex = Box::new(SimplexConfig::default().simplex(self.dimension));
                         simplex.start(problem, &self.best, rng);
                         Phase::Polishing { simplex, outer_limit, finished }
@@ -330,7 +331,9 @@ mod tests {
         // Uniform moves alone cannot resolve a minimum finely; the polish does.
         let config = AnnealingConfig { polish: true, ..Default::default() };
         let found = (0..20)
-            .filter(|&seed| run(&mut config.annealing(2), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed).best_f < 1e-3)
+            .filter(|&seed| {
+                run(&mut config.annealing(2), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed).best_f < 1e-3
+            })
             .count();
         assert!(found >= 18, "global minimum found for {found} of 20 seeds");
     }
@@ -355,7 +358,11 @@ mod tests {
             v
         };
         let outcome = run(&mut AnnealingConfig::default().annealing(2), &mut f, &[0.5, 0.5], 1_000_000, 3);
-        assert!(matches!(outcome.termination, Termination::SteadyState | Termination::Frozen), "{:?}", outcome.termination);
+        assert!(
+            matches!(outcome.termination, Termination::SteadyState | Termination::Frozen),
+            "{:?}",
+            outcome.termination
+        );
         assert_eq!(outcome.best_f, seen_best);
     }
 }

@@ -1,0 +1,175 @@
+//! The simulation loop and the evaluator on a one-joint machine whose motion is known exactly.
+
+use std::sync::Arc;
+
+use nalgebra::Point3;
+
+use crate::error::SimulationError;
+use crate::evaluate::{CostFunction, Evaluator};
+use crate::model::{Joint, JointKind, MachineState, Task};
+use crate::simulate::{GoalProgram, Machine, Simulator};
+use crate::traits::{
+    ActuatorModel, ActuatorStep, CommandKind, CommandProgram, Controller, CostContext, CostTerm, LinkageModel,
+    SearchSpace,
+};
+
+struct Slider(Vec<Joint>);
+impl LinkageModel for Slider {
+    fn name(&self) -> &str {
+        "slider"
+    }
+    fn joints(&self) -> &[Joint] {
+        &self.0
+    }
+    fn tip(&self, q: &[f64]) -> Point3<f64> {
+        Point3::new(q[0], 0.0, 0.0)
+    }
+    fn link_points(&self, q: &[f64], out: &mut Vec<Point3<f64>>) {
+        out.clear();
+        out.push(Point3::origin());
+        out.push(self.tip(q));
+    }
+}
+
+/// Moves toward its target at `speed`; or, when `speed` is NaN, breaks.
+struct ConstantSpeed {
+    speed: f64,
+}
+impl ActuatorModel for ConstantSpeed {
+    fn name(&self) -> &str {
+        "constant_speed"
+    }
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::PositionTarget
+    }
+    fn reset(&mut self, _state: &MachineState) {}
+    fn step(
+        &mut self,
+        input: &ActuatorStep<'_>,
+        state: &mut MachineState,
+        _f: &mut [f64],
+        _d: &mut [f64],
+    ) -> Result<(), SimulationError> {
+        if self.speed.is_nan() {
+            state.q[0] = f64::NAN;
+            return Ok(());
+        }
+        let step = (input.commands[0] - state.q[0]).clamp(-self.speed * input.dt, self.speed * input.dt);
+        state.q[0] += step;
+        state.qd[0] = step / input.dt;
+        Ok(())
+    }
+}
+
+struct PassThrough;
+impl Controller for PassThrough {
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::PositionTarget
+    }
+    fn reset(&mut self) {}
+    fn command(&mut self, target: &[f64], _state: &MachineState, _dt: f64, out: &mut [f64]) {
+        out.copy_from_slice(target);
+    }
+}
+
+struct NoSearch;
+impl SearchSpace for NoSearch {
+    fn name(&self) -> &str {
+        "none"
+    }
+    fn dimension(&self) -> usize {
+        0
+    }
+    fn coordinate_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    fn initial_point(&self) -> Vec<f64> {
+        Vec::new()
+    }
+    fn decode(&self, _v: &[f64]) -> Result<Box<dyn CommandProgram>, SimulationError> {
+        Ok(Box::new(GoalProgram::new(&[1.0])))
+    }
+}
+
+struct TimeTerm;
+impl CostTerm for TimeTerm {
+    fn name(&self) -> &str {
+        "time"
+    }
+    fn evaluate(&self, rollout: &crate::simulate::Rollout, _ctx: &CostContext<'_>) -> f64 {
+        rollout.time_to_goal.unwrap_or(rollout.horizon)
+    }
+}
+
+fn machine(speed: f64) -> Machine {
+    let joint = Joint { name: "x".into(), kind: JointKind::Prismatic, min: -5.0, max: 5.0 };
+    Machine::new(Arc::new(Slider(vec![joint])), Box::new(ConstantSpeed { speed }), Box::new(PassThrough)).unwrap()
+}
+
+fn task() -> Task {
+    Task { start: vec![0.0], goal: vec![1.0], goal_tolerance: vec![0.1], horizon: 5.0 }
+}
+
+#[test]
+fn the_time_to_goal_is_interpolated_inside_the_last_step() {
+    // At 1 m/s the tolerance (0.1 m) is crossed at t = 0.9 s exactly, between samples.
+    for dt in [0.25, 0.07, 0.01] {
+        let mut sim = Simulator::new(1, dt);
+        let rollout = sim.run(&mut machine(1.0), &mut GoalProgram::new(&[1.0]), &task()).unwrap();
+        assert!(rollout.reached);
+        let t = rollout.time_to_goal.unwrap();
+        assert!((t - 0.9).abs() < 1e-9, "dt {dt}: {t}");
+        assert_eq!(rollout.t.len(), rollout.q.len());
+    }
+}
+
+#[test]
+fn a_rollout_that_does_not_reach_the_goal_stops_at_the_horizon() {
+    let mut sim = Simulator::new(1, 0.01);
+    let rollout = sim.run(&mut machine(0.1), &mut GoalProgram::new(&[1.0]), &task()).unwrap();
+    assert!(!rollout.reached && rollout.time_to_goal.is_none());
+    assert!((rollout.t.last().unwrap() - 5.0).abs() < 1e-9);
+    // Ends at 0.5 m, 0.4 m outside the tolerance.
+    assert!((rollout.final_goal_excess - 0.4).abs() < 1e-9, "{}", rollout.final_goal_excess);
+}
+
+#[test]
+fn a_non_finite_state_stops_the_rollout_with_a_reason() {
+    let mut sim = Simulator::new(1, 0.01);
+    let error = sim.run(&mut machine(f64::NAN), &mut GoalProgram::new(&[1.0]), &task()).err().unwrap();
+    assert!(matches!(error, SimulationError::NonFinite { quantity: "position", .. }), "{error}");
+    assert!(error.to_string().contains("joint `x`"));
+}
+
+#[test]
+fn a_failed_evaluation_costs_the_failure_cost_and_is_counted() {
+    let costs = CostFunction::new(vec![(1.0, Box::new(TimeTerm))]);
+    let mut evaluator = Evaluator::new(machine(f64::NAN), Arc::new(NoSearch), costs, task(), 0.01, 123.0);
+    assert_eq!(evaluator.cost(&[]), 123.0);
+    let e = evaluator.evaluate(&[]);
+    assert_eq!(e.cost, 123.0);
+    assert!(e.failure.unwrap().contains("non-finite position"));
+    assert_eq!(evaluator.failures().0, 2);
+    let costs = CostFunction::new(vec![(2.0, Box::new(TimeTerm))]);
+    let mut healthy = Evaluator::new(machine(1.0), Arc::new(NoSearch), costs, task(), 0.01, 123.0);
+    assert!((healthy.cost(&[]) - 1.8).abs() < 1e-9, "weights multiply the terms");
+}
+
+#[test]
+fn a_controller_and_actuator_of_different_command_kinds_are_refused() {
+    struct SpoolController;
+    impl Controller for SpoolController {
+        fn command_kind(&self) -> CommandKind {
+            CommandKind::Spool
+        }
+        fn reset(&mut self) {}
+        fn command(&mut self, _t: &[f64], _s: &MachineState, _dt: f64, _out: &mut [f64]) {}
+    }
+    let joint = Joint { name: "x".into(), kind: JointKind::Prismatic, min: -5.0, max: 5.0 };
+    let error =
+        Machine::new(Arc::new(Slider(vec![joint])), Box::new(ConstantSpeed { speed: 1.0 }), Box::new(SpoolController))
+            .err()
+            .unwrap();
+    assert_eq!(error.key, "machine.controller");
+    assert!(error.message.contains("constant_speed"));
+}
