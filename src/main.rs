@@ -67,6 +67,9 @@ enum Command {
     Plugins {
         /// A plugin's name.
         name: Option<String>,
+        /// Print the book's plugin reference (Markdown) instead.
+        #[arg(long, conflicts_with = "name")]
+        markdown: bool,
     },
 }
 
@@ -119,7 +122,8 @@ fn execute(command: Command) -> Result<(), String> {
                 return Err(format!("{failed} of {} scenario files are invalid", scenarios.len()));
             }
         }
-        Command::Plugins { name } => print!("{}", commands::plugins(name.as_deref())?),
+        Command::Plugins { markdown: true, .. } => print!("{}", commands::plugins_markdown()),
+        Command::Plugins { name, .. } => print!("{}", commands::plugins(name.as_deref())?),
     }
     Ok(())
 }

@@ -7,7 +7,7 @@ mod simulate;
 mod validate;
 
 pub use eval::{EvalOptions, eval};
-pub use plugins::plugins;
+pub use plugins::{plugins, plugins_markdown};
 pub use run::{RunCommand, run};
 pub use simulate::{SimulateCommand, simulate};
 pub use validate::validate;

@@ -1,5 +1,6 @@
 //! hexopt's integration tests: one test crate, a module per area.
 
+mod book;
 mod cli;
 mod determinism;
 mod registry;
