@@ -22,7 +22,8 @@ fn rollouts(c: &mut Criterion) {
     let best = [0.1296, 0.0];
     c.bench_function("toy rollout: initial point (11.5 s simulated)", |b| b.iter(|| evaluator.cost(black_box(&x0))));
     c.bench_function("toy rollout: optimized point (6.0 s simulated)", |b| b.iter(|| evaluator.cost(black_box(&best))));
-    let vectors: Vec<[f64; 2]> = (0..1000).map(|i| [(i as f64 * 0.618_034) % 1.0, (i as f64 * 0.414_214) % 1.0]).collect();
+    let vectors: Vec<[f64; 2]> =
+        (0..1000).map(|i| [(i as f64 * 0.618_034) % 1.0, (i as f64 * 0.414_214) % 1.0]).collect();
     c.bench_function("1000 evaluations of spread-out vectors", |b| {
         b.iter(|| vectors.iter().map(|v| evaluator.cost(black_box(v))).sum::<f64>())
     });
@@ -50,7 +51,13 @@ fn full_run(c: &mut Criterion) {
     let mut group = c.benchmark_group("optimization");
     group.sample_size(10);
     group.bench_function("run two_joint_swing (seed 1, 20000-evaluation budget)", |b| {
-        b.iter(|| optimize(&scenario, RunOptions { seed: Some(1), budget: None }, &mut History::default()).unwrap().result.best.cost)
+        b.iter(|| {
+            optimize(&scenario, RunOptions { seed: Some(1), budget: None }, &mut History::default())
+                .unwrap()
+                .result
+                .best
+                .cost
+        })
     });
     group.finish();
 }

@@ -28,10 +28,9 @@ impl CostTermConfig for JointTravelConfig {
 
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
         let names: Vec<&str> = ctx.joints.iter().map(|j| j.name.as_str()).collect();
-        let index = names
-            .iter()
-            .position(|n| *n == self.joint)
-            .ok_or_else(|| BuildError::new("joint", format!("no joint `{}`; the linkage has {}", self.joint, names.join(", "))))?;
+        let index = names.iter().position(|n| *n == self.joint).ok_or_else(|| {
+            BuildError::new("joint", format!("no joint `{}`; the linkage has {}", self.joint, names.join(", ")))
+        })?;
         Ok(Box::new(JointTravel { index }))
     }
 }
@@ -66,12 +65,19 @@ inventory::submit! {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/two_joint_swing.toml"))?;
-    let text = base.replacen("[optimizer]", "[[costs]]\ntype = \"joint_travel\"\nweight = 0.01\njoint = \"stick\"\n\n[optimizer]", 1);
+    let text = base.replacen(
+        "[optimizer]",
+        "[[costs]]\ntype = \"joint_travel\"\nweight = 0.01\njoint = \"stick\"\n\n[optimizer]",
+        1,
+    );
     let scenario = hexopt::scenario_from_toml(&text, std::path::Path::new("joint_travel_example.toml"))?;
     let mut evaluator = scenario.evaluator();
     for (label, v) in [("stick pulled fully in", [0.13, 0.0]), ("stick kept at -90 deg", [0.13, 0.5])] {
         let e = evaluator.evaluate(&v);
-        println!("{label}: time {:.3} s, stick travel {:.1} deg, cost {:.4}", e.time_s, e.terms["joint_travel"], e.cost);
+        println!(
+            "{label}: time {:.3} s, stick travel {:.1} deg, cost {:.4}",
+            e.time_s, e.terms["joint_travel"], e.cost
+        );
     }
     Ok(())
 }

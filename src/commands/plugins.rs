@@ -47,7 +47,11 @@ pub fn plugins_markdown() -> String {
     for kind in registry::PluginKind::ALL {
         out.push_str(&format!("\n## {} — `[{}]`\n", kind.trait_name(), kind.table()));
         for d in registry::plugins().into_iter().filter(|d| d.kind == kind) {
-            let header = if kind == registry::PluginKind::CostTerm { "[[costs]]".to_string() } else { format!("[{}]", kind.table()) };
+            let header = if kind == registry::PluginKind::CostTerm {
+                "[[costs]]".to_string()
+            } else {
+                format!("[{}]", kind.table())
+            };
             out.push_str(&format!("\n### `{}`\n\n{}.\n\n```toml\n{header}\n{}```\n", d.name, d.summary, d.example));
         }
     }

@@ -44,7 +44,14 @@ pub fn minimize(
         let report = optimizer.step(problem, rng);
         steps += 1;
         let spent = problem.evaluations() - before;
-        let record = StepRecord::from_report(steps, &report, problem.best().1, spent, problem.evaluations());
+        let record = StepRecord::from_report(
+            steps,
+            &report,
+            optimizer.metrics(),
+            problem.best().1,
+            spent,
+            problem.evaluations(),
+        );
         observer.on_step(&record);
     };
     observer.on_end(termination);

@@ -24,11 +24,21 @@ pub struct StepRecord {
     pub evaluations: usize,
     /// Cost evaluations so far.
     pub total_evaluations: usize,
+    /// The optimizer's own metrics of the step, where it has any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<serde_json::Value>,
 }
 
 impl StepRecord {
-    /// Builds the record of step `step` from the optimizer's report.
-    pub fn from_report(step: usize, report: &StepReport, best: f64, evaluations: usize, total: usize) -> Self {
+    /// Builds the record of step `step` from the optimizer's report and metrics.
+    pub fn from_report(
+        step: usize,
+        report: &StepReport,
+        metrics: Option<&dyn erased_serde::Serialize>,
+        best: f64,
+        evaluations: usize,
+        total: usize,
+    ) -> Self {
         StepRecord {
             step,
             run: report.run,
@@ -38,6 +48,8 @@ impl StepRecord {
             accepted: report.accepted,
             evaluations,
             total_evaluations: total,
+            // Metrics are plain numbers and names; one that cannot be serialized is left out.
+            metrics: metrics.and_then(|m| serde_json::to_value(m).ok()),
         }
     }
 }

@@ -50,6 +50,12 @@ pub trait Optimizer: Send {
 
     /// `Some` once the optimizer has finished on its own.
     fn termination(&self) -> Option<Termination>;
+
+    /// The optimizer's own metrics of its last step (annealing: σ of the accepted costs, the
+    /// acceptance ratio; simplex: the operation), recorded in the history as they serialize.
+    fn metrics(&self) -> Option<&dyn erased_serde::Serialize> {
+        None
+    }
 }
 
 /// Scenario configuration of an optimizer (`[optimizer]`).

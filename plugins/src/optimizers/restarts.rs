@@ -109,4 +109,10 @@ impl Optimizer for Restarts {
     fn termination(&self) -> Option<Termination> {
         if self.run >= self.inners.len() { self.last } else { None }
     }
+
+    /// The metrics of the run that made the last step.
+    fn metrics(&self) -> Option<&dyn erased_serde::Serialize> {
+        let run = if self.started { self.run } else { self.run.saturating_sub(1) };
+        self.inners.get(run).and_then(|inner| inner.metrics())
+    }
 }

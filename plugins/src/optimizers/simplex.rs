@@ -56,7 +56,14 @@ impl SimplexConfig {
         } else {
             Coefficients { reflect: 1.0, expand: 2.0, contract: 0.5, shrink: 0.5 }
         };
-        Simplex { config: self.clone(), coefficients, vertices: Vec::new(), costs: Vec::new(), termination: None }
+        Simplex {
+            config: self.clone(),
+            coefficients,
+            vertices: Vec::new(),
+            costs: Vec::new(),
+            termination: None,
+            metrics: SimplexMetrics::default(),
+        }
     }
 }
 
@@ -85,6 +92,18 @@ pub struct Simplex {
     vertices: Vec<Vec<f64>>,
     costs: Vec<f64>,
     termination: Option<Termination>,
+    metrics: SimplexMetrics,
+}
+
+/// What one simplex iteration did, recorded in the history.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct SimplexMetrics {
+    /// `reflect`, `expand`, `contract` or `shrink`.
+    pub operation: &'static str,
+    /// Largest distance of a vertex from the best one (max norm, unit box).
+    pub x_spread: f64,
+    /// Largest cost difference from the best vertex.
+    pub f_spread: f64,
 }
 
 /// `a + t·(b − a)`, clipped into the unit box.
@@ -100,20 +119,26 @@ impl Simplex {
         self.costs = idx.iter().map(|&i| self.costs[i]).collect();
     }
 
-    fn converged(&self) -> bool {
+    /// The largest vertex distance and cost difference from the best vertex.
+    fn spreads(&self) -> (f64, f64) {
         let best = &self.vertices[0];
         let x_spread =
             self.vertices[1..].iter().flat_map(|v| v.iter().zip(best).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
         let f_spread = self.costs[1..].iter().map(|f| (f - self.costs[0]).abs()).fold(0.0, f64::max);
-        x_spread <= self.config.xatol && f_spread <= self.config.fatol
+        (x_spread, f_spread)
+    }
+
+    /// What the last iteration did.
+    pub fn last_metrics(&self) -> &SimplexMetrics {
+        &self.metrics
     }
 
     fn report(&self, accepted: usize) -> StepReport {
         StepReport { temperature: None, current: self.costs[0], best: self.costs[0], accepted, run: 0 }
     }
 
-    /// One Nelder–Mead iteration; returns the number of accepted points (0 for a shrink).
-    fn iterate(&mut self, problem: &mut Problem<'_>) -> usize {
+    /// One Nelder–Mead iteration; returns the operation that ended it.
+    fn iterate(&mut self, problem: &mut Problem<'_>) -> &'static str {
         let n = self.vertices.len() - 1;
         let c = self.coefficients;
         let centroid: Vec<f64> =
@@ -121,19 +146,23 @@ impl Simplex {
         let worst = self.vertices[n].clone();
         let reflected = along(&centroid, &worst, -c.reflect);
         let f_reflected = problem.evaluate(&reflected);
-        let (point, cost) = if f_reflected < self.costs[0] {
+        let (point, cost, operation) = if f_reflected < self.costs[0] {
             if problem.exhausted() {
-                (reflected, f_reflected)
+                (reflected, f_reflected, "reflect")
             } else {
                 let expanded = along(&centroid, &reflected, c.expand);
                 let f_expanded = problem.evaluate(&expanded);
-                if f_expanded < f_reflected { (expanded, f_expanded) } else { (reflected, f_reflected) }
+                if f_expanded < f_reflected {
+                    (expanded, f_expanded, "expand")
+                } else {
+                    (reflected, f_reflected, "reflect")
+                }
             }
         } else if f_reflected < self.costs[n - 1] {
-            (reflected, f_reflected)
+            (reflected, f_reflected, "reflect")
         } else {
             if problem.exhausted() {
-                return 0;
+                return "none";
             }
             let (contracted, limit) = if f_reflected < self.costs[n] {
                 (along(&centroid, &reflected, c.contract), f_reflected)
@@ -142,15 +171,15 @@ impl Simplex {
             };
             let f_contracted = problem.evaluate(&contracted);
             if f_contracted <= limit {
-                (contracted, f_contracted)
+                (contracted, f_contracted, "contract")
             } else {
                 self.shrink(problem);
-                return 0;
+                return "shrink";
             }
         };
         self.vertices[n] = point;
         self.costs[n] = cost;
-        1
+        operation
     }
 
     fn shrink(&mut self, problem: &mut Problem<'_>) {
@@ -191,16 +220,22 @@ impl Optimizer for Simplex {
             self.termination = Some(Termination::Converged);
             return self.report(0);
         }
-        let accepted = self.iterate(problem);
+        let operation = self.iterate(problem);
         self.order();
-        if self.converged() {
+        let (x_spread, f_spread) = self.spreads();
+        self.metrics = SimplexMetrics { operation, x_spread, f_spread };
+        if x_spread <= self.config.xatol && f_spread <= self.config.fatol {
             self.termination = Some(Termination::Converged);
         }
-        self.report(accepted)
+        self.report(usize::from(matches!(operation, "reflect" | "expand" | "contract")))
     }
 
     fn termination(&self) -> Option<Termination> {
         self.termination
+    }
+
+    fn metrics(&self) -> Option<&dyn erased_serde::Serialize> {
+        Some(&self.metrics)
     }
 }
 

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 pub use moves::MoveSet;
 pub use schedule::{hrsv_next_temperature, standard_deviation, white_start_temperature};
 
-use super::simplex::{Simplex, SimplexConfig};
+use super::simplex::{Simplex, SimplexConfig, SimplexMetrics};
 
 register_plugin!(
     Optimizer,
@@ -118,6 +118,8 @@ impl AnnealingConfig {
             candidate: Vec::new(),
             accepted_costs: Vec::new(),
             phase: Phase::Annealing,
+            metrics: AnnealingMetrics::default(),
+            polish_metrics: None,
         }
     }
 }
@@ -144,6 +146,20 @@ impl OptimizerConfig for AnnealingConfig {
     }
 }
 
+/// What one annealing step measured, recorded in the history.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct AnnealingMetrics {
+    /// Standard deviation of the costs accepted at the temperature (HRSV's σ).
+    pub sigma: f64,
+    /// Accepted moves over tried moves at the temperature.
+    pub acceptance_ratio: f64,
+    /// The next temperature.
+    pub next_temperature: f64,
+    /// Half-width of local moves at the temperature (unit box), with `moves = "local"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub local_step: Option<f64>,
+}
+
 enum Phase {
     Annealing,
     Polishing { simplex: Box<Simplex>, outer_limit: Option<usize>, finished: Termination },
@@ -165,6 +181,8 @@ pub struct Annealing {
     candidate: Vec<f64>,
     accepted_costs: Vec<f64>,
     phase: Phase,
+    metrics: AnnealingMetrics,
+    polish_metrics: Option<SimplexMetrics>,
 }
 
 impl Annealing {
@@ -182,8 +200,8 @@ impl Annealing {
         f
     }
 
-    /// One temperature: moves until quasi-equilibrium; returns the accepted count.
-    fn anneal_one_temperature(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> usize {
+    /// One temperature: moves until quasi-equilibrium; returns the accepted and tried counts.
+    fn anneal_one_temperature(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> (usize, usize) {
         let accept_target = self.config.accepts_per_dimension * self.dimension;
         let move_target = self.config.moves_per_dimension * self.dimension;
         self.accepted_costs.clear();
@@ -201,7 +219,7 @@ impl Annealing {
                 accepted += 1;
             }
         }
-        accepted
+        (accepted, tries)
     }
 
     /// Steady state, frozen, or still going. Steady state: neither the current cost nor the best
@@ -241,6 +259,7 @@ impl Optimizer for Annealing {
     /// itself starts from `x0`.
     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng) {
         self.phase = Phase::Annealing;
+        self.polish_metrics = None;
         self.current = x0.to_vec();
         self.candidate = x0.to_vec();
         self.current_cost = self.evaluate_candidate(problem);
@@ -267,10 +286,17 @@ impl Optimizer for Annealing {
         match &mut self.phase {
             Phase::Annealing => {
                 let temperature = self.temperature;
-                let accepted = self.anneal_one_temperature(problem, rng);
+                let local_step = (self.config.moves == MoveSet::Local).then(|| self.local_radius());
+                let (accepted, tries) = self.anneal_one_temperature(problem, rng);
                 let sigma = standard_deviation(&self.accepted_costs);
                 let c = &self.config;
                 self.temperature = hrsv_next_temperature(self.temperature, sigma, c.cooling, c.min_cooling_factor);
+                self.metrics = AnnealingMetrics {
+                    sigma,
+                    acceptance_ratio: accepted as f64 / tries.max(1) as f64,
+                    next_temperature: self.temperature,
+                    local_step,
+                };
                 if let Some(finished) = self.finished() {
                     self.phase = if self.config.polish && !problem.exhausted() {
                         let limit = problem.evaluations() + self.config.polish_budget;
@@ -287,6 +313,7 @@ impl Optimizer for Annealing {
             }
             Phase::Polishing { simplex, outer_limit, finished } => {
                 let report = simplex.step(problem, rng);
+                self.polish_metrics = Some(simplex.last_metrics().clone());
                 if report.best < self.best_cost {
                     self.best_cost = report.best;
                     self.current_cost = report.best;
@@ -305,6 +332,14 @@ impl Optimizer for Annealing {
         match self.phase {
             Phase::Done(t) => Some(t),
             _ => None,
+        }
+    }
+
+    /// The annealing metrics of the last temperature, or the simplex's during the polish.
+    fn metrics(&self) -> Option<&dyn erased_serde::Serialize> {
+        match &self.polish_metrics {
+            Some(m) => Some(m),
+            None => Some(&self.metrics),
         }
     }
 }
