@@ -1,6 +1,6 @@
 //! The task: where the machine starts, where it must go, and how close counts as there.
 
-use super::Joint;
+use super::{Joint, Obstacle};
 
 /// A point-to-point task in joint space, in SI units.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,6 +14,8 @@ pub struct Task {
     pub goal_tolerance: Vec<f64>,
     /// Simulated time after which a rollout that has not reached the goal stops, s.
     pub horizon: f64,
+    /// Fixed obstacles in the workspace.
+    pub obstacles: Vec<Obstacle>,
 }
 
 impl Task {

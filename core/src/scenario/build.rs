@@ -9,7 +9,7 @@ use crate::error::{BuildError, HexoptError};
 use crate::evaluate::{CostFunction, Evaluator};
 use crate::model::{Joint, Task};
 use crate::simulate::Machine;
-use crate::traits::{BuildContext, LinkageModel, Optimizer, SearchSpace};
+use crate::traits::{ActuatorInfo, BuildContext, LinkageModel, Optimizer, SearchSpace};
 
 /// A scenario ready to run.
 pub struct Scenario {
@@ -23,6 +23,8 @@ pub struct Scenario {
     pub linkage: Arc<dyn LinkageModel>,
     /// The search space.
     pub search: Arc<dyn SearchSpace>,
+    /// The actuator model's name and channels.
+    pub actuator: ActuatorInfo,
 }
 
 impl Scenario {
@@ -55,9 +57,12 @@ impl Scenario {
         if file.costs.is_empty() {
             return Err(BuildError::new("costs", "needs at least one [[costs]] table"));
         }
-        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref() };
+        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
+        let actuator = file.machine.actuator.build(&ctx).map_err(|e| e.within("machine.actuator"))?;
+        let actuator = ActuatorInfo { name: actuator.name().to_string(), channels: actuator.channels() };
+        let ctx = BuildContext { actuator: Some(&actuator), ..ctx };
         let search: Arc<dyn SearchSpace> = Arc::from(file.search.build(&ctx).map_err(|e| e.within("search"))?);
-        let scenario = Scenario { path: path.to_path_buf(), file, task, linkage, search };
+        let scenario = Scenario { path: path.to_path_buf(), file, task, linkage, search, actuator };
         scenario.machine()?;
         scenario.cost_function()?;
         scenario.optimizer()?;
@@ -75,7 +80,12 @@ impl Scenario {
     }
 
     fn context(&self) -> BuildContext<'_> {
-        BuildContext { joints: self.linkage.joints(), task: &self.task, linkage: self.linkage.as_ref() }
+        BuildContext {
+            joints: self.linkage.joints(),
+            task: &self.task,
+            linkage: self.linkage.as_ref(),
+            actuator: Some(&self.actuator),
+        }
     }
 
     /// A fresh machine model (actuator and controller keep per-rollout state).
@@ -173,7 +183,10 @@ fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Ta
     let start = to_si("task.start", &t.start)?;
     let goal = to_si("task.goal", &t.goal)?;
     let goal_tolerance = joints.iter().map(|j| j.from_display(t.goal_tolerance)).collect();
-    Ok(Task { start, goal, goal_tolerance, horizon: t.horizon })
+    for (i, obstacle) in t.obstacles.iter().enumerate() {
+        obstacle.check().map_err(|m| BuildError::new(format!("task.obstacles[{i}]"), m))?;
+    }
+    Ok(Task { start, goal, goal_tolerance, horizon: t.horizon, obstacles: t.obstacles.clone() })
 }
 
 /// A limit shown without the noise of a degree–radian round trip.

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::Obstacle;
+
 use crate::traits::{
     ActuatorConfig, ControllerConfig, CostTermConfig, LinkageConfig, OptimizerConfig, SearchSpaceConfig,
 };
@@ -68,6 +70,9 @@ pub struct TaskSection {
     /// Simulated time after which a rollout stops, s.
     #[serde(default = "default_horizon")]
     pub horizon: f64,
+    /// Fixed obstacles (`[[task.obstacles]]` with `shape = "box"` or `"sphere"`), m.
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
 }
 
 fn default_budget() -> usize {

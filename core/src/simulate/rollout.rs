@@ -37,6 +37,9 @@ pub struct Rollout {
     pub final_goal_excess: f64,
     /// The task's horizon, s.
     pub horizon: f64,
+    /// How far the command program's knots lay outside the workspace, m (see
+    /// `CommandProgram::infeasibility`).
+    pub infeasibility: f64,
 }
 
 impl Rollout {
@@ -80,5 +83,6 @@ impl Rollout {
         self.reached = false;
         self.time_to_goal = None;
         self.final_goal_excess = 0.0;
+        self.infeasibility = 0.0;
     }
 }

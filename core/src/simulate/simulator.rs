@@ -94,6 +94,7 @@ impl Simulator {
             check_finite(&self.state, joints)?;
         }
         self.rollout.final_goal_excess = task.goal_excess_display(joints, &self.state.q);
+        self.rollout.infeasibility = program.infeasibility();
         Ok(&self.rollout)
     }
 

@@ -107,7 +107,7 @@ fn machine(speed: f64) -> Machine {
 }
 
 fn task() -> Task {
-    Task { start: vec![0.0], goal: vec![1.0], goal_tolerance: vec![0.1], horizon: 5.0 }
+    Task { start: vec![0.0], goal: vec![1.0], goal_tolerance: vec![0.1], horizon: 5.0, obstacles: Vec::new() }
 }
 
 #[test]

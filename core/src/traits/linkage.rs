@@ -13,16 +13,36 @@ pub enum KinematicsError {
     /// This linkage has no inverse kinematics.
     #[error("linkage `{0}` has no inverse kinematics")]
     NotSupported(String),
-    /// No joint positions inside the limits put the tip there.
-    #[error("tip position ({x:.3}, {y:.3}, {z:.3}) m is out of reach")]
-    Unreachable {
-        /// Requested tip x, m.
-        x: f64,
-        /// Requested tip y, m.
-        y: f64,
-        /// Requested tip z, m.
-        z: f64,
+    /// The request has the wrong number of coordinates.
+    #[error("expected {expected} tip coordinates, got {got}")]
+    WrongLength {
+        /// The number of tip axes.
+        expected: usize,
+        /// The number given.
+        got: usize,
     },
+}
+
+/// One coordinate of the tip space that spatial knots live in (seed Sec 7.1.1, Fig. 23).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TipAxis {
+    /// Its name (`x`, `y`, `z`, `pitch`).
+    pub name: &'static str,
+    /// The smallest value in the workspace's bounding box (m or rad).
+    pub min: f64,
+    /// The largest value.
+    pub max: f64,
+}
+
+/// The joint positions inverse kinematics found for a tip request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkSolution {
+    /// Joint positions, inside the joint limits.
+    pub q: Vec<f64>,
+    /// Distance from the requested tip coordinates to those `q` reaches: 0 when the request is
+    /// reachable; otherwise `q` reaches the nearest reachable point, and this says how far off
+    /// the request was (m).
+    pub residual: f64,
 }
 
 /// The terms of the linkage's equation of motion at one state.
@@ -51,8 +71,21 @@ pub trait LinkageModel: Send + Sync {
     /// segment), for collision checks and drawings. Clears `out` first.
     fn link_points(&self, q: &[f64], out: &mut Vec<Point3<f64>>);
 
-    /// Joint positions that put the tip at `tip`; `hint` picks the branch closest to it.
-    fn inverse_kinematics(&self, _tip: &Point3<f64>, _hint: &[f64]) -> Result<Vec<f64>, KinematicsError> {
+    /// The tip coordinates that a spatial knot sets, with the workspace's bounding box; empty
+    /// for a linkage without inverse kinematics. A linkage with fewer degrees of freedom than
+    /// three names only the coordinates it controls (the two-joint arm: `x` and `z`).
+    fn tip_axes(&self) -> Vec<TipAxis> {
+        Vec::new()
+    }
+
+    /// The tip's coordinates along `tip_axes` at `q`, written into `out`.
+    fn tip_coordinates(&self, _q: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+    }
+
+    /// Joint positions that put the tip at `coordinates` (along `tip_axes`), or at the nearest
+    /// reachable point with the distance to it; `hint` picks the branch closest to it.
+    fn inverse_kinematics(&self, _coordinates: &[f64], _hint: &[f64]) -> Result<IkSolution, KinematicsError> {
         Err(KinematicsError::NotSupported(self.name().to_string()))
     }
 

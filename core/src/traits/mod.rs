@@ -14,6 +14,6 @@ mod search;
 pub use actuator::{ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorStep, CommandKind};
 pub use controller::{Controller, ControllerConfig};
 pub use cost::{CostContext, CostTerm, CostTermConfig};
-pub use linkage::{KinematicsError, LinkageConfig, LinkageDynamics, LinkageModel};
+pub use linkage::{IkSolution, KinematicsError, LinkageConfig, LinkageDynamics, LinkageModel, TipAxis};
 pub use optimizer::{Optimizer, OptimizerConfig, StepReport, Termination};
-pub use search::{BuildContext, CommandProgram, SearchSpace, SearchSpaceConfig};
+pub use search::{ActuatorInfo, BuildContext, CommandProgram, SearchSpace, SearchSpaceConfig};

@@ -2,7 +2,7 @@
 
 use crate::error::{BuildError, SimulationError};
 use crate::model::{Joint, MachineState, Task};
-use crate::traits::LinkageModel;
+use crate::traits::{ActuatorChannels, LinkageModel};
 
 /// What a plugin's `build` step may look at.
 pub struct BuildContext<'a> {
@@ -12,6 +12,17 @@ pub struct BuildContext<'a> {
     pub task: &'a Task,
     /// The linkage itself.
     pub linkage: &'a dyn LinkageModel,
+    /// The actuator model's name and channels; `None` while the actuator itself is built.
+    pub actuator: Option<&'a ActuatorInfo>,
+}
+
+/// What other plugins may know of the actuator model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActuatorInfo {
+    /// Its plugin name.
+    pub name: String,
+    /// Which quantities it reports.
+    pub channels: ActuatorChannels,
 }
 
 /// A stream of position targets, advanced by the simulation loop at every step.
@@ -20,6 +31,13 @@ pub trait CommandProgram {
     /// the program as the state allows. Returns `true` once the final target is active for
     /// every joint.
     fn update(&mut self, state: &MachineState, linkage: &dyn LinkageModel, target: &mut [f64]) -> bool;
+
+    /// How far the program's requested knots lay outside the workspace (m summed over knots;
+    /// 0 when every knot was reachable). Such knots are replaced by the nearest reachable point,
+    /// and the `kinematic_limit` cost term scores the distance (seed Eq. 9).
+    fn infeasibility(&self) -> f64 {
+        0.0
+    }
 }
 
 /// A search space over the unit box `[0, 1]^d`.

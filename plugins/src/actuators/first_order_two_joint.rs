@@ -162,8 +162,8 @@ mod tests {
 
     fn model(config: FirstOrderTwoJointConfig) -> (Box<dyn LinkageModel>, Box<dyn ActuatorModel>) {
         let linkage = TwoJointArmConfig::default().build().unwrap();
-        let task = Task { start: vec![0.0; 2], goal: vec![0.0; 2], goal_tolerance: vec![0.01; 2], horizon: 10.0 };
-        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref() };
+        let task = Task { start: vec![0.0; 2], goal: vec![0.0; 2], goal_tolerance: vec![0.01; 2], horizon: 10.0, obstacles: Vec::new() };
+        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
         let actuator = config.build(&ctx).unwrap();
         (linkage, actuator)
     }

@@ -1,7 +1,7 @@
 //! `two_joint_arm`: the seed's two-joint robot (Fig. 27: the excavator with boom and bucket
 //! fixed): swing about the vertical axis and stick in the swinging plane, kinematics only.
 
-use hexopt_core::traits::{LinkageConfig, LinkageModel};
+use hexopt_core::traits::{IkSolution, KinematicsError, LinkageConfig, LinkageModel, TipAxis};
 use hexopt_core::{BuildError, Joint};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -71,7 +71,7 @@ impl LinkageConfig for TwoJointArmConfig {
         if !self.boom_pivot.iter().all(|v| v.is_finite()) {
             return Err(BuildError::new("boom_pivot", "must be two finite numbers"));
         }
-        Ok(Box::new(TwoJointArm {
+        let mut arm = TwoJointArm {
             joints: vec![
                 Joint::revolute_deg("swing", self.swing_limits[0], self.swing_limits[1]),
                 Joint::revolute_deg("stick", self.stick_limits[0], self.stick_limits[1]),
@@ -80,7 +80,10 @@ impl LinkageConfig for TwoJointArmConfig {
             boom_length: self.boom_length,
             boom_angle: self.boom_angle.to_radians(),
             stick_length: self.stick_length,
-        }))
+            reach_range: [0.0; 2],
+        };
+        arm.reach_range = arm.reach_over_stick_range();
+        Ok(Box::new(arm))
     }
 }
 
@@ -91,9 +94,42 @@ pub struct TwoJointArm {
     boom_length: f64,
     boom_angle: f64,
     stick_length: f64,
+    /// Least and greatest horizontal reach of the tip over the stick's range, m.
+    reach_range: [f64; 2],
 }
 
 impl TwoJointArm {
+    /// Horizontal reach of the tip (from the swing axis) at stick angle `stick`, m.
+    fn reach(&self, stick: f64) -> f64 {
+        self.planar_points(stick)[3][0]
+    }
+
+    fn reach_over_stick_range(&self) -> [f64; 2] {
+        let stick = &self.joints[1];
+        (0..=1000).map(|i| self.reach(stick.from_unit(i as f64 / 1000.0))).fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| {
+            [lo.min(r), hi.max(r)]
+        })
+    }
+
+    /// The stick angle inside its limits whose reach is `reach`, closest to `hint`.
+    fn stick_for_reach(&self, reach: f64, hint: f64) -> Option<f64> {
+        let [r0, _] = self.boom_pivot;
+        let stick_pivot = r0 + self.boom_length * self.boom_angle.cos();
+        let c = (reach - stick_pivot) / self.stick_length;
+        if !(-1.0..=1.0).contains(&c) {
+            return None;
+        }
+        let a = c.acos();
+        let joint = &self.joints[1];
+        let tau = std::f64::consts::TAU;
+        [-self.boom_angle + a, -self.boom_angle - a]
+            .into_iter()
+            .flat_map(|s| [s - tau, s, s + tau])
+            .filter(|s| *s >= joint.min - 1e-12 && *s <= joint.max + 1e-12)
+            .map(|s| joint.clamp(s))
+            .min_by(|a, b| (a - hint).abs().total_cmp(&(b - hint).abs()))
+    }
+
     /// Points of the arm in its swinging plane, (reach, height): ground, boom pivot, stick
     /// pivot, tip.
     fn planar_points(&self, stick: f64) -> [[f64; 2]; 4] {
@@ -108,6 +144,31 @@ impl TwoJointArm {
     /// counter-clockwise seen from above, 0 along +x.
     fn to_world(swing: f64, [r, h]: [f64; 2]) -> Point3<f64> {
         Point3::new(r * swing.cos(), h, -r * swing.sin())
+    }
+
+    /// The swing angles worth trying for a tip request along (x, z): the one pointing at it
+    /// when it lies inside the swing limits, otherwise both limits.
+    fn swing_candidates(&self, x: f64, z: f64) -> Vec<f64> {
+        let joint = &self.joints[0];
+        let tau = std::f64::consts::TAU;
+        let heading = (-z).atan2(x);
+        match [heading - tau, heading, heading + tau].into_iter().find(|s| *s >= joint.min && *s <= joint.max) {
+            Some(s) => vec![s],
+            None => vec![joint.min, joint.max],
+        }
+    }
+
+    /// The joint positions along swing `swing` whose tip is nearest to (x, z), and that distance.
+    fn nearest_along(&self, swing: f64, x: f64, z: f64, hint: f64) -> (f64, f64) {
+        // The nearest point on the ray at this swing angle: the projection, clamped to the reach.
+        let reach = (x * swing.cos() - z * swing.sin()).clamp(self.reach_range[0], self.reach_range[1]);
+        let stick = self.stick_for_reach(reach, hint).unwrap_or_else(|| {
+            // Numerical edge of the range: the stick limit with the nearer reach.
+            let j = &self.joints[1];
+            if (self.reach(j.min) - reach).abs() <= (self.reach(j.max) - reach).abs() { j.min } else { j.max }
+        });
+        let tip = self.tip(&[swing, stick]);
+        (stick, (tip.x - x).hypot(tip.z - z))
     }
 }
 
@@ -128,6 +189,41 @@ impl LinkageModel for TwoJointArm {
         out.clear();
         out.extend(self.planar_points(q[1]).into_iter().map(|p| Self::to_world(q[0], p)));
     }
+
+    /// The arm has two degrees of freedom, so a spatial knot sets the tip's horizontal position
+    /// (x, z); its height follows from the stick. The box bounds the reachable ring segment.
+    fn tip_axes(&self) -> Vec<TipAxis> {
+        let swing = &self.joints[0];
+        let (mut x, mut z) = ([f64::INFINITY, f64::NEG_INFINITY], [f64::INFINITY, f64::NEG_INFINITY]);
+        for i in 0..=720 {
+            let s = swing.from_unit(i as f64 / 720.0);
+            for r in self.reach_range {
+                let (px, pz) = (r * s.cos(), -r * s.sin());
+                x = [x[0].min(px), x[1].max(px)];
+                z = [z[0].min(pz), z[1].max(pz)];
+            }
+        }
+        vec![TipAxis { name: "x", min: x[0], max: x[1] }, TipAxis { name: "z", min: z[0], max: z[1] }]
+    }
+
+    fn tip_coordinates(&self, q: &[f64], out: &mut Vec<f64>) {
+        let tip = self.tip(q);
+        out.clear();
+        out.extend([tip.x, tip.z]);
+    }
+
+    fn inverse_kinematics(&self, coordinates: &[f64], hint: &[f64]) -> Result<IkSolution, KinematicsError> {
+        let &[x, z] = coordinates else {
+            return Err(KinematicsError::WrongLength { expected: 2, got: coordinates.len() });
+        };
+        let (swing, (stick, residual)) = self
+            .swing_candidates(x, z)
+            .into_iter()
+            .map(|swing| (swing, self.nearest_along(swing, x, z, hint[1])))
+            .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
+            .expect("at least one candidate");
+        Ok(IkSolution { q: vec![swing, stick], residual })
+    }
 }
 
 #[cfg(test)]
@@ -143,6 +239,38 @@ mod tests {
         assert!(((a.x * a.x + a.z * a.z).sqrt() - (b.x * b.x + b.z * b.z).sqrt()).abs() < 1e-12);
         // A quarter turn counter-clockwise seen from above takes +x to -z.
         assert!(b.x.abs() < 1e-9 && b.z < 0.0 && a.x > 0.0);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn inverse_kinematics_round_trips_forward_kinematics(u in 0.0f64..=1.0, v in 0.0f64..=1.0) {
+            let arm = TwoJointArmConfig::default().build().unwrap();
+            let q = [arm.joints()[0].from_unit(u), arm.joints()[1].from_unit(v)];
+            let mut c = Vec::new();
+            arm.tip_coordinates(&q, &mut c);
+            let ik = arm.inverse_kinematics(&c, &[0.0, -1.5]).unwrap();
+            proptest::prop_assert!(ik.residual < 1e-9, "{}", ik.residual);
+            proptest::prop_assert!((ik.q[0] - q[0]).abs() < 1e-9 && (ik.q[1] - q[1]).abs() < 1e-9, "{:?} vs {:?}", ik.q, q);
+        }
+
+        #[test]
+        fn an_unreachable_request_gets_the_nearest_reachable_point(x in -12.0f64..12.0, z in -12.0f64..12.0) {
+            let arm = TwoJointArmConfig::default().build().unwrap();
+            let ik = arm.inverse_kinematics(&[x, z], &[0.0, -1.5]).unwrap();
+            for (q, j) in ik.q.iter().zip(arm.joints()) {
+                proptest::prop_assert!(*q >= j.min - 1e-12 && *q <= j.max + 1e-12);
+            }
+            let tip = arm.tip(&ik.q);
+            proptest::prop_assert!(((tip.x - x).hypot(tip.z - z) - ik.residual).abs() < 1e-9);
+            // No sampled reachable point is nearer than the one returned.
+            for i in 0..=24 {
+                for k in 0..=12 {
+                    let q = [arm.joints()[0].from_unit(i as f64 / 24.0), arm.joints()[1].from_unit(k as f64 / 12.0)];
+                    let p = arm.tip(&q);
+                    proptest::prop_assert!((p.x - x).hypot(p.z - z) >= ik.residual - 1e-6);
+                }
+            }
+        }
     }
 
     #[test]

@@ -159,8 +159,9 @@ mod tests {
             goal: vec![std::f64::consts::PI, (-90f64).to_radians()],
             goal_tolerance: vec![2f64.to_radians(); 2],
             horizon: 20.0,
+            obstacles: Vec::new(),
         };
-        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref() };
+        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
         let space = JointKnotsConfig { knots, knot_tolerance: 2.0 }.build(&ctx).unwrap();
         (linkage, space)
     }
