@@ -33,6 +33,10 @@ enum Command {
         /// No progress bar and no summary.
         #[arg(long)]
         quiet: bool,
+        /// Also compute the task's time-optimal limit (grid spacing in deg) and report the best
+        /// time as a ratio to it.
+        #[arg(long, num_args = 0..=1, default_missing_value = "1.0")]
+        bound: Option<f64>,
     },
     /// Read search vectors from stdin (one per line) and write one cost per line.
     Eval {
@@ -56,6 +60,14 @@ enum Command {
         /// Output directory [default: results/<scenario name>].
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// The task's time-optimal limit, computed independently of the search (JSON on stdout).
+    Bound {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// Grid spacing of the dynamic program, deg.
+        #[arg(long, default_value_t = 0.5)]
+        resolution: f64,
     },
     /// Check scenario files: parse, build every plugin, evaluate the initial point.
     Validate {
@@ -86,9 +98,9 @@ fn main() -> ExitCode {
 fn execute(command: Command) -> Result<(), String> {
     let text = |e: HexoptError| e.to_string();
     match command {
-        Command::Run { scenario, out, seed, budget, quiet } => {
+        Command::Run { scenario, out, seed, budget, quiet, bound } => {
             let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
-            commands::run(&scenario, &RunCommand { out, seed, budget, quiet }).map_err(text)?;
+            commands::run(&scenario, &RunCommand { out, seed, budget, quiet, bound }).map_err(text)?;
         }
         Command::Eval { scenario, json } => {
             let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
@@ -106,6 +118,11 @@ fn execute(command: Command) -> Result<(), String> {
                 "goal not reached".into()
             };
             println!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
+        }
+        Command::Bound { scenario, resolution } => {
+            let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
+            let limit = commands::bound(&scenario, resolution).map_err(text)?;
+            println!("{}", serde_json::to_string_pretty(&limit).map_err(|e| e.to_string())?);
         }
         Command::Validate { scenarios } => {
             let mut failed = 0;

@@ -28,9 +28,19 @@ impl CostFunction {
         self.terms.iter().map(|(w, term)| w * term.evaluate(rollout, ctx)).sum()
     }
 
-    /// Each term's unweighted value, by name.
+    /// Each term's unweighted value, by name; a name used twice gets `#2`, `#3`, … in order.
     pub fn terms(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> BTreeMap<String, f64> {
-        self.terms.iter().map(|(_, term)| (term.name().to_string(), term.evaluate(rollout, ctx))).collect()
+        let mut values = BTreeMap::new();
+        for (_, term) in &self.terms {
+            let mut name = term.name().to_string();
+            let mut k = 1;
+            while values.contains_key(&name) {
+                k += 1;
+                name = format!("{}#{k}", term.name());
+            }
+            values.insert(name, term.evaluate(rollout, ctx));
+        }
+        values
     }
 }
 
@@ -135,7 +145,7 @@ impl Evaluator {
     }
 
     fn simulate(&mut self, v: &[f64]) -> Result<(), SimulationError> {
-        let mut program: Box<dyn CommandProgram> = self.search.decode(v)?;
+        let mut program: Box<dyn CommandProgram> = self.search.decode(v, self.machine.linkage.as_ref())?;
         self.simulator.run(&mut self.machine, program.as_mut(), &self.task)?;
         Ok(())
     }

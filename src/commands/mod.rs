@@ -1,11 +1,13 @@
 //! The commands of the `hexopt` binary (DESIGN.md's command-line contract).
 
+mod bound;
 mod eval;
 mod plugins;
 mod run;
 mod simulate;
 mod validate;
 
+pub use bound::bound;
 pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};
 pub use run::{RunCommand, run};

@@ -21,6 +21,9 @@ pub struct RunCommand {
     pub budget: Option<usize>,
     /// No progress bar and no summary.
     pub quiet: bool,
+    /// Also compute the task's time-optimal limit (at this grid spacing, display units) and
+    /// report the result as a ratio to it.
+    pub bound: Option<f64>,
 }
 
 struct Silent;
@@ -37,7 +40,10 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
     } else {
         optimize(scenario, options, &mut Silent)?
     };
-    let result = output.result;
+    let mut result = output.result;
+    if let Some(resolution) = command.bound {
+        result.time_optimal_s = Some(super::bound(scenario, resolution)?.time_s);
+    }
     write_outputs(scenario, &result, &dir)?;
     if !command.quiet {
         print_summary(&result, &dir);
@@ -95,6 +101,12 @@ fn print_summary(result: &RunResult, dir: &Path) {
         println!(
             "  best reaches the goal {:.1}% sooner than commanding it at once",
             100.0 * (1.0 - result.best.time_s / result.direct.time_s)
+        );
+    }
+    if let Some(limit) = result.time_optimal_s {
+        println!(
+            "  time-optimal limit {limit:.3} s: the best time is {:.3} times the limit",
+            result.best.time_s / limit
         );
     }
     println!(

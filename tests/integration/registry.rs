@@ -10,7 +10,11 @@ const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::Actuator, "first_order_two_joint"),
     (PluginKind::Controller, "position_target"),
     (PluginKind::SearchSpace, "joint_knots"),
+    (PluginKind::SearchSpace, "spatial_knots"),
+    (PluginKind::SearchSpace, "temporal"),
     (PluginKind::CostTerm, "time"),
+    (PluginKind::CostTerm, "energy"),
+    (PluginKind::CostTerm, "obstacle"),
     (PluginKind::CostTerm, "kinematic_limit"),
     (PluginKind::Optimizer, "simplex"),
     (PluginKind::Optimizer, "annealing"),
@@ -28,9 +32,11 @@ fn every_expected_plugin_is_registered() {
     assert_eq!(registry::plugins().len(), EXPECTED.len(), "a registered plugin is missing from EXPECTED");
 }
 
-/// The default scenario with the table of `kind` replaced by `example`.
+/// A shipped scenario with the table of `kind` replaced by `example`: the obstacle scenario for
+/// cost terms (it has obstacles to check), the default one otherwise.
 fn scenario_with(kind: PluginKind, example: &str) -> String {
-    let mut root: toml::Table = default_text().parse().unwrap();
+    let base = if kind == PluginKind::CostTerm { obstacle_text() } else { default_text() };
+    let mut root: toml::Table = base.parse().unwrap();
     let header = if kind == PluginKind::CostTerm { "[[costs]]" } else { &format!("[{}]", kind.table()) };
     let replacement: toml::Table = format!("{header}\n{example}").parse().unwrap_or_else(|e| panic!("{example}: {e}"));
     match kind.table().split_once('.') {
@@ -45,22 +51,46 @@ fn scenario_with(kind: PluginKind, example: &str) -> String {
     toml::to_string(&root).unwrap()
 }
 
+fn obstacle_text() -> String {
+    std::fs::read_to_string(super::support::scenarios_dir().join("two_joint_obstacle.toml")).unwrap()
+}
+
 #[test]
-fn every_example_table_loads_in_a_scenario_and_is_resolved_unchanged() {
+fn every_example_table_shows_every_option_at_its_default() {
     hexopt::plugins::link();
     for d in registry::plugins() {
         let text = scenario_with(d.kind, d.example);
-        let path = std::path::Path::new(d.name).with_extension("toml");
-        let scenario =
-            hexopt::scenario_from_toml(&text, &path).unwrap_or_else(|e| panic!("example of `{}`: {e}", d.name));
-        // The example spells out every option with its default: resolving it changes nothing.
-        let resolved: toml::Table = scenario.resolved_toml().unwrap().parse().unwrap();
+        // Parse the schema alone (no plugin is built): typetag, defaults and unknown keys.
+        let file: hexopt::core::ScenarioFile =
+            toml::from_str(&text).unwrap_or_else(|e| panic!("example of `{}`: {e}", d.name));
+        let resolved: toml::Table = toml::to_string(&file).unwrap().parse().unwrap();
         let given: toml::Table = text.parse().unwrap();
         let (r, g) = match d.kind.table().split_once('.') {
             Some((a, b)) => (&resolved[a][b], &given[a][b]),
             None => (&resolved[d.kind.table()], &given[d.kind.table()]),
         };
         assert_eq!(r, g, "the example of `{}` does not show every option with its default", d.name);
+    }
+}
+
+#[test]
+fn every_example_table_builds_in_a_scenario_it_applies_to() {
+    hexopt::plugins::link();
+    for d in registry::plugins() {
+        let text = scenario_with(d.kind, d.example);
+        let path = std::path::Path::new(d.name).with_extension("toml");
+        match (d.name, hexopt::scenario_from_toml(&text, &path)) {
+            (_, Ok(_)) if d.name != "energy" => {}
+            // The toy model reports no forces: the energy term must say so, naming the model.
+            ("energy", Err(e)) => {
+                let e = e.to_string();
+                assert!(
+                    e.contains("at `costs[0].type`") && e.contains("`first_order_two_joint`") && e.contains("forces"),
+                    "{e}"
+                );
+            }
+            (name, result) => panic!("example of `{name}`: {:?}", result.err()),
+        }
     }
 }
 

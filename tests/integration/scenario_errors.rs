@@ -29,7 +29,7 @@ fn unknown_keys_are_errors_at_every_level() {
     assert_mentions(&error_for("horizon = 20.0", "horizon = 20.0\nhorizont = 3"), &["at `task.horizont`", "`horizon`"]);
     assert_mentions(
         &error_for("knots = 1", "knotz = 1"),
-        &["at `search.knotz`", "expected `knots` or `knot_tolerance`"],
+        &["at `search.knotz`", "unknown field `knotz`", "`knots`", "`knot_tolerance`"],
     );
     assert_mentions(
         &error_for("polish = true", "polish = true\npolsh = 3"),

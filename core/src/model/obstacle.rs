@@ -38,7 +38,9 @@ impl Obstacle {
                 if min.iter().chain(max).all(|v| v.is_finite()) && min.iter().zip(max).all(|(a, b)| a < b) {
                     Ok(())
                 } else {
-                    Err(format!("a box needs finite corners with min < max on every axis, got min {min:?}, max {max:?}"))
+                    Err(format!(
+                        "a box needs finite corners with min < max on every axis, got min {min:?}, max {max:?}"
+                    ))
                 }
             }
             Obstacle::Sphere { center, radius, .. } => {
@@ -65,34 +67,21 @@ impl Obstacle {
     }
 
     /// The least signed distance of any point of the segment a–b to the obstacle, m (negative:
-    /// the segment reaches that deep inside). The signed distance of a convex shape is convex
-    /// along a segment, so a golden-section search finds its minimum.
+    /// the segment reaches that deep inside).
     pub fn segment_distance(&self, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
-        if let Obstacle::Sphere { center, radius, .. } = self {
-            let c = Point3::from(*center);
-            let ab = b - a;
-            let t = if ab.norm_squared() > 0.0 { ((c - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
-            return (a + ab * t - c).norm() - radius;
-        }
-        let f = |t: f64| self.signed_distance(&(a + (b - a) * t));
-        let ratio = (5f64.sqrt() - 1.0) / 2.0;
-        let (mut lo, mut hi) = (0.0, 1.0);
-        let (mut x1, mut x2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
-        let (mut f1, mut f2) = (f(x1), f(x2));
-        for _ in 0..60 {
-            if f1 <= f2 {
-                hi = x2;
-                (x2, f2) = (x1, f1);
-                x1 = hi - ratio * (hi - lo);
-                f1 = f(x1);
-            } else {
-                lo = x1;
-                (x1, f1) = (x2, f2);
-                x2 = lo + ratio * (hi - lo);
-                f2 = f(x2);
+        match self {
+            Obstacle::Sphere { center, radius, .. } => {
+                let c = Point3::from(*center);
+                let ab = b - a;
+                let t =
+                    if ab.norm_squared() > 0.0 { ((c - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+                (a + ab * t - c).norm() - radius
             }
+            Obstacle::Box { min, max, .. } => match box_penetration(min, max, a, b) {
+                Some(depth) => -depth,
+                None => box_distance(min, max, a, b),
+            },
         }
-        f(0.0).min(f(1.0)).min(f1).min(f2)
     }
 
     /// The obstacle's name, or its shape when it has none.
@@ -104,6 +93,96 @@ impl Obstacle {
             Obstacle::Sphere { .. } => "sphere",
         }
     }
+}
+
+/// The distance between segment a–b and the box [min, max], for a segment that does not enter
+/// it. Its square is Σ over axes of the excess outside the box's slab, squared: piecewise
+/// quadratic in the segment parameter, with pieces between the parameters at which the segment
+/// crosses a face plane, so the minimum is a piece's vertex or one of its ends.
+fn box_distance(min: &[f64; 3], max: &[f64; 3], a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    let d = b - a;
+    let mut cuts = vec![0.0, 1.0];
+    for i in 0..3 {
+        if d[i].abs() > 1e-15 {
+            cuts.extend([(min[i] - a[i]) / d[i], (max[i] - a[i]) / d[i]].into_iter().filter(|t| *t > 0.0 && *t < 1.0));
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+    let squared = |t: f64| {
+        (0..3)
+            .map(|i| {
+                let p = a[i] + t * d[i];
+                (min[i] - p).max(p - max[i]).max(0.0).powi(2)
+            })
+            .sum::<f64>()
+    };
+    let mut least = f64::INFINITY;
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0], w[1]);
+        let mid = 0.5 * (lo + hi);
+        // On this piece each axis is below its slab, above it, or inside (no term).
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..3 {
+            let p = a[i] + mid * d[i];
+            let bound = if p < min[i] {
+                min[i]
+            } else if p > max[i] {
+                max[i]
+            } else {
+                continue;
+            };
+            num -= (a[i] - bound) * d[i];
+            den += d[i] * d[i];
+        }
+        let vertex = if den > 0.0 { (num / den).clamp(lo, hi) } else { lo };
+        least = least.min(squared(lo)).min(squared(hi)).min(squared(vertex));
+    }
+    least.sqrt()
+}
+
+/// How deep segment a–b reaches into the box [min, max] (distance from its deepest point to
+/// the nearest face), or `None` when it does not enter the box. Inside, the depth is the least of
+/// the three face distances, each a tent-shaped function of the segment parameter, so its
+/// maximum lies where the segment enters or leaves, at a tent's peak, or where two tents cross:
+/// a handful of candidates, evaluated exactly.
+fn box_penetration(min: &[f64; 3], max: &[f64; 3], a: &Point3<f64>, b: &Point3<f64>) -> Option<f64> {
+    let d = b - a;
+    // Slab clipping: the parameter interval inside the box.
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for i in 0..3 {
+        if d[i].abs() < 1e-15 {
+            if a[i] < min[i] || a[i] > max[i] {
+                return None;
+            }
+        } else {
+            let (u, v) = ((min[i] - a[i]) / d[i], (max[i] - a[i]) / d[i]);
+            t0 = t0.max(u.min(v));
+            t1 = t1.min(u.max(v));
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let centre = [0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1]), 0.5 * (min[2] + max[2])];
+    let half = [0.5 * (max[0] - min[0]), 0.5 * (max[1] - min[1]), 0.5 * (max[2] - min[2])];
+    let depth = |t: f64| (0..3).map(|i| half[i] - (a[i] + t * d[i] - centre[i]).abs()).fold(f64::INFINITY, f64::min);
+    let mut candidates = vec![t0, t1];
+    for i in 0..3 {
+        if d[i].abs() > 1e-15 {
+            candidates.push((centre[i] - a[i]) / d[i]);
+        }
+        for j in (i + 1)..3 {
+            // half_i − s_i·(a_i + t·d_i − c_i) = half_j − s_j·(a_j + t·d_j − c_j), signs s = ±1.
+            for (si, sj) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                let slope = si * d[i] - sj * d[j];
+                if slope.abs() > 1e-15 {
+                    let rhs = half[i] - half[j] - si * (a[i] - centre[i]) + sj * (a[j] - centre[j]);
+                    candidates.push(rhs / slope);
+                }
+            }
+        }
+    }
+    Some(candidates.into_iter().filter(|t| (t0..=t1).contains(t)).map(depth).fold(0.0, f64::max))
 }
 
 #[cfg(test)]

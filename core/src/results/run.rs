@@ -51,6 +51,9 @@ pub struct RunResult {
     pub direct: Evaluation,
     /// One record per optimizer step.
     pub history: Vec<StepRecord>,
+    /// The task's time-optimal limit (s), where it was computed (`hexopt run --bound`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_optimal_s: Option<f64>,
 }
 
 /// A finished optimization: the record and the optimizer's outcome.
@@ -106,6 +109,7 @@ pub fn optimize(
         best: evaluator.evaluate(&outcome.best_x),
         direct: evaluator.evaluate_direct(),
         history: history.records,
+        time_optimal_s: None,
     };
     Ok(RunOutput { result, outcome })
 }

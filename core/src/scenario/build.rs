@@ -9,7 +9,7 @@ use crate::error::{BuildError, HexoptError};
 use crate::evaluate::{CostFunction, Evaluator};
 use crate::model::{Joint, Task};
 use crate::simulate::Machine;
-use crate::traits::{ActuatorInfo, BuildContext, LinkageModel, Optimizer, SearchSpace};
+use crate::traits::{ActuatorInfo, BuildContext, LinkageModel, Optimizer, SearchSpace, TimeOptimalLimit};
 
 /// A scenario ready to run.
 pub struct Scenario {
@@ -125,6 +125,19 @@ impl Scenario {
             self.file.machine.time_step,
             self.file.failure_cost,
         )
+    }
+
+    /// The task's time-optimal limit at grid spacing `resolution` (display units), where the
+    /// actuator model can compute one.
+    pub fn time_optimal_limit(&self, resolution: f64) -> Result<Option<TimeOptimalLimit>, HexoptError> {
+        match self.file.machine.actuator.time_optimal_limit(&self.context(), resolution) {
+            None => Ok(None),
+            Some(Ok(limit)) => Ok(Some(limit)),
+            Some(Err(e)) => {
+                let e = e.within("machine.actuator");
+                Err(HexoptError::Scenario { file: self.path.clone(), key: e.key, message: e.message })
+            }
+        }
     }
 
     /// The resolved scenario as TOML, every default written out.

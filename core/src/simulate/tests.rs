@@ -86,7 +86,7 @@ impl SearchSpace for NoSearch {
     fn initial_point(&self) -> Vec<f64> {
         Vec::new()
     }
-    fn decode(&self, _v: &[f64]) -> Result<Box<dyn CommandProgram>, SimulationError> {
+    fn decode(&self, _v: &[f64], _linkage: &dyn LinkageModel) -> Result<Box<dyn CommandProgram>, SimulationError> {
         Ok(Box::new(GoalProgram::new(&[1.0])))
     }
 }

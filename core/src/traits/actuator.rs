@@ -66,9 +66,35 @@ pub trait ActuatorModel: Send {
     ) -> Result<(), SimulationError>;
 }
 
+/// The least time in which any command program could do a task, computed by a method
+/// independent of the search, for models simple enough to solve (the toy model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeOptimalLimit {
+    /// The least time to the goal, s.
+    pub time_s: f64,
+    /// The time the optimal feedback takes when simulated, s: a motion that achieves the limit.
+    pub policy_time_s: f64,
+    /// How it was computed.
+    pub method: String,
+    /// Grid spacing, display units.
+    pub resolution: f64,
+    /// The optimal motion: rows of t (s) and each joint (display units).
+    pub path: Vec<Vec<f64>>,
+}
+
 /// Scenario configuration of an actuator model (`[machine.actuator]`).
 #[typetag::serde(tag = "type")]
 pub trait ActuatorConfig: std::fmt::Debug + Send + Sync {
     /// Checks the values against the linkage and task, and builds the model.
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError>;
+
+    /// The task's time-optimal limit at grid spacing `resolution` (display units), where this
+    /// model can compute one; `None` where it cannot.
+    fn time_optimal_limit(
+        &self,
+        _ctx: &BuildContext<'_>,
+        _resolution: f64,
+    ) -> Option<Result<TimeOptimalLimit, BuildError>> {
+        None
+    }
 }

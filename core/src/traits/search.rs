@@ -54,8 +54,9 @@ pub trait SearchSpace: Send + Sync {
     /// The unoptimized starting point of the search.
     fn initial_point(&self) -> Vec<f64>;
 
-    /// The command program that a point of the unit box stands for.
-    fn decode(&self, v: &[f64]) -> Result<Box<dyn CommandProgram>, SimulationError>;
+    /// The command program that a point of the unit box stands for, on `linkage` (the one the
+    /// space was built for; spatial spaces need its inverse kinematics).
+    fn decode(&self, v: &[f64], linkage: &dyn LinkageModel) -> Result<Box<dyn CommandProgram>, SimulationError>;
 }
 
 /// Scenario configuration of a search space (`[search]`).

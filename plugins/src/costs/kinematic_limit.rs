@@ -1,8 +1,9 @@
 //! `kinematic_limit`: the seed's kinematic limit factor K (Eq. 9): 1 when the path leaves the
-//! workspace, 0 otherwise. The workspace is the joint limits (positions and commanded targets)
-//! and, optionally, the ground under the tip. `mode = "depth"` grades it instead by the
-//! deepest violation (display units for joints, m for the ground), so that an optimizer sees
-//! which way is out.
+//! workspace, 0 otherwise. The workspace is the joint limits (positions and commanded targets),
+//! the reachable set of spatial knots (a knot outside it is replaced by the nearest reachable
+//! point, and the distance counts) and, optionally, the ground under the tip. `mode = "depth"`
+//! grades it instead by the deepest violation (display units for joints, m for knots and the
+//! ground), so that an optimizer sees which way is out.
 
 use hexopt_core::error::BuildError;
 use hexopt_core::simulate::Rollout;
@@ -12,7 +13,7 @@ use serde::{Deserialize, Serialize};
 register_plugin!(
     CostTerm,
     "kinematic_limit",
-    "Seed Eq. 9: 1 when the path leaves the joint limits or goes below the ground (or the depth of it)",
+    "Seed Eq. 9: 1 when the path leaves the workspace (joint limits, unreachable knots, ground), or how far",
     r#"type = "kinematic_limit"
 weight = 1.0
 mode = "indicator"      # "indicator" (seed Eq. 9: 0 or 1) or "depth" (deepest violation)
@@ -83,6 +84,7 @@ impl KinematicLimit {
                 worst = worst.max(joint.to_display(outside));
             }
         }
+        worst = worst.max(rollout.infeasibility);
         if let Some(ground) = self.ground_height {
             for k in 0..rollout.len() {
                 let tip = ctx.linkage.tip(rollout.q_at(k));

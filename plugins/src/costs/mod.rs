@@ -1,6 +1,8 @@
 //! `CostTerm` plugins (seed Sec 7.2, Eq. 7–10).
 
+pub mod energy;
 pub mod kinematic_limit;
+pub mod obstacle;
 pub mod time;
 
 fn default_weight() -> f64 {

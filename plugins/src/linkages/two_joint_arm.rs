@@ -77,11 +77,13 @@ impl LinkageConfig for TwoJointArmConfig {
                 Joint::revolute_deg("stick", self.stick_limits[0], self.stick_limits[1]),
             ],
             boom_pivot: self.boom_pivot,
-            boom_length: self.boom_length,
             boom_angle: self.boom_angle.to_radians(),
             stick_length: self.stick_length,
             reach_range: [0.0; 2],
+            stick_pivot: [0.0; 2],
         };
+        let (sin, cos) = arm.boom_angle.sin_cos();
+        arm.stick_pivot = [self.boom_pivot[0] + self.boom_length * cos, self.boom_pivot[1] + self.boom_length * sin];
         arm.reach_range = arm.reach_over_stick_range();
         Ok(Box::new(arm))
     }
@@ -91,11 +93,12 @@ impl LinkageConfig for TwoJointArmConfig {
 pub struct TwoJointArm {
     joints: Vec<Joint>,
     boom_pivot: [f64; 2],
-    boom_length: f64,
     boom_angle: f64,
     stick_length: f64,
     /// Least and greatest horizontal reach of the tip over the stick's range, m.
     reach_range: [f64; 2],
+    /// The stick pivot (reach, height), m: fixed, since the boom is.
+    stick_pivot: [f64; 2],
 }
 
 impl TwoJointArm {
@@ -106,16 +109,14 @@ impl TwoJointArm {
 
     fn reach_over_stick_range(&self) -> [f64; 2] {
         let stick = &self.joints[1];
-        (0..=1000).map(|i| self.reach(stick.from_unit(i as f64 / 1000.0))).fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| {
-            [lo.min(r), hi.max(r)]
-        })
+        (0..=1000)
+            .map(|i| self.reach(stick.from_unit(i as f64 / 1000.0)))
+            .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| [lo.min(r), hi.max(r)])
     }
 
     /// The stick angle inside its limits whose reach is `reach`, closest to `hint`.
     fn stick_for_reach(&self, reach: f64, hint: f64) -> Option<f64> {
-        let [r0, _] = self.boom_pivot;
-        let stick_pivot = r0 + self.boom_length * self.boom_angle.cos();
-        let c = (reach - stick_pivot) / self.stick_length;
+        let c = (reach - self.stick_pivot[0]) / self.stick_length;
         if !(-1.0..=1.0).contains(&c) {
             return None;
         }
@@ -134,16 +135,16 @@ impl TwoJointArm {
     /// pivot, tip.
     fn planar_points(&self, stick: f64) -> [[f64; 2]; 4] {
         let [r0, h0] = self.boom_pivot;
-        let (r1, h1) = (r0 + self.boom_length * self.boom_angle.cos(), h0 + self.boom_length * self.boom_angle.sin());
-        let a = self.boom_angle + stick;
-        let (r2, h2) = (r1 + self.stick_length * a.cos(), h1 + self.stick_length * a.sin());
-        [[0.0, 0.0], [r0, h0], [r1, h1], [r2, h2]]
+        let [r1, h1] = self.stick_pivot;
+        let (sin, cos) = (self.boom_angle + stick).sin_cos();
+        [[0.0, 0.0], [r0, h0], [r1, h1], [r1 + self.stick_length * cos, h1 + self.stick_length * sin]]
     }
 
     /// The world point of a planar (reach, height) point for swing angle `swing`: y up, swing
     /// counter-clockwise seen from above, 0 along +x.
     fn to_world(swing: f64, [r, h]: [f64; 2]) -> Point3<f64> {
-        Point3::new(r * swing.cos(), h, -r * swing.sin())
+        let (sin, cos) = swing.sin_cos();
+        Point3::new(r * cos, h, -r * sin)
     }
 
     /// The swing angles worth trying for a tip request along (x, z): the one pointing at it

@@ -2,11 +2,14 @@
 //! knots, each a position of every joint in unit-box coordinates (0 = the joint's minimum,
 //! 1 = its maximum). Each joint advances through its knots on its own: it moves on to its next
 //! knot once it is within the knot tolerance of the current one, and to the goal after the last.
+//! With `tolerance_range` set, each knot's tolerance for each joint is a search coordinate too.
 
 use hexopt_core::error::{BuildError, SimulationError};
 use hexopt_core::traits::{BuildContext, CommandProgram, LinkageModel, SearchSpace, SearchSpaceConfig};
 use hexopt_core::{Joint, MachineState};
 use serde::{Deserialize, Serialize};
+
+use super::unit_vector;
 
 register_plugin!(
     SearchSpace,
@@ -15,6 +18,8 @@ register_plugin!(
     r#"type = "joint_knots"
 knots = 1               # intermediate knots between start and goal
 knot_tolerance = 2.0    # deg (m for prismatic joints): a joint moves on within this of its knot
+# tolerance_range = [0.5, 45.0]  # deg; when set, each knot's tolerance per joint is searched too,
+#                                # starting from knot_tolerance
 "#
 );
 
@@ -26,11 +31,15 @@ pub struct JointKnotsConfig {
     pub knots: usize,
     /// Distance to a knot at which a joint moves on, display units.
     pub knot_tolerance: f64,
+    /// When set, the tolerance of each knot and joint is a search coordinate in this range
+    /// (display units), starting from `knot_tolerance`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance_range: Option<[f64; 2]>,
 }
 
 impl Default for JointKnotsConfig {
     fn default() -> Self {
-        JointKnotsConfig { knots: 1, knot_tolerance: 2.0 }
+        JointKnotsConfig { knots: 1, knot_tolerance: 2.0, tolerance_range: None }
     }
 }
 
@@ -42,10 +51,14 @@ impl SearchSpaceConfig for JointKnotsConfig {
             return Err(BuildError::new("knots", format!("must be at most 1000, got {}", self.knots)));
         }
         BuildError::check_positive("knot_tolerance", self.knot_tolerance)?;
+        if let Some(range) = self.tolerance_range {
+            unit_vector::check_range("tolerance_range", range, true)?;
+        }
         Ok(Box::new(JointKnots {
             knots: self.knots,
             joints: ctx.joints.to_vec(),
-            tolerance: ctx.joints.iter().map(|j| j.from_display(self.knot_tolerance)).collect(),
+            tolerance: self.knot_tolerance,
+            tolerance_range: self.tolerance_range,
             start: ctx.task.start.clone(),
             goal: ctx.task.goal.clone(),
         }))
@@ -56,7 +69,9 @@ impl SearchSpaceConfig for JointKnotsConfig {
 pub struct JointKnots {
     knots: usize,
     joints: Vec<Joint>,
-    tolerance: Vec<f64>,
+    /// Knot tolerance, display units (the initial one when searched).
+    tolerance: f64,
+    tolerance_range: Option<[f64; 2]>,
     start: Vec<f64>,
     goal: Vec<f64>,
 }
@@ -67,48 +82,55 @@ impl SearchSpace for JointKnots {
     }
 
     fn dimension(&self) -> usize {
-        self.knots * self.joints.len()
+        let per_knot = if self.tolerance_range.is_some() { 2 } else { 1 };
+        per_knot * self.knots * self.joints.len()
     }
 
     fn coordinate_names(&self) -> Vec<String> {
-        (1..=self.knots).flat_map(|k| self.joints.iter().map(move |j| format!("knot{k}.{}", j.name))).collect()
+        let names = |what: &'static str| {
+            (1..=self.knots).flat_map(move |k| self.joints.iter().map(move |j| format!("knot{k}.{}{what}", j.name)))
+        };
+        let mut all: Vec<String> = names("").collect();
+        if self.tolerance_range.is_some() {
+            all.extend(names("_tolerance"));
+        }
+        all
     }
 
-    /// The knots evenly spaced on the straight joint-space line from start to goal.
+    /// The knots evenly spaced on the straight joint-space line from start to goal, with the
+    /// configured tolerance.
     fn initial_point(&self) -> Vec<f64> {
-        (1..=self.knots)
+        let mut v: Vec<f64> = (1..=self.knots)
             .flat_map(|k| {
                 let s = k as f64 / (self.knots + 1) as f64;
                 self.joints.iter().enumerate().map(move |(j, joint)| {
                     joint.to_unit(self.start[j] + s * (self.goal[j] - self.start[j])).clamp(0.0, 1.0)
                 })
             })
-            .collect()
+            .collect();
+        if let Some(range) = self.tolerance_range {
+            v.extend(std::iter::repeat_n(unit_vector::unscale(self.tolerance, range), self.knots * self.joints.len()));
+        }
+        v
     }
 
-    fn decode(&self, v: &[f64]) -> Result<Box<dyn CommandProgram>, SimulationError> {
+    fn decode(&self, v: &[f64], _linkage: &dyn LinkageModel) -> Result<Box<dyn CommandProgram>, SimulationError> {
+        unit_vector::check(self.name(), v, self.dimension())?;
         let n = self.joints.len();
-        if v.len() != self.dimension() {
-            return Err(SimulationError::Decode {
-                search: self.name().into(),
-                reason: format!("expected {} coordinates, got {}", self.dimension(), v.len()),
-            });
-        }
-        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !(0.0..=1.0).contains(*x)) {
-            return Err(SimulationError::Decode {
-                search: self.name().into(),
-                reason: format!("coordinate {i} = {x} is outside [0, 1]"),
-            });
-        }
-        let mut targets: Vec<f64> = v.iter().enumerate().map(|(i, &u)| self.joints[i % n].from_unit(u)).collect();
+        let positions = self.knots * n;
+        let mut targets: Vec<f64> =
+            v[..positions].iter().enumerate().map(|(i, &u)| self.joints[i % n].from_unit(u)).collect();
         targets.extend_from_slice(&self.goal);
-        Ok(Box::new(KnotProgram {
-            joints: n,
-            knots: self.knots,
-            targets,
-            tolerance: self.tolerance.clone(),
-            next: vec![0; n],
-        }))
+        let tolerance = (0..positions)
+            .map(|i| {
+                let display = match self.tolerance_range {
+                    Some(range) => unit_vector::scale(v[positions + i], range),
+                    None => self.tolerance,
+                };
+                self.joints[i % n].from_display(display)
+            })
+            .collect();
+        Ok(Box::new(KnotProgram { joints: n, knots: self.knots, targets, tolerance, next: vec![0; n] }))
     }
 }
 
@@ -118,6 +140,7 @@ pub struct KnotProgram {
     knots: usize,
     /// `knots + 1` rows of joint targets (SI), the goal last.
     targets: Vec<f64>,
+    /// `knots` rows of per-joint tolerances (SI).
     tolerance: Vec<f64>,
     next: Vec<usize>,
 }
@@ -134,7 +157,9 @@ impl CommandProgram for KnotProgram {
         let mut all_final = true;
         for (j, target) in target.iter_mut().enumerate().take(self.joints) {
             let knot = |k: usize| self.targets[k * self.joints + j];
-            while self.next[j] < self.knots && (state.q[j] - knot(self.next[j])).abs() <= self.tolerance[j] {
+            while self.next[j] < self.knots
+                && (state.q[j] - knot(self.next[j])).abs() <= self.tolerance[self.next[j] * self.joints + j]
+            {
                 self.next[j] += 1;
             }
             *target = knot(self.next[j]);
@@ -162,7 +187,7 @@ mod tests {
             obstacles: Vec::new(),
         };
         let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
-        let space = JointKnotsConfig { knots, knot_tolerance: 2.0 }.build(&ctx).unwrap();
+        let space = JointKnotsConfig { knots, knot_tolerance: 2.0, tolerance_range: None }.build(&ctx).unwrap();
         (linkage, space)
     }
 
@@ -186,7 +211,7 @@ mod tests {
         let j = linkage.joints();
         let knot = |swing: f64, stick: f64| [j[0].to_unit(swing.to_radians()), j[1].to_unit(stick.to_radians())];
         let v: Vec<f64> = [knot(60.0, -140.0), knot(120.0, -50.0)].concat();
-        let mut program = space.decode(&v).unwrap();
+        let mut program = space.decode(&v, linkage.as_ref()).unwrap();
         let mut target = [0.0; 2];
         let deg = |a: f64, b: f64| MachineState { t: 0.0, q: vec![a.to_radians(), b.to_radians()], qd: vec![0.0; 2] };
 
@@ -205,10 +230,11 @@ mod tests {
 
     #[test]
     fn out_of_box_vectors_are_rejected_with_a_reason() {
-        let (_, space) = space(1);
-        assert!(matches!(space.decode(&[0.5, 1.5]), Err(SimulationError::Decode { .. })));
-        assert!(matches!(space.decode(&[0.5]), Err(SimulationError::Decode { .. })));
-        assert!(space.decode(&[0.5, f64::NAN]).is_err());
+        let (linkage, space) = space(1);
+        let l = linkage.as_ref();
+        assert!(matches!(space.decode(&[0.5, 1.5], l), Err(SimulationError::Decode { .. })));
+        assert!(matches!(space.decode(&[0.5], l), Err(SimulationError::Decode { .. })));
+        assert!(space.decode(&[0.5, f64::NAN], l).is_err());
     }
 
     proptest! {
@@ -216,7 +242,7 @@ mod tests {
         fn every_target_lies_inside_the_joint_limits(v in proptest::collection::vec(0.0f64..=1.0, 6), a in 0.0f64..1.0, b in 0.0f64..1.0) {
             let (linkage, space) = space(3);
             let j = linkage.joints();
-            let mut program = space.decode(&v).unwrap();
+            let mut program = space.decode(&v, linkage.as_ref()).unwrap();
             let mut target = [0.0; 2];
             let state = MachineState { t: 0.0, q: vec![j[0].from_unit(a), j[1].from_unit(b)], qd: vec![0.0; 2] };
             program.update(&state, linkage.as_ref(), &mut target);

@@ -12,9 +12,11 @@
 //! time constants.
 
 use hexopt_core::error::SimulationError;
-use hexopt_core::traits::{ActuatorConfig, ActuatorModel, ActuatorStep, BuildContext, CommandKind};
+use hexopt_core::traits::{ActuatorConfig, ActuatorModel, ActuatorStep, BuildContext, CommandKind, TimeOptimalLimit};
 use hexopt_core::{BuildError, Joint, MachineState};
 use serde::{Deserialize, Serialize};
+
+mod time_optimal;
 
 register_plugin!(
     Actuator,
@@ -83,12 +85,30 @@ impl ActuatorConfig for FirstOrderTwoJointConfig {
                 ),
             ));
         }
-        Ok(Box::new(FirstOrderTwoJoint {
-            config: self.clone(),
-            swing: ctx.joints[0].clone(),
-            stick: ctx.joints[1].clone(),
-            swing_speed_max: self.swing_speed_max.to_radians(),
+        Ok(Box::new(self.model(ctx.joints)))
+    }
+
+    fn time_optimal_limit(
+        &self,
+        ctx: &BuildContext<'_>,
+        resolution: f64,
+    ) -> Option<Result<TimeOptimalLimit, BuildError>> {
+        Some(self.build(ctx).and_then(|_| {
+            BuildError::check_range("resolution", resolution, 0.05, 10.0)?;
+            Ok(self.model(ctx.joints).time_optimal(ctx.task, resolution))
         }))
+    }
+}
+
+impl FirstOrderTwoJointConfig {
+    /// The run-time model for a (swing, stick) joint table (unchecked; see `build`).
+    pub fn model(&self, joints: &[Joint]) -> FirstOrderTwoJoint {
+        FirstOrderTwoJoint {
+            config: self.clone(),
+            swing: joints[0].clone(),
+            stick: joints[1].clone(),
+            swing_speed_max: self.swing_speed_max.to_radians(),
+        }
     }
 }
 
@@ -162,7 +182,13 @@ mod tests {
 
     fn model(config: FirstOrderTwoJointConfig) -> (Box<dyn LinkageModel>, Box<dyn ActuatorModel>) {
         let linkage = TwoJointArmConfig::default().build().unwrap();
-        let task = Task { start: vec![0.0; 2], goal: vec![0.0; 2], goal_tolerance: vec![0.01; 2], horizon: 10.0, obstacles: Vec::new() };
+        let task = Task {
+            start: vec![0.0; 2],
+            goal: vec![0.0; 2],
+            goal_tolerance: vec![0.01; 2],
+            horizon: 10.0,
+            obstacles: Vec::new(),
+        };
         let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
         let actuator = config.build(&ctx).unwrap();
         (linkage, actuator)
@@ -222,12 +248,7 @@ mod tests {
     #[test]
     fn time_constants_span_the_seeds_ranges() {
         let linkage = TwoJointArmConfig::default().build().unwrap();
-        let m = FirstOrderTwoJoint {
-            config: FirstOrderTwoJointConfig::default(),
-            swing: linkage.joints()[0].clone(),
-            stick: linkage.joints()[1].clone(),
-            swing_speed_max: 90f64.to_radians(),
-        };
+        let m = FirstOrderTwoJointConfig::default().model(linkage.joints());
         let (in_, out) = ((-150f64).to_radians(), (-30f64).to_radians());
         assert!((m.swing_tau(in_) - 1.0).abs() < 1e-12 && (m.swing_tau(out) - 2.0).abs() < 1e-12);
         let full = 90f64.to_radians();

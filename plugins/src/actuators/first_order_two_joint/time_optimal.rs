@@ -1,0 +1,227 @@
+//! The time-optimal limit of the toy task, by dynamic programming on the two-joint state,
+//! independent of any search space.
+//!
+//! The toy model is first order, so its state is the joint positions x = (θ, φ) and
+//! ẋ = f(x, u) with u = (θ_cmd, φ_cmd) any commands inside the joint limits. The least time to
+//! reach the goal set G (every joint within its tolerance) solves the minimum-time
+//! Hamilton–Jacobi–Bellman equation; it is computed with the semi-Lagrangian scheme
+//!
+//!   V(x) = min over u of [ h(x,u) + V(x + h(x,u)·f(x,u)) ],   V = 0 on G,
+//!
+//! on a grid of spacing Δ, where h(x,u) = Δ / max(|θ̇|, |φ̇|) moves about one cell, and V
+//! between grid points is bilinear. The commands tried per joint are its two limits (full speed
+//! either way), the goal, and holding still: the velocities are monotone in the commands, so a
+//! time-optimal command is at a limit, or holds, or settles on the goal. Gauss–Seidel sweeps in
+//! alternating directions repeat until V stops changing. As Δ shrinks V converges to the optimal
+//! time; the optimal feedback, simulated with the model's own exact-lag steps, gives a motion that
+//! achieves it (`policy_time_s`), so the two bracket the limit. The goal condition is the
+//! simulator's without "the final target is active", a relaxation: no command program of any
+//! search space can beat it.
+
+use hexopt_core::Task;
+use hexopt_core::traits::TimeOptimalLimit;
+
+use super::{FirstOrderTwoJoint, lag};
+
+struct Grid {
+    lo: [f64; 2],
+    step: f64,
+    n: [usize; 2],
+    v: Vec<f64>,
+}
+
+impl Grid {
+    fn at(&self, i: usize, j: usize) -> f64 {
+        self.v[i * self.n[1] + j]
+    }
+
+    /// Bilinear value at x, clamped into the grid.
+    fn value(&self, x: [f64; 2]) -> f64 {
+        let mut cell = [0usize; 2];
+        let mut frac = [0.0; 2];
+        for d in 0..2 {
+            let s = ((x[d] - self.lo[d]) / self.step).clamp(0.0, (self.n[d] - 1) as f64);
+            cell[d] = (s.floor() as usize).min(self.n[d] - 2);
+            frac[d] = s - cell[d] as f64;
+        }
+        let [i, j] = cell;
+        let [a, b] = frac;
+        (1.0 - a) * ((1.0 - b) * self.at(i, j) + b * self.at(i, j + 1))
+            + a * ((1.0 - b) * self.at(i + 1, j) + b * self.at(i + 1, j + 1))
+    }
+}
+
+impl FirstOrderTwoJoint {
+    /// Joint velocities at x under commands u (continuous time: the stick sees the swing
+    /// velocity these commands give).
+    fn velocity(&self, x: [f64; 2], u: [f64; 2]) -> [f64; 2] {
+        let swing_speed = (u[0] - x[0]) / self.swing_tau(x[1]);
+        [swing_speed, (u[1] - x[1]) / self.stick_tau(x[1], u[1], swing_speed)]
+    }
+
+    fn commands(&self, x: [f64; 2], goal: &[f64]) -> [[f64; 2]; 16] {
+        let levels = |joint: &hexopt_core::Joint, here: f64, goal: f64| [joint.min, joint.max, goal, here];
+        let (a, b) = (levels(&self.swing, x[0], goal[0]), levels(&self.stick, x[1], goal[1]));
+        std::array::from_fn(|k| [a[k / 4], b[k % 4]])
+    }
+
+    /// The best step from x: (time to go through it, the commands).
+    fn best_step(&self, grid: &Grid, x: [f64; 2], goal: &[f64]) -> (f64, [f64; 2]) {
+        let mut best = (f64::INFINITY, [x[0], x[1]]);
+        for u in self.commands(x, goal) {
+            let f = self.velocity(x, u);
+            let speed = f[0].abs().max(f[1].abs());
+            if speed < 1e-12 {
+                continue;
+            }
+            let h = grid.step / speed;
+            let value = h + grid.value([x[0] + h * f[0], x[1] + h * f[1]]);
+            if value < best.0 {
+                best = (value, u);
+            }
+        }
+        best
+    }
+
+    /// Solves for the least time from the task's start to its goal on a grid of `grid_deg`.
+    pub fn time_optimal(&self, task: &Task, grid_deg: f64) -> TimeOptimalLimit {
+        let step = grid_deg.to_radians();
+        let joints = [&self.swing, &self.stick];
+        let n = joints.map(|j| (j.range() / step).ceil() as usize + 1);
+        let lo = joints.map(|j| j.min);
+        let in_goal = |x: [f64; 2]| (0..2).all(|d| (x[d] - task.goal[d]).abs() <= task.goal_tolerance[d]);
+        let point = |i: usize, j: usize| {
+            [(lo[0] + i as f64 * step).min(joints[0].max), (lo[1] + j as f64 * step).min(joints[1].max)]
+        };
+        let far = 1e6;
+        let mut grid = Grid { lo, step, n, v: vec![far; n[0] * n[1]] };
+        for i in 0..n[0] {
+            for j in 0..n[1] {
+                if in_goal(point(i, j)) {
+                    grid.v[i * n[1] + j] = 0.0;
+                }
+            }
+        }
+        let mut sweeps = 0;
+        loop {
+            sweeps += 1;
+            let mut change: f64 = 0.0;
+            let (rev_i, rev_j) = (sweeps % 2 == 0, (sweeps / 2) % 2 == 0);
+            for ii in 0..n[0] {
+                let i = if rev_i { n[0] - 1 - ii } else { ii };
+                for jj in 0..n[1] {
+                    let j = if rev_j { n[1] - 1 - jj } else { jj };
+                    let x = point(i, j);
+                    if in_goal(x) {
+                        continue;
+                    }
+                    let (value, _) = self.best_step(&grid, x, &task.goal);
+                    let old = grid.v[i * n[1] + j];
+                    if value < old {
+                        change = change.max(old - value);
+                        grid.v[i * n[1] + j] = value;
+                    }
+                }
+            }
+            if change < 1e-9 || sweeps >= 5000 {
+                break;
+            }
+        }
+        let x0 = [task.start[0], task.start[1]];
+        let time_s = grid.value(x0);
+        let (policy_time_s, path) = self.follow_policy(&grid, x0, task);
+        TimeOptimalLimit {
+            time_s,
+            policy_time_s,
+            method: format!(
+                "dynamic programming (semi-Lagrangian, minimum-time HJB) on a {}x{} grid of {grid_deg} deg, {sweeps} sweeps",
+                n[0], n[1]
+            ),
+            resolution: grid_deg,
+            path,
+        }
+    }
+
+    /// Simulates the optimal feedback with 1 ms exact-lag steps until the goal set.
+    fn follow_policy(&self, grid: &Grid, x0: [f64; 2], task: &Task) -> (f64, Vec<Vec<f64>>) {
+        let dt = 1e-3;
+        let (mut x, mut swing_speed, mut t) = (x0, 0.0, 0.0);
+        let mut path = vec![vec![0.0, x[0].to_degrees(), x[1].to_degrees()]];
+        let in_goal = |x: [f64; 2]| (0..2).all(|d| (x[d] - task.goal[d]).abs() <= task.goal_tolerance[d]);
+        let mut steps = 0usize;
+        while !in_goal(x) && t < task.horizon {
+            let (_, u) = self.best_step(grid, x, &task.goal);
+            let tau_sw = self.swing_tau(x[1]);
+            let tau_st = self.stick_tau(x[1], u[1], swing_speed);
+            let (swing, speed) = lag(x[0], u[0], tau_sw, dt);
+            let (stick, _) = lag(x[1], u[1], tau_st, dt);
+            (x, swing_speed) = ([swing, stick], speed);
+            t += dt;
+            steps += 1;
+            if steps % 10 == 0 {
+                path.push(vec![t, x[0].to_degrees(), x[1].to_degrees()]);
+            }
+        }
+        path.push(vec![t, x[0].to_degrees(), x[1].to_degrees()]);
+        (t, path)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actuators::first_order_two_joint::FirstOrderTwoJointConfig;
+    use crate::linkages::two_joint_arm::TwoJointArmConfig;
+    use hexopt_core::traits::LinkageConfig;
+
+    fn toy_task() -> Task {
+        Task {
+            start: vec![0.0, (-90f64).to_radians()],
+            goal: vec![std::f64::consts::PI, (-90f64).to_radians()],
+            goal_tolerance: vec![2f64.to_radians(); 2],
+            horizon: 20.0,
+            obstacles: Vec::new(),
+        }
+    }
+
+    fn model() -> FirstOrderTwoJoint {
+        let linkage = TwoJointArmConfig::default().build().unwrap();
+        FirstOrderTwoJointConfig::default().model(linkage.joints())
+    }
+
+    #[test]
+    fn without_coupling_the_limit_is_the_closed_form_time_of_a_full_command() {
+        // With constant time constants the optimum commands the swing to its limit (210°) all
+        // the way: 178° of 210° takes τ·ln(210/32) with τ = 1.5 s.
+        let task = toy_task();
+        let config = FirstOrderTwoJointConfig {
+            swing_tau_stick_in: 1.5,
+            swing_tau_stick_out: 1.5,
+            stick_tau_coupling: 0.0,
+            ..Default::default()
+        };
+        let linkage = TwoJointArmConfig::default().build().unwrap();
+        let m = config.model(linkage.joints());
+        let exact = 1.5 * (210.0f64 / 32.0).ln();
+        let r = m.time_optimal(&task, 1.0);
+        assert!((r.time_s - exact).abs() < 0.02 * exact, "{} vs {exact}", r.time_s);
+        assert!((r.policy_time_s - exact).abs() < 0.01 * exact, "{} vs {exact}", r.policy_time_s);
+    }
+
+    #[test]
+    fn the_limit_converges_as_the_grid_is_refined_and_the_policy_achieves_it() {
+        let task = toy_task();
+        let m = model();
+        let coarse = m.time_optimal(&task, 2.0);
+        let fine = m.time_optimal(&task, 1.0);
+        assert!((coarse.time_s - fine.time_s).abs() < 0.03 * fine.time_s, "{} vs {}", coarse.time_s, fine.time_s);
+        assert!(
+            (fine.policy_time_s - fine.time_s).abs() < 0.03 * fine.time_s,
+            "{} vs {}",
+            fine.policy_time_s,
+            fine.time_s
+        );
+        // Pulling the stick in beats swinging with it at −90° and a full command (τ_sw = 1.5 s).
+        assert!(fine.time_s < 1.5 * (210.0f64 / 32.0).ln());
+    }
+}

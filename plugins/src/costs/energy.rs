@@ -1,0 +1,132 @@
+//! `energy`: the seed's energy term (Eq. 7), E = Σ over actuators of ∫ F dx, from the forces
+//! and displacements the actuator model reports. By default only positive work counts (a
+//! hydraulic machine does not recover the energy of a lowered load); `mode = "signed"` is the
+//! plain integral, `"absolute"` counts every joule moved either way.
+
+use hexopt_core::error::BuildError;
+use hexopt_core::simulate::Rollout;
+use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    CostTerm,
+    "energy",
+    "Seed Eq. 7: work of the actuators, sum of the integral of F dx, J (needs actuator forces)",
+    r#"type = "energy"
+weight = 1.0
+mode = "positive"   # "positive" (work done by the actuators), "signed" or "absolute"
+"#
+);
+
+/// Which work counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WorkMode {
+    /// Only work done by the actuators (F·dx > 0).
+    Positive,
+    /// ∫ F dx as it is.
+    Signed,
+    /// ∫ |F dx|.
+    Absolute,
+}
+
+/// Configuration of the energy term.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnergyConfig {
+    /// Weight λ_energy, per J.
+    #[serde(default = "super::default_weight")]
+    pub weight: f64,
+    /// Which work counts.
+    #[serde(default = "default_mode")]
+    pub mode: WorkMode,
+}
+
+fn default_mode() -> WorkMode {
+    WorkMode::Positive
+}
+
+#[typetag::serde(name = "energy")]
+impl CostTermConfig for EnergyConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+        let actuator =
+            ctx.actuator.ok_or_else(|| BuildError::new("type", "the energy term needs the actuator model"))?;
+        if !(actuator.channels.force && actuator.channels.displacement) {
+            return Err(BuildError::new(
+                "type",
+                format!(
+                    "the energy term needs actuator forces and displacements, and actuator model `{}` reports none; \
+                     use an actuator model that does, or remove this term",
+                    actuator.name
+                ),
+            ));
+        }
+        Ok(Box::new(Energy { mode: self.mode }))
+    }
+}
+
+/// The energy term at run time.
+pub struct Energy {
+    mode: WorkMode,
+}
+
+impl Energy {
+    /// Work of the rollout's actuators, J.
+    pub fn work(&self, rollout: &Rollout) -> f64 {
+        let n = rollout.joints;
+        let mut total = 0.0;
+        for k in 1..rollout.len() {
+            for j in 0..n {
+                let (a, b) = ((k - 1) * n + j, k * n + j);
+                // Trapezoidal force over the step.
+                let w =
+                    0.5 * (rollout.force[a] + rollout.force[b]) * (rollout.displacement[b] - rollout.displacement[a]);
+                total += match self.mode {
+                    WorkMode::Positive => w.max(0.0),
+                    WorkMode::Signed => w,
+                    WorkMode::Absolute => w.abs(),
+                };
+            }
+        }
+        total
+    }
+}
+
+impl CostTerm for Energy {
+    fn name(&self) -> &str {
+        "energy"
+    }
+
+    fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
+        self.work(rollout)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hexopt_core::traits::ActuatorChannels;
+
+    /// One actuator pushing 1000 N over 0.5 m, then pulled back 0.5 m by the same force.
+    fn rollout() -> Rollout {
+        Rollout {
+            joints: 1,
+            t: vec![0.0, 1.0, 2.0],
+            force: vec![1000.0, 1000.0, 1000.0],
+            displacement: vec![0.0, 0.5, 0.0],
+            channels: ActuatorChannels { force: true, displacement: true },
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn work_is_force_times_displacement_by_mode() {
+        assert!((Energy { mode: WorkMode::Positive }.work(&rollout()) - 500.0).abs() < 1e-9);
+        assert!(Energy { mode: WorkMode::Signed }.work(&rollout()).abs() < 1e-9);
+        assert!((Energy { mode: WorkMode::Absolute }.work(&rollout()) - 1000.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,35 @@
+//! What every search space checks first: a vector of the right length inside the unit box.
+
+use hexopt_core::error::SimulationError;
+
+/// `Ok` when `v` has `dimension` coordinates, each in [0, 1].
+pub fn check(search: &str, v: &[f64], dimension: usize) -> Result<(), SimulationError> {
+    let reject = |reason: String| Err(SimulationError::Decode { search: search.into(), reason });
+    if v.len() != dimension {
+        return reject(format!("expected {dimension} coordinates, got {}", v.len()));
+    }
+    match v.iter().enumerate().find(|(_, x)| !(0.0..=1.0).contains(*x)) {
+        Some((i, x)) => reject(format!("coordinate {i} = {x} is outside [0, 1]")),
+        None => Ok(()),
+    }
+}
+
+/// `lo + u·(hi − lo)`.
+pub fn scale(u: f64, [lo, hi]: [f64; 2]) -> f64 {
+    lo + u * (hi - lo)
+}
+
+/// The unit coordinate of `x` in `[lo, hi]`, clamped into [0, 1].
+pub fn unscale(x: f64, [lo, hi]: [f64; 2]) -> f64 {
+    ((x - lo) / (hi - lo)).clamp(0.0, 1.0)
+}
+
+/// Checks a configured `[min, max]` range: finite, `0 < min < max` when `positive`.
+pub fn check_range(key: &str, [lo, hi]: [f64; 2], positive: bool) -> Result<(), hexopt_core::BuildError> {
+    if lo.is_finite() && hi.is_finite() && lo < hi && (!positive || lo > 0.0) {
+        Ok(())
+    } else {
+        let need = if positive { "0 < min < max" } else { "min < max" };
+        Err(hexopt_core::BuildError::new(key, format!("must be [min, max] with {need}, got [{lo}, {hi}]")))
+    }
+}
