@@ -12,12 +12,18 @@ pub use hexopt_plugins as plugins;
 
 use std::path::Path;
 
+use hexopt_core::scenario::Override;
 use hexopt_core::{HexoptError, Scenario};
 
 /// Loads a scenario file, with every plugin linked in.
 pub fn load_scenario(path: &Path) -> Result<Scenario, HexoptError> {
+    load_scenario_with(path, &[])
+}
+
+/// Loads a scenario file with `--set key=value` overrides, with every plugin linked in.
+pub fn load_scenario_with(path: &Path, overrides: &[Override]) -> Result<Scenario, HexoptError> {
     hexopt_plugins::link();
-    Scenario::load(path)
+    Scenario::load_with(path, overrides)
 }
 
 /// Parses a scenario from text, reporting errors against `path`, with every plugin linked in.

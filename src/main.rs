@@ -4,8 +4,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use hexopt::commands::{self, EvalOptions, RunCommand, SimulateCommand};
+use hexopt::commands::{self, EvalOptions, KnotStudy, RunCommand, SimulateCommand};
 use hexopt_core::HexoptError;
+use hexopt_core::scenario::Override;
 
 /// Optimal motions for power-limited hydraulic robots.
 #[derive(Parser)]
@@ -13,6 +14,10 @@ use hexopt_core::HexoptError;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Override a scenario value before it is checked: `--set search.knots=3`,
+    /// `--set optimizer.inner.cooling=0.5`, `--set 'search={ type = "temporal" }'` (TOML values).
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -75,6 +80,11 @@ enum Command {
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
     },
+    /// Studies over a scenario.
+    Study {
+        #[command(subcommand)]
+        study: Study,
+    },
     /// List the registered plugins, or show one plugin's example table.
     Plugins {
         /// A plugin's name.
@@ -85,8 +95,41 @@ enum Command {
     },
 }
 
+/// The studies.
+#[derive(Subcommand)]
+enum Study {
+    /// Optimize for each knot count (seed Fig. 32 and 33): CSV, JSON and two SVG plots.
+    Knots {
+        /// The scenario file (its search space's `knots`, or `steps`, is varied).
+        scenario: PathBuf,
+        /// First knot count.
+        #[arg(long, default_value_t = 1)]
+        from: usize,
+        /// Last knot count.
+        #[arg(long, default_value_t = 25)]
+        to: usize,
+        /// Seed of every optimization.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Evaluation budget of every optimization.
+        #[arg(long)]
+        budget: Option<usize>,
+        /// Output directory [default: results/<scenario name>/knot_study].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
 fn main() -> ExitCode {
-    match execute(Cli::parse().command) {
+    let cli = Cli::parse();
+    let overrides = match cli.set.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>() {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    match execute(cli.command, &overrides) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("error: {message}");
@@ -95,21 +138,22 @@ fn main() -> ExitCode {
     }
 }
 
-fn execute(command: Command) -> Result<(), String> {
+fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
     let text = |e: HexoptError| e.to_string();
+    let load = |path: &std::path::Path| hexopt::load_scenario_with(path, overrides).map_err(text);
     match command {
         Command::Run { scenario, out, seed, budget, quiet, bound } => {
-            let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
+            let scenario = load(&scenario)?;
             commands::run(&scenario, &RunCommand { out, seed, budget, quiet, bound }).map_err(text)?;
         }
         Command::Eval { scenario, json } => {
-            let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
+            let scenario = load(&scenario)?;
             let stdin = std::io::stdin().lock();
             let stdout = std::io::stdout().lock();
             commands::eval(&scenario, EvalOptions { json }, stdin, stdout).map_err(text)?;
         }
         Command::Simulate { scenario, vector, direct, out } => {
-            let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
+            let scenario = load(&scenario)?;
             let (evaluation, dir) =
                 commands::simulate(&scenario, &SimulateCommand { vector, direct, out }).map_err(text)?;
             let time = if evaluation.reached {
@@ -120,13 +164,13 @@ fn execute(command: Command) -> Result<(), String> {
             println!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
         Command::Bound { scenario, resolution } => {
-            let scenario = hexopt::load_scenario(&scenario).map_err(text)?;
+            let scenario = load(&scenario)?;
             let limit = commands::bound(&scenario, resolution).map_err(text)?;
             println!("{}", serde_json::to_string_pretty(&limit).map_err(|e| e.to_string())?);
         }
         Command::Validate { scenarios } => {
             let mut failed = 0;
-            for line in commands::validate(&scenarios) {
+            for line in commands::validate(&scenarios, overrides) {
                 match line {
                     Ok(ok) => println!("{ok}"),
                     Err(e) => {
@@ -138,6 +182,24 @@ fn execute(command: Command) -> Result<(), String> {
             if failed > 0 {
                 return Err(format!("{failed} of {} scenario files are invalid", scenarios.len()));
             }
+        }
+        Command::Study { study: Study::Knots { scenario, from, to, seed, budget, out } } => {
+            let study = KnotStudy { scenario, overrides: overrides.to_vec(), from, to, seed, budget, out };
+            let (_, law, dir) = commands::knot_study(&study, |r| {
+                eprintln!(
+                    "knots {:>3}: best {:.4} ({}), {} evaluations in {:.2} s",
+                    r.knots,
+                    r.cost,
+                    if r.reached { format!("{:.3} s", r.time_s) } else { "not reached".into() },
+                    r.evaluations,
+                    r.wall_s
+                )
+            })
+            .map_err(text)?;
+            if let Some(law) = law {
+                println!("computation time ~ {:.4} * L^{:.2}", law.factor, law.exponent);
+            }
+            println!("study in {}", dir.display());
         }
         Command::Plugins { markdown: true, .. } => print!("{}", commands::plugins_markdown()),
         Command::Plugins { name, .. } => print!("{}", commands::plugins(name.as_deref())?),

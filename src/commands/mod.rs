@@ -5,6 +5,7 @@ mod eval;
 mod plugins;
 mod run;
 mod simulate;
+mod study;
 mod validate;
 
 pub use bound::bound;
@@ -12,6 +13,7 @@ pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};
 pub use run::{RunCommand, run};
 pub use simulate::{SimulateCommand, simulate};
+pub use study::{KnotStudy, PowerLaw, StudyRow, knot_study};
 pub use validate::validate;
 
 use std::path::{Path, PathBuf};

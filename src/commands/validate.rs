@@ -3,13 +3,14 @@
 use std::path::Path;
 
 use hexopt_core::HexoptError;
+use hexopt_core::scenario::Override;
 
-/// Checks each file; returns one line per file, `Ok` for the good ones.
-pub fn validate(paths: &[impl AsRef<Path>]) -> Vec<Result<String, HexoptError>> {
+/// Checks each file with `overrides` applied; returns one line per file, `Ok` for the good ones.
+pub fn validate(paths: &[impl AsRef<Path>], overrides: &[Override]) -> Vec<Result<String, HexoptError>> {
     paths
         .iter()
         .map(|path| {
-            let scenario = crate::load_scenario(path.as_ref())?;
+            let scenario = crate::load_scenario_with(path.as_ref(), overrides)?;
             let mut evaluator = scenario.evaluator();
             let x0 = evaluator.search().initial_point();
             let initial = evaluator.evaluate(&x0);

@@ -4,7 +4,9 @@
 mod chart;
 mod history;
 mod paths;
+mod study;
 
 pub use chart::{Series, Style};
 pub use history::plot_history;
 pub use paths::{Motion, plot_joint_paths};
+pub use study::plot_knot_study;

@@ -6,5 +6,6 @@ mod determinism;
 mod registry;
 mod scenario_errors;
 mod scenario_matrix;
+mod search_spaces;
 mod support;
 mod toy_task;

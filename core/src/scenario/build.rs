@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::overrides::{self, Override};
 use super::{ScenarioFile, load};
 use crate::error::{BuildError, HexoptError};
 use crate::evaluate::{CostFunction, Evaluator};
@@ -30,8 +31,14 @@ pub struct Scenario {
 impl Scenario {
     /// Reads, parses and checks the scenario file at `path`.
     pub fn load(path: &Path) -> Result<Scenario, HexoptError> {
+        Scenario::load_with(path, &[])
+    }
+
+    /// Reads the scenario file at `path`, applies `overrides` (`--set key=value`), parses and
+    /// checks it.
+    pub fn load_with(path: &Path, overrides: &[Override]) -> Result<Scenario, HexoptError> {
         let text = std::fs::read_to_string(path).map_err(|e| HexoptError::io(path, e))?;
-        Scenario::from_toml(&text, path)
+        Scenario::from_toml(&overrides::apply_all(&text, overrides, path)?, path)
     }
 
     /// Parses and checks scenario `text`, reporting errors against `path`.

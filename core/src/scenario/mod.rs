@@ -4,7 +4,9 @@
 
 mod build;
 mod load;
+mod overrides;
 mod schema;
 
 pub use build::Scenario;
+pub use overrides::Override;
 pub use schema::{MachineSection, ScenarioFile, TaskSection};

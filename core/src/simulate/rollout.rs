@@ -35,6 +35,9 @@ pub struct Rollout {
     pub time_to_goal: Option<f64>,
     /// How far the worst joint ended outside its goal tolerance, display units.
     pub final_goal_excess: f64,
+    /// How far the machine still had to go through the program's remaining targets when the
+    /// rollout ended, display units (0 once the final target was active).
+    pub final_remaining: f64,
     /// The task's horizon, s.
     pub horizon: f64,
     /// How far the command program's knots lay outside the workspace, m (see
@@ -83,6 +86,7 @@ impl Rollout {
         self.reached = false;
         self.time_to_goal = None;
         self.final_goal_excess = 0.0;
+        self.final_remaining = 0.0;
         self.infeasibility = 0.0;
     }
 }

@@ -32,6 +32,13 @@ pub trait CommandProgram {
     /// every joint.
     fn update(&mut self, state: &MachineState, linkage: &dyn LinkageModel, target: &mut [f64]) -> bool;
 
+    /// How far the machine at `state` still has to go through the program's remaining targets
+    /// to the goal (display units summed over joints; 0 once the final target is active): what
+    /// the `time` term adds for a rollout that runs out of time before its last knot.
+    fn remaining(&self, _state: &MachineState, _joints: &[Joint]) -> f64 {
+        0.0
+    }
+
     /// How far the program's requested knots lay outside the workspace (m summed over knots;
     /// 0 when every knot was reachable). Such knots are replaced by the nearest reachable point,
     /// and the `kinematic_limit` cost term scores the distance (seed Eq. 9).

@@ -1,7 +1,8 @@
 //! `time`: the time to reach the goal (seed Sec 7.2), interpolated inside the step in which the
 //! goal is reached. A rollout that does not reach the goal within the horizon costs the horizon
-//! plus a penalty that grows with how far it ended from the goal, so the cost stays continuous
-//! and still points an optimizer toward the goal.
+//! plus a penalty that grows with how far it ended from the goal and how much of its command
+//! program it had still to go through, so the cost stays continuous and still points an
+//! optimizer toward the goal.
 
 use hexopt_core::error::BuildError;
 use hexopt_core::simulate::Rollout;
@@ -14,7 +15,7 @@ register_plugin!(
     "Time to reach the goal, s; horizon plus a distance penalty when it is not reached",
     r#"type = "time"
 weight = 1.0
-unreached_penalty = 0.1   # s per deg (per m) the worst joint ends outside its goal tolerance
+unreached_penalty = 0.1   # s per deg (per m) still to go when the horizon ends the rollout
 "#
 );
 
@@ -25,7 +26,8 @@ pub struct TimeConfig {
     /// Weight λ_time.
     #[serde(default = "super::default_weight")]
     pub weight: f64,
-    /// Seconds added per display unit the worst joint ends outside its goal tolerance.
+    /// Seconds added per display unit still to go at the horizon: the worst joint's distance
+    /// outside the goal tolerance plus the path through the program's remaining targets.
     #[serde(default = "default_unreached_penalty")]
     pub unreached_penalty: f64,
 }
@@ -59,7 +61,7 @@ impl CostTerm for TimeToGoal {
     fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
         match rollout.time_to_goal {
             Some(t) => t,
-            None => rollout.horizon + self.unreached_penalty * rollout.final_goal_excess,
+            None => rollout.horizon + self.unreached_penalty * (rollout.final_goal_excess + rollout.final_remaining),
         }
     }
 }

@@ -167,6 +167,17 @@ impl CommandProgram for KnotProgram {
         }
         all_final
     }
+
+    fn remaining(&self, state: &MachineState, joints: &[Joint]) -> f64 {
+        let knot = |k: usize, j: usize| self.targets[k * self.joints + j];
+        (0..self.joints)
+            .filter(|&j| self.next[j] < self.knots)
+            .map(|j| {
+                let ahead = (self.next[j]..self.knots).map(|k| (knot(k + 1, j) - knot(k, j)).abs()).sum::<f64>();
+                joints[j].to_display((state.q[j] - knot(self.next[j], j)).abs() + ahead)
+            })
+            .sum()
+    }
 }
 
 #[cfg(test)]

@@ -218,6 +218,19 @@ impl CommandProgram for KnotPath {
         self.next == self.knots
     }
 
+    fn remaining(&self, state: &MachineState, joints: &[Joint]) -> f64 {
+        if self.next >= self.knots {
+            return 0.0;
+        }
+        let target = |k: usize, j: usize| self.targets[k * self.joints + j];
+        (0..self.joints)
+            .map(|j| {
+                let ahead = (self.next..self.knots).map(|k| (target(k + 1, j) - target(k, j)).abs()).sum::<f64>();
+                joints[j].to_display((state.q[j] - target(self.next, j)).abs() + ahead)
+            })
+            .sum()
+    }
+
     fn infeasibility(&self) -> f64 {
         self.infeasibility
     }

@@ -2,8 +2,8 @@
 //! length T, each holding one position command per joint, then the goal held. The seed's
 //! drawback is that the duration n·T must be chosen before the search; here the step length is
 //! itself a search coordinate (in `step_length_range`), so the search chooses the duration: a
-//! stream that ends sooner is simply another point of the space. Without a range the step length
-//! is fixed.
+//! stream that ends sooner is simply another point of the space. With
+//! `search_step_length = false` the step length is fixed.
 
 use hexopt_core::error::{BuildError, SimulationError};
 use hexopt_core::traits::{BuildContext, CommandProgram, LinkageModel, SearchSpace, SearchSpaceConfig};
@@ -18,8 +18,9 @@ register_plugin!(
     "A command stream of n time steps, then the goal; the step length is searched too (seed Fig. 25)",
     r#"type = "temporal"
 steps = 4                          # commands in the stream, each held for one step
-step_length = 1.0                  # s: the initial step length (the fixed one without a range)
-step_length_range = [0.1, 3.0]     # s: search the step length in this range; remove to fix it
+step_length = 1.0                  # s: the initial step length (the fixed one when not searched)
+search_step_length = true          # make the step length a search coordinate ...
+step_length_range = [0.1, 3.0]     # s: ... in this range
 "#
 );
 
@@ -31,14 +32,21 @@ pub struct TemporalConfig {
     pub steps: usize,
     /// Step length T, s (the initial one when it is searched).
     pub step_length: f64,
-    /// When set, T is a search coordinate in this range, s.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub step_length_range: Option<[f64; 2]>,
+    /// Make T a search coordinate.
+    pub search_step_length: bool,
+    /// The range of a searched T, s.
+    pub step_length_range: [f64; 2],
 }
 
 impl Default for TemporalConfig {
     fn default() -> Self {
-        TemporalConfig { steps: 4, step_length: 1.0, step_length_range: Some([0.1, 3.0]) }
+        TemporalConfig { steps: 4, step_length: 1.0, search_step_length: true, step_length_range: [0.1, 3.0] }
+    }
+}
+
+impl TemporalConfig {
+    fn searched_range(&self) -> Option<[f64; 2]> {
+        self.search_step_length.then_some(self.step_length_range)
     }
 }
 
@@ -50,7 +58,7 @@ impl SearchSpaceConfig for TemporalConfig {
             return Err(BuildError::new("steps", format!("must be at most 1000, got {}", self.steps)));
         }
         BuildError::check_positive("step_length", self.step_length)?;
-        if let Some(range) = self.step_length_range {
+        if let Some(range) = self.searched_range() {
             unit_vector::check_range("step_length_range", range, true)?;
             if !(range[0]..=range[1]).contains(&self.step_length) {
                 return Err(BuildError::new(
@@ -82,14 +90,14 @@ impl SearchSpace for Temporal {
     }
 
     fn dimension(&self) -> usize {
-        self.config.steps * self.joints.len() + usize::from(self.config.step_length_range.is_some())
+        self.config.steps * self.joints.len() + usize::from(self.config.search_step_length)
     }
 
     fn coordinate_names(&self) -> Vec<String> {
         let mut names: Vec<String> = (1..=self.config.steps)
             .flat_map(|k| self.joints.iter().map(move |j| format!("step{k}.{}", j.name)))
             .collect();
-        if self.config.step_length_range.is_some() {
+        if self.config.search_step_length {
             names.push("step_length".into());
         }
         names
@@ -107,7 +115,7 @@ impl SearchSpace for Temporal {
                 })
             })
             .collect();
-        if let Some(range) = self.config.step_length_range {
+        if let Some(range) = self.config.searched_range() {
             v.push(unit_vector::unscale(self.config.step_length, range));
         }
         v
@@ -117,7 +125,7 @@ impl SearchSpace for Temporal {
         unit_vector::check(self.name(), v, self.dimension())?;
         let n = self.joints.len();
         let commands = self.config.steps * n;
-        let step_length = match self.config.step_length_range {
+        let step_length = match self.config.searched_range() {
             Some(range) => unit_vector::scale(v[commands], range),
             None => self.config.step_length,
         };
@@ -166,7 +174,9 @@ mod tests {
         };
         let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
         let space =
-            TemporalConfig { steps: 2, step_length: 1.0, step_length_range: Some([0.5, 2.5]) }.build(&ctx).unwrap();
+            TemporalConfig { steps: 2, step_length: 1.0, search_step_length: true, step_length_range: [0.5, 2.5] }
+                .build(&ctx)
+                .unwrap();
         assert_eq!(space.dimension(), 5);
         // T = 0.5 + 0.25·2 = 1.0 s.
         let mut program = space.decode(&[1.0, 0.0, 0.0, 1.0, 0.25], linkage.as_ref()).unwrap();

@@ -1,0 +1,167 @@
+//! `hexopt study knots`: the optimization repeated for each knot count, as the seed's Fig. 32
+//! (the optimum against the knot count) and Fig. 33 (computation time, with a fitted power law).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use hexopt_core::optimize::History;
+use hexopt_core::results::{RunOptions, optimize, write_text};
+use hexopt_core::scenario::Override;
+use hexopt_core::{HexoptError, Scenario};
+use serde::Serialize;
+
+use crate::plot::plot_knot_study;
+
+/// Options of `hexopt study knots`.
+#[derive(Debug, Clone)]
+pub struct KnotStudy {
+    /// The scenario file.
+    pub scenario: PathBuf,
+    /// Overrides applied before each knot count's.
+    pub overrides: Vec<Override>,
+    /// First knot count.
+    pub from: usize,
+    /// Last knot count.
+    pub to: usize,
+    /// Seed override.
+    pub seed: Option<u64>,
+    /// Budget override.
+    pub budget: Option<usize>,
+    /// Output directory (default `results/<scenario name>/knot_study`).
+    pub out: Option<PathBuf>,
+}
+
+/// One knot count's optimization.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyRow {
+    /// Knots (or temporal steps).
+    pub knots: usize,
+    /// Search coordinates.
+    pub dimension: usize,
+    /// Best cost.
+    pub cost: f64,
+    /// Best time to goal, s.
+    pub time_s: f64,
+    /// Whether the best motion reaches the goal.
+    pub reached: bool,
+    /// Cost evaluations used.
+    pub evaluations: usize,
+    /// Computation time, s.
+    pub wall_s: f64,
+    /// Why the optimizer stopped.
+    pub termination: String,
+}
+
+/// A power law t = a·L^b fitted by least squares on logarithms.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PowerLaw {
+    /// The factor a.
+    pub factor: f64,
+    /// The exponent b.
+    pub exponent: f64,
+}
+
+impl PowerLaw {
+    /// Fits `y = a·x^b` to the points with positive coordinates; `None` with fewer than two.
+    pub fn fit(points: &[(f64, f64)]) -> Option<PowerLaw> {
+        let logs: Vec<(f64, f64)> =
+            points.iter().filter(|(x, y)| *x > 0.0 && *y > 0.0).map(|(x, y)| (x.ln(), y.ln())).collect();
+        let n = logs.len() as f64;
+        if logs.len() < 2 {
+            return None;
+        }
+        let (mx, my) = (logs.iter().map(|p| p.0).sum::<f64>() / n, logs.iter().map(|p| p.1).sum::<f64>() / n);
+        let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        if sxx == 0.0 {
+            return None;
+        }
+        let b = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
+        Some(PowerLaw { factor: (my - b * mx).exp(), exponent: b })
+    }
+
+    /// a·x^b.
+    pub fn at(&self, x: f64) -> f64 {
+        self.factor * x.powf(self.exponent)
+    }
+}
+
+/// The key of the knot count in the scenario's search table.
+fn count_key(scenario: &Scenario) -> Result<&'static str, HexoptError> {
+    let table: toml::Table = scenario.resolved_toml()?.parse().map_err(|e: toml::de::Error| HexoptError::Output {
+        what: "the resolved scenario".into(),
+        message: e.to_string(),
+    })?;
+    ["knots", "steps"].into_iter().find(|k| table["search"].get(k).is_some()).ok_or_else(|| {
+        HexoptError::Input(format!(
+            "{}: the search space `{}` has neither `knots` nor `steps` to vary",
+            scenario.path.display(),
+            table["search"]["type"].as_str().unwrap_or("?")
+        ))
+    })
+}
+
+/// Runs the study; writes `knot_study.csv`, `knot_study.json`, `optimum_vs_knots.svg` and
+/// `time_vs_knots.svg`; returns the rows, the fitted law and the directory. `progress` is told
+/// each finished row.
+pub fn knot_study(
+    study: &KnotStudy,
+    mut progress: impl FnMut(&StudyRow),
+) -> Result<(Vec<StudyRow>, Option<PowerLaw>, PathBuf), HexoptError> {
+    if study.from < 1 || study.to < study.from {
+        return Err(HexoptError::Input(format!("--from {} --to {}: need 1 <= from <= to", study.from, study.to)));
+    }
+    let base = crate::load_scenario_with(&study.scenario, &study.overrides)?;
+    let key = count_key(&base)?;
+    let dir = study.out.clone().unwrap_or_else(|| Path::new("results").join(base.name()).join("knot_study"));
+    std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
+    let mut rows = Vec::new();
+    for knots in study.from..=study.to {
+        let mut overrides = study.overrides.clone();
+        overrides.push(Override { key: format!("search.{key}"), value: toml::Value::Integer(knots as i64) });
+        let scenario = crate::load_scenario_with(&study.scenario, &overrides)?;
+        let clock = Instant::now();
+        let output =
+            optimize(&scenario, RunOptions { seed: study.seed, budget: study.budget }, &mut History::default())?;
+        let r = output.result;
+        let row = StudyRow {
+            knots,
+            dimension: r.coordinates.len(),
+            cost: r.best.cost,
+            time_s: r.best.time_s,
+            reached: r.best.reached,
+            evaluations: r.evaluations,
+            wall_s: clock.elapsed().as_secs_f64(),
+            termination: format!("{:?}", r.termination),
+        };
+        progress(&row);
+        rows.push(row);
+    }
+    let law = PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.wall_s)).collect::<Vec<_>>());
+    let mut csv = String::from("knots,dimension,cost,time_s,reached,evaluations,wall_s,termination\n");
+    for r in &rows {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{:.4},{}",
+            r.knots, r.dimension, r.cost, r.time_s, r.reached, r.evaluations, r.wall_s, r.termination
+        );
+    }
+    write_text(&dir.join("knot_study.csv"), &csv)?;
+    let json = serde_json::json!({ "scenario": base.name(), "rows": rows, "time_power_law": law });
+    write_text(&dir.join("knot_study.json"), &serde_json::to_string_pretty(&json).unwrap_or_default())?;
+    plot_knot_study(&rows, law, &dir)?;
+    Ok((rows, law, dir))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_power_law_fit_recovers_an_exact_law() {
+        let points: Vec<(f64, f64)> = (1..=25).map(|l| (l as f64, 0.3 * (l as f64).powf(2.2))).collect();
+        let law = PowerLaw::fit(&points).unwrap();
+        assert!((law.exponent - 2.2).abs() < 1e-9 && (law.factor - 0.3).abs() < 1e-9, "{law:?}");
+        assert!(PowerLaw::fit(&[(1.0, 2.0)]).is_none());
+    }
+}
