@@ -10,6 +10,7 @@ use std::time::Instant;
 use criterion::{Criterion, criterion_group, criterion_main};
 use hexopt::core::optimize::History;
 use hexopt::core::results::{RunOptions, optimize};
+use hexopt::core::scenario::Override;
 
 fn default_scenario() -> hexopt::core::Scenario {
     hexopt::load_scenario(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/two_joint_swing.toml")).unwrap()
@@ -46,6 +47,20 @@ fn real_time_multiple(evaluator: &mut hexopt::core::Evaluator, v: &[f64]) {
     );
 }
 
+/// The obstacle term's price: the obstacle scenario's initial point with and without it.
+fn obstacle_checks(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/two_joint_obstacle.toml");
+    let with = hexopt::load_scenario(&path).unwrap();
+    let time_only = Override::parse(r#"costs=[{ type = "time" }]"#).unwrap();
+    let without = hexopt::load_scenario_with(&path, &[time_only]).unwrap();
+    let x0 = with.search.initial_point();
+    let mut group = c.benchmark_group("obstacle scenario, initial point (15.7 s simulated)");
+    let (mut a, mut b) = (without.evaluator(), with.evaluator());
+    group.bench_function("time term only", |bench| bench.iter(|| a.cost(black_box(&x0))));
+    group.bench_function("time + obstacle depth + kinematic limit", |bench| bench.iter(|| b.cost(black_box(&x0))));
+    group.finish();
+}
+
 fn full_run(c: &mut Criterion) {
     let scenario = default_scenario();
     let mut group = c.benchmark_group("optimization");
@@ -62,5 +77,5 @@ fn full_run(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rollouts, full_run);
+criterion_group!(benches, rollouts, obstacle_checks, full_run);
 criterion_main!(benches);

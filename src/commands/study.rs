@@ -138,6 +138,8 @@ pub fn knot_study(
         rows.push(row);
     }
     let law = PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.wall_s)).collect::<Vec<_>>());
+    // Evaluations are the machine-independent measure of the same growth.
+    let evaluations_law = PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.evaluations as f64)).collect::<Vec<_>>());
     let mut csv = String::from("knots,dimension,cost,time_s,reached,evaluations,wall_s,termination\n");
     for r in &rows {
         let _ = writeln!(
@@ -147,7 +149,12 @@ pub fn knot_study(
         );
     }
     write_text(&dir.join("knot_study.csv"), &csv)?;
-    let json = serde_json::json!({ "scenario": base.name(), "rows": rows, "time_power_law": law });
+    let json = serde_json::json!({
+        "scenario": base.name(),
+        "rows": rows,
+        "time_power_law": law,
+        "evaluations_power_law": evaluations_law,
+    });
     write_text(&dir.join("knot_study.json"), &serde_json::to_string_pretty(&json).unwrap_or_default())?;
     plot_knot_study(&rows, law, &dir)?;
     Ok((rows, law, dir))
