@@ -139,7 +139,8 @@ pub fn knot_study(
     }
     let law = PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.wall_s)).collect::<Vec<_>>());
     // Evaluations are the machine-independent measure of the same growth.
-    let evaluations_law = PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.evaluations as f64)).collect::<Vec<_>>());
+    let evaluations_law =
+        PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.evaluations as f64)).collect::<Vec<_>>());
     let mut csv = String::from("knots,dimension,cost,time_s,reached,evaluations,wall_s,termination\n");
     for r in &rows {
         let _ = writeln!(
