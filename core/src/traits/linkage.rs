@@ -94,6 +94,13 @@ pub trait LinkageModel: Send + Sync {
         None
     }
 
+    /// The actuator map x = C(θ) (seed Eq. 5): each joint's actuator displacement (cylinder
+    /// length, m, or motor angle, rad) into `length` and ∂C/∂θ into `dlength`. Returns `false`
+    /// for a linkage without actuator geometry, and then leaves both untouched.
+    fn actuator_geometry(&self, _q: &[f64], _length: &mut [f64], _dlength: &mut [f64]) -> bool {
+        false
+    }
+
     /// Step #1 of the seed's serial scheme: the actuator loads (cylinder forces, motor torques)
     /// for the current state, written into `out`. Returns `false` when the linkage has no
     /// dynamics, and then `out` is untouched.

@@ -1,3 +1,4 @@
 //! `LinkageModel` plugins.
 
+pub mod excavator;
 pub mod two_joint_arm;

@@ -1,0 +1,196 @@
+//! `excavator`: the linkage of a 25 t excavator (seed Sec 6, Eq. 4–5): swing about the vertical
+//! axis, boom, stick and bucket in the swinging plane; forward and inverse kinematics, the
+//! cylinder map with the bucket's four-bar, joint limits derived from the cylinder strokes, and
+//! rigid-body dynamics with a payload. Parameters: `shared/data/excavator-25t.md` (the
+//! OpenHydraulics excavator, BSD-3, and Caterpillar 320/325 sheets); see `parameters.rs`.
+
+mod dynamics;
+mod geometry;
+mod kinematics;
+mod parameters;
+
+use hexopt_core::traits::{IkSolution, KinematicsError, LinkageConfig, LinkageDynamics, LinkageModel, TipAxis};
+use hexopt_core::{BuildError, Joint, MachineState};
+use nalgebra::{DMatrix, Point3};
+use serde::{Deserialize, Serialize};
+
+pub use dynamics::{Arm, Body};
+pub use geometry::{BucketLinkage, JointCylinder};
+
+register_plugin!(
+    Linkage,
+    "excavator",
+    "A 25 t excavator: swing, boom, stick, bucket; kinematics, cylinder map and rigid-body dynamics",
+    r#"type = "excavator"
+swing_limits = [-180.0, 180.0]    # deg
+bucket_mass = 900.0               # kg (assumption for a 1.1 m3 bucket)
+bucket_tip = 1.45                 # m, bucket pivot to tip (assumption)
+payload_mass = 0.0                # kg: 0 empty, about 1000 half, 2000 full (1.1 m3 of soil)
+payload_position = [0.9, -0.45]   # m, in the bucket frame (pivot origin, x toward the tip)
+swing_gear_ratio = 106.0          # motor turns per swing turn (assumption)
+"#
+);
+
+/// Configuration of the excavator linkage; the rest of the machine is in `parameters.rs`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ExcavatorConfig {
+    /// Swing limits, deg.
+    pub swing_limits: [f64; 2],
+    /// Bucket mass, kg.
+    pub bucket_mass: f64,
+    /// Bucket pivot to tip, m.
+    pub bucket_tip: f64,
+    /// Payload mass, kg.
+    pub payload_mass: f64,
+    /// Payload centre in the bucket frame, m.
+    pub payload_position: [f64; 2],
+    /// Swing motor turns per swing turn.
+    pub swing_gear_ratio: f64,
+}
+
+impl Default for ExcavatorConfig {
+    fn default() -> Self {
+        ExcavatorConfig {
+            swing_limits: [-180.0, 180.0],
+            bucket_mass: 900.0,
+            bucket_tip: 1.45,
+            payload_mass: 0.0,
+            payload_position: [0.9, -0.45],
+            swing_gear_ratio: 106.0,
+        }
+    }
+}
+
+impl ExcavatorConfig {
+    /// The run-time linkage (checked).
+    pub fn excavator(&self) -> Result<Excavator, BuildError> {
+        let [lo, hi] = self.swing_limits;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && hi - lo <= 720.0) {
+            return Err(BuildError::new("swing_limits", format!("must be [min, max] with min < max within 720 deg, got {:?}", self.swing_limits)));
+        }
+        BuildError::check_positive("bucket_mass", self.bucket_mass)?;
+        BuildError::check_range("bucket_tip", self.bucket_tip, 0.3, 3.0)?;
+        BuildError::check_non_negative("payload_mass", self.payload_mass)?;
+        if !self.payload_position.iter().all(|v| v.is_finite() && v.abs() < 3.0) {
+            return Err(BuildError::new("payload_position", format!("must be two numbers within 3 m of the pivot, got {:?}", self.payload_position)));
+        }
+        BuildError::check_positive("swing_gear_ratio", self.swing_gear_ratio)?;
+        let arm = parameters::arm(self);
+        let (boom, stick, bucket) = (parameters::boom_cylinder(), parameters::stick_cylinder(), parameters::bucket_linkage());
+        let range = |name: &str, r: Option<[f64; 2]>| {
+            r.ok_or_else(|| BuildError::new("type", format!("the {name} cylinder's stroke does not map to a joint range")))
+        };
+        use parameters::{BOOM_STROKE, BOOM_WINDOW, BUCKET_STROKE, BUCKET_WINDOW, STICK_STROKE, STICK_WINDOW, joint_range};
+        let boom_range = range("boom", joint_range(|t| Some(boom.length(t).0), BOOM_STROKE, BOOM_WINDOW))?;
+        let stick_range = range("stick", joint_range(|t| Some(stick.length(t).0), STICK_STROKE, STICK_WINDOW))?;
+        let bucket_range = range("bucket", joint_range(|t| bucket.length(t).map(|l| l.0), BUCKET_STROKE, BUCKET_WINDOW))?;
+        let joint = |name: &str, [a, b]: [f64; 2]| Joint { name: name.into(), kind: hexopt_core::JointKind::Revolute, min: a, max: b };
+        Ok(Excavator {
+            joints: vec![
+                Joint::revolute_deg("swing", lo, hi),
+                joint("boom", boom_range),
+                joint("stick", stick_range),
+                joint("bucket", bucket_range),
+            ],
+            arm,
+            boom,
+            stick,
+            bucket,
+            gear_ratio: self.swing_gear_ratio,
+        })
+    }
+}
+
+#[typetag::serde(name = "excavator")]
+impl LinkageConfig for ExcavatorConfig {
+    fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError> {
+        Ok(Box::new(self.excavator()?))
+    }
+}
+
+/// The excavator linkage at run time.
+pub struct Excavator {
+    joints: Vec<Joint>,
+    /// Geometry and bodies.
+    pub arm: Arm,
+    boom: JointCylinder,
+    stick: JointCylinder,
+    bucket: BucketLinkage,
+    gear_ratio: f64,
+}
+
+impl Excavator {
+    /// Cylinder lengths (m; the swing: motor angle, rad) and ∂C/∂θ at q. The bucket's is NaN
+    /// where its four-bar cannot close (outside the joint range).
+    pub fn actuators(&self, q: &[f64]) -> ([f64; 4], [f64; 4]) {
+        let (b, db) = self.boom.length(q[1]);
+        let (s, ds) = self.stick.length(q[2]);
+        let (k, dk) = self.bucket.length(q[3]).unwrap_or((f64::NAN, f64::NAN));
+        ([self.gear_ratio * q[0], b, s, k], [self.gear_ratio, db, ds, dk])
+    }
+}
+
+impl LinkageModel for Excavator {
+    fn name(&self) -> &str {
+        "excavator"
+    }
+
+    fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    fn tip(&self, q: &[f64]) -> Point3<f64> {
+        Point3::from(self.arm.pose(q).tip)
+    }
+
+    /// Ground, swing bearing, boom pivot, stick pivot, bucket pivot, tip.
+    fn link_points(&self, q: &[f64], out: &mut Vec<Point3<f64>>) {
+        let pose = self.arm.pose(q);
+        out.clear();
+        out.push(Point3::origin());
+        out.extend(pose.joint.iter().map(|p| Point3::from(*p)));
+        out.push(Point3::from(pose.tip));
+    }
+
+    fn tip_axes(&self) -> Vec<TipAxis> {
+        kinematics::tip_axes(self)
+    }
+
+    fn tip_coordinates(&self, q: &[f64], out: &mut Vec<f64>) {
+        let tip = self.arm.pose(q).tip;
+        out.clear();
+        out.extend([tip.x, tip.y, tip.z, q[1] + q[2] + q[3]]);
+    }
+
+    fn inverse_kinematics(&self, coordinates: &[f64], hint: &[f64]) -> Result<IkSolution, KinematicsError> {
+        kinematics::inverse(self, coordinates, hint)
+    }
+
+    fn dynamics(&self, q: &[f64], qd: &[f64]) -> Option<LinkageDynamics> {
+        let mass: DMatrix<f64> = self.arm.mass_matrix(q);
+        let (bias, gravity) = self.arm.bias_and_gravity(q, qd);
+        Some(LinkageDynamics { mass, bias, gravity })
+    }
+
+    fn actuator_geometry(&self, q: &[f64], length: &mut [f64], dlength: &mut [f64]) -> bool {
+        let (l, d) = self.actuators(q);
+        length.copy_from_slice(&l);
+        dlength.copy_from_slice(&d);
+        true
+    }
+
+    /// Cylinder forces (N) and swing motor torque (N·m) that hold the current state with no
+    /// joint acceleration: τ = V(q, q̇) + G(q), mapped through τ = f·∂C/∂θ.
+    fn actuator_loads(&self, state: &MachineState, out: &mut [f64]) -> bool {
+        let tau = self.arm.inverse_dynamics(&state.q, &state.qd, &[0.0; 4], 1.0);
+        let (_, dl) = self.actuators(&state.q);
+        for j in 0..4 {
+            out[j] = tau[j] / dl[j];
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests;

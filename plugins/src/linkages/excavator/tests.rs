@@ -1,0 +1,215 @@
+//! The excavator linkage against the data sheet, hand calculations and the laws of mechanics.
+
+use nalgebra::{DMatrix, DVector};
+use proptest::prelude::*;
+
+use super::*;
+
+fn machine(payload: f64) -> Excavator {
+    ExcavatorConfig { payload_mass: payload, ..Default::default() }.excavator().unwrap()
+}
+
+/// A configuration from unit-box coordinates, inside the joint limits.
+fn at(e: &Excavator, u: [f64; 4]) -> Vec<f64> {
+    e.joints().iter().zip(u).map(|(j, u)| j.from_unit(u)).collect()
+}
+
+#[test]
+fn joint_ranges_derived_from_the_strokes_match_the_data_sheet() {
+    let e = machine(0.0);
+    let deg = |j: usize| [e.joints()[j].min.to_degrees(), e.joints()[j].max.to_degrees()];
+    let [b0, b1] = deg(1);
+    let [s0, s1] = deg(2);
+    assert!((b0 + 16.5).abs() < 0.2 && (b1 - 54.3).abs() < 0.2, "boom {b0}..{b1}");
+    assert!((s0 + 145.7).abs() < 0.2 && (s1 + 22.3).abs() < 0.2, "stick {s0}..{s1}");
+    let [k0, k1] = deg(3);
+    eprintln!("bucket {k0}..{k1}");
+    assert!(k1 - k0 > 90.0 && k1 - k0 < 200.0, "bucket {k0}..{k1}");
+    // At the range ends the cylinders are closed and fully out.
+    let q = [0.0, e.joints()[1].max, e.joints()[2].min, e.joints()[3].min];
+    let (l, _) = e.actuators(&q);
+    assert!((l[1] - 3.73).abs() < 1e-6 && (l[2] - 3.90).abs() < 1e-6, "{l:?}");
+}
+
+#[test]
+fn static_holding_torques_match_a_hand_calculation() {
+    // Boom horizontal, stick hanging straight down, bucket in line with the stick: every
+    // centre of mass's horizontal distance from the boom pivot, by hand from the data sheet.
+    let e = machine(0.0);
+    let q = [0.0, 0.0, (-90f64).to_radians(), 0.0];
+    let g = 9.81;
+    let boom = 1307.0 * 3.44;
+    let stick = 700.5 * (7.11 + 0.296); // the stick frame turned −90°: (1.176, 0.296) → (0.296, −1.176)
+    let bucket = 900.0 * (7.11 - 0.53); // (1.02, −0.53) → (−0.53, −1.02)
+    let expected_boom = g * (boom + stick + bucket);
+    let expected_stick = g * (700.5 * 0.296 - 900.0 * 0.53);
+    let expected_bucket = g * 900.0 * (-0.53);
+    let (_, gravity) = e.arm.bias_and_gravity(&q, &[0.0; 4]);
+    assert!((gravity[1] - expected_boom).abs() < 1e-6 * expected_boom, "{} vs {expected_boom}", gravity[1]);
+    assert!((gravity[2] - expected_stick).abs() < 1e-6, "{} vs {expected_stick}", gravity[2]);
+    assert!((gravity[3] - expected_bucket).abs() < 1e-6, "{} vs {expected_bucket}", gravity[3]);
+    assert!(gravity[0].abs() < 1e-9, "gravity does not turn the swing");
+}
+
+#[test]
+fn the_mass_matrix_is_symmetric_positive_definite_over_the_whole_range() {
+    let e = machine(2000.0);
+    let steps = 6;
+    for i in 0..steps * steps * steps * steps {
+        let u = [i % steps, (i / steps) % steps, (i / steps / steps) % steps, i / steps / steps / steps].map(|k| k as f64 / (steps - 1) as f64);
+        let m = e.arm.mass_matrix(&at(&e, u));
+        assert!((&m - m.transpose()).abs().max() < 1e-9);
+        assert!(m.clone().cholesky().is_some(), "not positive definite at {u:?}: {m}");
+    }
+}
+
+#[test]
+fn the_swing_inertia_grows_with_the_reach() {
+    let e = machine(0.0);
+    let swing_inertia = |stick: f64| e.arm.mass_matrix(&[0.0, 0.3, stick, -0.5])[(0, 0)];
+    assert!(swing_inertia(e.joints()[2].max) > 1.3 * swing_inertia(e.joints()[2].min));
+}
+
+/// ∂M/∂q_k by central differences.
+fn mass_derivatives(e: &Excavator, q: &[f64]) -> Vec<DMatrix<f64>> {
+    let h = 1e-6;
+    (0..4)
+        .map(|k| {
+            let (mut a, mut b) = (q.to_vec(), q.to_vec());
+            a[k] += h;
+            b[k] -= h;
+            (e.arm.mass_matrix(&a) - e.arm.mass_matrix(&b)) / (2.0 * h)
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn kinetic_energy_from_the_bodies_is_half_qdot_m_qdot(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0)) {
+        let e = machine(1000.0);
+        let q = at(&e, u);
+        let v = DVector::from_row_slice(&qd);
+        let from_m = 0.5 * (v.transpose() * e.arm.mass_matrix(&q) * &v)[(0, 0)];
+        let direct = e.arm.kinetic_energy(&q, &qd);
+        prop_assert!((from_m - direct).abs() <= 1e-9 * direct.max(1.0), "{from_m} vs {direct}");
+    }
+
+    #[test]
+    fn gravity_terms_are_the_gradient_of_the_potential(u in proptest::array::uniform4(0.0f64..1.0)) {
+        let e = machine(1000.0);
+        let q = at(&e, u);
+        let (_, gravity) = e.arm.bias_and_gravity(&q, &[0.0; 4]);
+        for k in 0..4 {
+            let h = 1e-6;
+            let (mut a, mut b) = (q.clone(), q.clone());
+            a[k] += h;
+            b[k] -= h;
+            let fd = (e.arm.potential_energy(&a) - e.arm.potential_energy(&b)) / (2.0 * h);
+            prop_assert!((gravity[k] - fd).abs() < 1e-4 * gravity.amax().max(1.0), "joint {k}: {} vs {fd}", gravity[k]);
+        }
+    }
+
+    #[test]
+    fn inverse_dynamics_match_the_lagrangian_by_finite_differences(
+        u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0), qdd in proptest::array::uniform4(-2.0f64..2.0)
+    ) {
+        // τ = d/dt(∂T/∂q̇) − ∂T/∂q + ∂U/∂q = M q̈ + Ṁ q̇ − ½ [q̇ᵀ ∂_k M q̇]_k + ∇U.
+        let e = machine(1000.0);
+        let q = at(&e, u);
+        let v = DVector::from_row_slice(&qd);
+        let dm = mass_derivatives(&e, &q);
+        let m_dot: DMatrix<f64> = dm.iter().zip(&qd).map(|(d, r)| d * *r).fold(DMatrix::zeros(4, 4), |a, b| a + b);
+        let mut tau = e.arm.mass_matrix(&q) * DVector::from_row_slice(&qdd) + &m_dot * &v;
+        let h = 1e-6;
+        for k in 0..4 {
+            tau[k] -= 0.5 * (v.transpose() * &dm[k] * &v)[(0, 0)];
+            let (mut a, mut b) = (q.clone(), q.clone());
+            a[k] += h;
+            b[k] -= h;
+            tau[k] += (e.arm.potential_energy(&a) - e.arm.potential_energy(&b)) / (2.0 * h);
+        }
+        let rnea = e.arm.inverse_dynamics(&q, &qd, &qdd, 1.0);
+        for k in 0..4 {
+            prop_assert!((rnea[k] - tau[k]).abs() < 1e-4 * tau.amax().max(1.0), "joint {k}: {} vs {}", rnea[k], tau[k]);
+        }
+    }
+
+    #[test]
+    fn m_dot_minus_two_c_is_skew_symmetric(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0)) {
+        // C from the Christoffel symbols of M: C_ij = Σ_k ½ (∂_k M_ij + ∂_j M_ik − ∂_i M_jk) q̇_k;
+        // its product with q̇ must be the velocity part of the bias, V = bias − G.
+        let e = machine(1000.0);
+        let q = at(&e, u);
+        let dm = mass_derivatives(&e, &q);
+        let c = DMatrix::from_fn(4, 4, |i, j| (0..4).map(|k| 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]) * qd[k]).sum::<f64>());
+        let m_dot: DMatrix<f64> = dm.iter().zip(&qd).map(|(d, r)| d * *r).fold(DMatrix::zeros(4, 4), |a, b| a + b);
+        let n = &m_dot - &c * 2.0;
+        let scale = m_dot.amax().max(1.0);
+        prop_assert!((&n + n.transpose()).amax() < 1e-5 * scale, "{}", (&n + n.transpose()).amax());
+        let (bias, gravity) = e.arm.bias_and_gravity(&q, &qd);
+        let v = &c * DVector::from_row_slice(&qd);
+        prop_assert!((&bias - &gravity - &v).amax() < 1e-4 * v.amax().max(1.0));
+    }
+
+    #[test]
+    fn inverse_kinematics_round_trips_forward_kinematics(u in proptest::array::uniform4(0.02f64..0.98)) {
+        let e = machine(0.0);
+        let q = at(&e, u);
+        let mut c = Vec::new();
+        e.tip_coordinates(&q, &mut c);
+        let ik = e.inverse_kinematics(&c, &q).unwrap();
+        prop_assert!(ik.residual < 1e-9, "{}", ik.residual);
+        let mut back = Vec::new();
+        e.tip_coordinates(&ik.q, &mut back);
+        for (a, b) in c.iter().zip(&back) {
+            prop_assert!((a - b).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn an_unreachable_tip_gets_a_residual_not_a_crash() {
+    let e = machine(0.0);
+    let far = e.inverse_kinematics(&[30.0, 2.0, 0.0, 0.0], &[0.0; 4]).unwrap();
+    assert!(far.residual > 10.0, "{}", far.residual);
+    for (q, j) in far.q.iter().zip(e.joints()) {
+        assert!(*q >= j.min - 1e-12 && *q <= j.max + 1e-12);
+    }
+    assert!(matches!(e.inverse_kinematics(&[1.0, 2.0], &[0.0; 4]), Err(KinematicsError::WrongLength { .. })));
+}
+
+#[test]
+fn a_passive_arm_under_gravity_conserves_energy() {
+    let e = machine(2000.0);
+    let energy = |q: &[f64], qd: &[f64]| e.arm.kinetic_energy(q, qd) + e.arm.potential_energy(q);
+    let accel = |q: &[f64], qd: &[f64]| -> Vec<f64> {
+        let (bias, _) = e.arm.bias_and_gravity(q, qd);
+        let m = e.arm.mass_matrix(q);
+        m.cholesky().unwrap().solve(&(-bias)).iter().copied().collect()
+    };
+    let mut q = vec![0.0, 0.4, -1.2, -0.8];
+    let mut qd = vec![0.3, 0.0, 0.2, -0.1];
+    let e0 = energy(&q, &qd);
+    let dt = 1e-3;
+    for _ in 0..1000 {
+        // Classical Runge–Kutta on (q, q̇).
+        let add = |x: &[f64], k: &[f64], s: f64| -> Vec<f64> { x.iter().zip(k).map(|(a, b)| a + s * b).collect() };
+        let k1v = accel(&q, &qd);
+        let k1q = qd.clone();
+        let (q2, v2) = (add(&q, &k1q, dt / 2.0), add(&qd, &k1v, dt / 2.0));
+        let k2v = accel(&q2, &v2);
+        let (q3, v3) = (add(&q, &v2, dt / 2.0), add(&qd, &k2v, dt / 2.0));
+        let k3v = accel(&q3, &v3);
+        let (q4, v4) = (add(&q, &v3, dt), add(&qd, &k3v, dt));
+        let k4v = accel(&q4, &v4);
+        for i in 0..4 {
+            q[i] += dt / 6.0 * (k1q[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
+            qd[i] += dt / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+        }
+    }
+    let drift = (energy(&q, &qd) - e0).abs() / e0.abs();
+    assert!(drift < 1e-7, "relative energy drift {drift}");
+    assert!(qd.iter().any(|v| v.abs() > 0.5), "the arm fell: the test exercised the dynamics");
+}
