@@ -74,6 +74,31 @@ enum Command {
         #[arg(long, default_value_t = 0.5)]
         resolution: f64,
     },
+    /// The linkage's mass matrix, bias, torques and actuator map at one state (JSON, SI units).
+    Dynamics {
+        /// The scenario file (its linkage is used).
+        scenario: PathBuf,
+        /// Joint positions, deg, comma-separated in joint order.
+        #[arg(long, allow_hyphen_values = true)]
+        q: String,
+        /// Joint velocities, deg/s [default: 0].
+        #[arg(long, allow_hyphen_values = true)]
+        qd: Option<String>,
+        /// Joint accelerations, deg/s² [default: 0].
+        #[arg(long, allow_hyphen_values = true)]
+        qdd: Option<String>,
+    },
+    /// Draw the linkage in its plane at the task's start and goal and at extra poses (SVG).
+    Draw {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// An extra pose, deg, comma-separated in joint order (repeatable).
+        #[arg(long, allow_hyphen_values = true)]
+        pose: Vec<String>,
+        /// The SVG file to write.
+        #[arg(long, default_value = "arm.svg")]
+        out: PathBuf,
+    },
     /// Check scenario files: parse, build every plugin, evaluate the initial point.
     Validate {
         /// The scenario files.
@@ -138,6 +163,10 @@ fn main() -> ExitCode {
     }
 }
 
+fn text_of(e: HexoptError) -> String {
+    e.to_string()
+}
+
 fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
     let text = |e: HexoptError| e.to_string();
     let load = |path: &std::path::Path| hexopt::load_scenario_with(path, overrides).map_err(text);
@@ -167,6 +196,26 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let scenario = load(&scenario)?;
             let limit = commands::bound(&scenario, resolution).map_err(text)?;
             println!("{}", serde_json::to_string_pretty(&limit).map_err(|e| e.to_string())?);
+        }
+        Command::Dynamics { scenario, q, qd, qdd } => {
+            let scenario = load(&scenario)?;
+            let report = commands::dynamics(&scenario, &q, qd.as_deref(), qdd.as_deref()).map_err(text)?;
+            println!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+        }
+        Command::Draw { scenario, pose, out } => {
+            let scenario = load(&scenario)?;
+            let mut poses = vec![
+                ("start".to_string(), scenario.task.start.clone()),
+                ("goal".to_string(), scenario.task.goal.clone()),
+            ];
+            for text in &pose {
+                poses.push((
+                    format!("({text})"),
+                    commands::parse_joint_values(&scenario, "--pose", text).map_err(text_of)?,
+                ));
+            }
+            hexopt::plot::plot_arm(&out, scenario.linkage.as_ref(), &poses).map_err(text)?;
+            println!("drawing in {}", out.display());
         }
         Command::Validate { scenarios } => {
             let mut failed = 0;

@@ -1,6 +1,7 @@
 //! The commands of the `hexopt` binary (DESIGN.md's command-line contract).
 
 mod bound;
+mod dynamics;
 mod eval;
 mod plugins;
 mod run;
@@ -9,6 +10,7 @@ mod study;
 mod validate;
 
 pub use bound::bound;
+pub use dynamics::{DynamicsReport, dynamics, parse_joint_values};
 pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};
 pub use run::{RunCommand, run};

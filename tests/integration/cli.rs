@@ -152,3 +152,89 @@ fn plugins_lists_every_plugin_and_shows_an_example() {
     let out = hexopt().args(["plugins", "anealing"]).output().unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("annealing"));
 }
+
+#[test]
+fn dynamics_prints_the_documented_json_in_si_units() {
+    let scenario = scenarios_dir().join("excavator_swing_dump.toml");
+    let out = hexopt()
+        .arg("dynamics")
+        .arg(&scenario)
+        .args(["--q", "10,20,-80,30", "--qd", "5,0,0,0", "--qdd", "0,10,0,0"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "joints",
+        "mass_matrix",
+        "bias",
+        "gravity",
+        "tau",
+        "actuator_length",
+        "actuator_dlength_dtheta",
+        "actuator_force",
+        "tip",
+    ] {
+        assert!(r.get(key).is_some(), "missing `{key}`");
+    }
+    let v = |key: &str, i: usize| r[key][i].as_f64().unwrap();
+    // τ = M·q̈ + bias with q̈ = 10°/s² on the boom only.
+    for i in 0..4 {
+        let expected = r["mass_matrix"][i][1].as_f64().unwrap() * 10f64.to_radians() + v("bias", i);
+        assert!((v("tau", i) - expected).abs() < 1e-6 * expected.abs().max(1.0));
+        assert!(
+            (v("actuator_force", i) - v("tau", i) / v("actuator_dlength_dtheta", i)).abs()
+                < 1e-6 * v("actuator_force", i).abs().max(1.0)
+        );
+    }
+    // The stick cylinder at −80° is 2.969 m long with dL/dθ = −0.943 m/rad (data sheet).
+    assert!((v("actuator_length", 2) - 2.969).abs() < 1e-3 && (v("actuator_dlength_dtheta", 2) + 0.943).abs() < 1e-3);
+    assert_eq!(r["joints"][0], "swing");
+}
+
+#[test]
+fn dynamics_and_bound_refuse_models_that_lack_them_naming_the_model() {
+    let out = hexopt().arg("dynamics").arg(default_scenario()).args(["--q", "0,-90"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("linkage `two_joint_arm` has no dynamics"));
+    let out = hexopt()
+        .arg("dynamics")
+        .arg(scenarios_dir().join("excavator_swing_dump.toml"))
+        .args(["--q", "0,-90"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("expected 4 values (swing, boom, stick, bucket), got 2"));
+    let out = hexopt().arg("bound").arg(scenarios_dir().join("excavator_swing_dump.toml")).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`ideal_joints` has no time-optimal limit"));
+}
+
+#[test]
+fn overrides_change_a_run_and_bad_ones_are_refused() {
+    let dir = temp_dir("set");
+    let status = hexopt()
+        .args([
+            "run",
+            default_scenario().to_str().unwrap(),
+            "--quiet",
+            "--budget",
+            "200",
+            "--set",
+            "search.knots=3",
+            "--out",
+        ])
+        .arg(&dir)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
+    assert_eq!(result["coordinates"].as_array().unwrap().len(), 6);
+    let resolved = std::fs::read_to_string(dir.join("scenario.resolved.toml")).unwrap();
+    assert!(resolved.contains("knots = 3"), "the override is recorded");
+    let out = hexopt()
+        .args(["validate", default_scenario().to_str().unwrap(), "--set", "search.knots=zero"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("not a TOML value"));
+}

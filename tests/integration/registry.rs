@@ -7,7 +7,9 @@ use super::support::default_text;
 
 const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::Linkage, "two_joint_arm"),
+    (PluginKind::Linkage, "excavator"),
     (PluginKind::Actuator, "first_order_two_joint"),
+    (PluginKind::Actuator, "ideal_joints"),
     (PluginKind::Controller, "position_target"),
     (PluginKind::SearchSpace, "joint_knots"),
     (PluginKind::SearchSpace, "spatial_knots"),
@@ -32,10 +34,8 @@ fn every_expected_plugin_is_registered() {
     assert_eq!(registry::plugins().len(), EXPECTED.len(), "a registered plugin is missing from EXPECTED");
 }
 
-/// A shipped scenario with the table of `kind` replaced by `example`: the obstacle scenario for
-/// cost terms (it has obstacles to check), the default one otherwise.
-fn scenario_with(kind: PluginKind, example: &str) -> String {
-    let base = if kind == PluginKind::CostTerm { obstacle_text() } else { default_text() };
+/// `base` (a scenario's text) with the table of `kind` replaced by `example`.
+fn with_table(base: &str, kind: PluginKind, example: &str) -> String {
     let mut root: toml::Table = base.parse().unwrap();
     let header = if kind == PluginKind::CostTerm { "[[costs]]" } else { &format!("[{}]", kind.table()) };
     let replacement: toml::Table = format!("{header}\n{example}").parse().unwrap_or_else(|e| panic!("{example}: {e}"));
@@ -51,8 +51,8 @@ fn scenario_with(kind: PluginKind, example: &str) -> String {
     toml::to_string(&root).unwrap()
 }
 
-fn obstacle_text() -> String {
-    std::fs::read_to_string(super::support::scenarios_dir().join("two_joint_obstacle.toml")).unwrap()
+fn scenario_with(kind: PluginKind, example: &str) -> String {
+    with_table(&default_text(), kind, example)
 }
 
 #[test]
@@ -74,23 +74,19 @@ fn every_example_table_shows_every_option_at_its_default() {
 }
 
 #[test]
-fn every_example_table_builds_in_a_scenario_it_applies_to() {
+fn every_example_table_builds_in_a_shipped_scenario_it_applies_to() {
     hexopt::plugins::link();
+    let bases: Vec<(std::path::PathBuf, String)> = super::support::shipped_scenarios()
+        .into_iter()
+        .map(|p| (p.clone(), std::fs::read_to_string(p).unwrap()))
+        .collect();
     for d in registry::plugins() {
-        let text = scenario_with(d.kind, d.example);
-        let path = std::path::Path::new(d.name).with_extension("toml");
-        match (d.name, hexopt::scenario_from_toml(&text, &path)) {
-            (_, Ok(_)) if d.name != "energy" => {}
-            // The toy model reports no forces: the energy term must say so, naming the model.
-            ("energy", Err(e)) => {
-                let e = e.to_string();
-                assert!(
-                    e.contains("at `costs[0].type`") && e.contains("`first_order_two_joint`") && e.contains("forces"),
-                    "{e}"
-                );
-            }
-            (name, result) => panic!("example of `{name}`: {:?}", result.err()),
-        }
+        let errors: Vec<String> = bases
+            .iter()
+            .map(|(path, text)| hexopt::scenario_from_toml(&with_table(text, d.kind, d.example), path))
+            .filter_map(|r| r.err().map(|e| e.to_string()))
+            .collect();
+        assert!(errors.len() < bases.len(), "the example of `{}` builds in no shipped scenario: {errors:#?}", d.name);
     }
 }
 

@@ -1,3 +1,4 @@
 //! `ActuatorModel` plugins.
 
 pub mod first_order_two_joint;
+pub mod ideal_joints;

@@ -21,7 +21,11 @@ pub struct Body {
 impl Body {
     /// A body from the data sheet's columns (Modelica's I_11, I_22, I_33, I_21).
     pub fn new(mass: f64, com: [f64; 2], [i11, i22, i33, i21]: [f64; 4]) -> Self {
-        Body { mass, com: Vector3::new(com[0], com[1], 0.0), inertia: Matrix3::new(i11, i21, 0.0, i21, i22, 0.0, 0.0, 0.0, i33) }
+        Body {
+            mass,
+            com: Vector3::new(com[0], com[1], 0.0),
+            inertia: Matrix3::new(i11, i21, 0.0, i21, i22, 0.0, 0.0, 0.0, i33),
+        }
     }
 }
 
@@ -74,13 +78,24 @@ impl Arm {
         let p3 = p2 + rotation[2] * (x * self.stick_length);
         let joint = [p0, p1, p2, p3];
         let com = std::array::from_fn(|b| joint[FRAME_OF[b]] + rotation[FRAME_OF[b]] * self.bodies[b].com);
-        Pose { rotation, joint, com, tip: p3 + rotation[3] * (x * self.bucket_length), planar_axis: carriage * Vector3::z() }
+        Pose {
+            rotation,
+            joint,
+            com,
+            tip: p3 + rotation[3] * (x * self.bucket_length),
+            planar_axis: carriage * Vector3::z(),
+        }
     }
 
     /// Angular velocity and acceleration of the four frames, and the linear velocity and
     /// acceleration of the five centres of mass.
     #[allow(clippy::type_complexity)]
-    fn motion(&self, pose: &Pose, qd: &[f64], qdd: &[f64]) -> ([Vector3<f64>; 4], [Vector3<f64>; 4], [Vector3<f64>; 5], [Vector3<f64>; 5]) {
+    fn motion(
+        &self,
+        pose: &Pose,
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> ([Vector3<f64>; 4], [Vector3<f64>; 4], [Vector3<f64>; 5], [Vector3<f64>; 5]) {
         let y = Vector3::y();
         let z = pose.planar_axis;
         let w0 = y * qd[0];

@@ -67,25 +67,42 @@ impl ExcavatorConfig {
     pub fn excavator(&self) -> Result<Excavator, BuildError> {
         let [lo, hi] = self.swing_limits;
         if !(lo.is_finite() && hi.is_finite() && lo < hi && hi - lo <= 720.0) {
-            return Err(BuildError::new("swing_limits", format!("must be [min, max] with min < max within 720 deg, got {:?}", self.swing_limits)));
+            return Err(BuildError::new(
+                "swing_limits",
+                format!("must be [min, max] with min < max within 720 deg, got {:?}", self.swing_limits),
+            ));
         }
         BuildError::check_positive("bucket_mass", self.bucket_mass)?;
         BuildError::check_range("bucket_tip", self.bucket_tip, 0.3, 3.0)?;
         BuildError::check_non_negative("payload_mass", self.payload_mass)?;
         if !self.payload_position.iter().all(|v| v.is_finite() && v.abs() < 3.0) {
-            return Err(BuildError::new("payload_position", format!("must be two numbers within 3 m of the pivot, got {:?}", self.payload_position)));
+            return Err(BuildError::new(
+                "payload_position",
+                format!("must be two numbers within 3 m of the pivot, got {:?}", self.payload_position),
+            ));
         }
         BuildError::check_positive("swing_gear_ratio", self.swing_gear_ratio)?;
         let arm = parameters::arm(self);
-        let (boom, stick, bucket) = (parameters::boom_cylinder(), parameters::stick_cylinder(), parameters::bucket_linkage());
+        let (boom, stick, bucket) =
+            (parameters::boom_cylinder(), parameters::stick_cylinder(), parameters::bucket_linkage());
         let range = |name: &str, r: Option<[f64; 2]>| {
-            r.ok_or_else(|| BuildError::new("type", format!("the {name} cylinder's stroke does not map to a joint range")))
+            r.ok_or_else(|| {
+                BuildError::new("type", format!("the {name} cylinder's stroke does not map to a joint range"))
+            })
         };
-        use parameters::{BOOM_STROKE, BOOM_WINDOW, BUCKET_STROKE, BUCKET_WINDOW, STICK_STROKE, STICK_WINDOW, joint_range};
+        use parameters::{
+            BOOM_STROKE, BOOM_WINDOW, BUCKET_STROKE, BUCKET_WINDOW, STICK_STROKE, STICK_WINDOW, joint_range,
+        };
         let boom_range = range("boom", joint_range(|t| Some(boom.length(t).0), BOOM_STROKE, BOOM_WINDOW))?;
         let stick_range = range("stick", joint_range(|t| Some(stick.length(t).0), STICK_STROKE, STICK_WINDOW))?;
-        let bucket_range = range("bucket", joint_range(|t| bucket.length(t).map(|l| l.0), BUCKET_STROKE, BUCKET_WINDOW))?;
-        let joint = |name: &str, [a, b]: [f64; 2]| Joint { name: name.into(), kind: hexopt_core::JointKind::Revolute, min: a, max: b };
+        let bucket_range =
+            range("bucket", joint_range(|t| bucket.length(t).map(|l| l.0), BUCKET_STROKE, BUCKET_WINDOW))?;
+        let joint = |name: &str, [a, b]: [f64; 2]| Joint {
+            name: name.into(),
+            kind: hexopt_core::JointKind::Revolute,
+            min: a,
+            max: b,
+        };
         Ok(Excavator {
             joints: vec![
                 Joint::revolute_deg("swing", lo, hi),

@@ -54,7 +54,11 @@ pub const BUCKET_WINDOW: [f64; 2] = [-180.0, 180.0];
 
 /// The joint range within `window` (deg) over which a cylinder of `[closed, stroke]` moves
 /// from closed to fully extended.
-pub fn joint_range(length: impl Fn(f64) -> Option<f64>, [closed, stroke]: [f64; 2], [lo, hi]: [f64; 2]) -> Option<[f64; 2]> {
+pub fn joint_range(
+    length: impl Fn(f64) -> Option<f64>,
+    [closed, stroke]: [f64; 2],
+    [lo, hi]: [f64; 2],
+) -> Option<[f64; 2]> {
     stroke_range(length, lo.to_radians(), hi.to_radians(), closed, closed + stroke)
 }
 
@@ -73,7 +77,11 @@ pub fn arm(config: &ExcavatorConfig) -> Arm {
             Body::new(11312.161, [-2.555, 1.169], [9667.0, 34850.0, 30686.0, -3756.0]),
             Body::new(1307.0, [3.44, 0.65], [390.5, 7803.0, 8060.0, -150.1]),
             Body::new(700.5, [1.176, 0.296], [130.4, 2110.0, 2191.0, -214.0]),
-            Body::new(config.bucket_mass, [0.52 + 0.5, 0.07 - 0.6], [0.1304, 2.11, 2.191, -0.214].map(|i| i * bucket_scale)),
+            Body::new(
+                config.bucket_mass,
+                [0.52 + 0.5, 0.07 - 0.6],
+                [0.1304, 2.11, 2.191, -0.214].map(|i| i * bucket_scale),
+            ),
             Body::new(config.payload_mass, config.payload_position, [0.0; 4]),
         ],
     }

@@ -56,7 +56,8 @@ fn the_mass_matrix_is_symmetric_positive_definite_over_the_whole_range() {
     let e = machine(2000.0);
     let steps = 6;
     for i in 0..steps * steps * steps * steps {
-        let u = [i % steps, (i / steps) % steps, (i / steps / steps) % steps, i / steps / steps / steps].map(|k| k as f64 / (steps - 1) as f64);
+        let u = [i % steps, (i / steps) % steps, (i / steps / steps) % steps, i / steps / steps / steps]
+            .map(|k| k as f64 / (steps - 1) as f64);
         let m = e.arm.mass_matrix(&at(&e, u));
         assert!((&m - m.transpose()).abs().max() < 1e-9);
         assert!(m.clone().cholesky().is_some(), "not positive definite at {u:?}: {m}");
