@@ -98,10 +98,9 @@ fn print_summary(result: &RunResult, dir: &Path) {
     line("initial", &result.initial);
     line("best", &result.best);
     if result.direct.reached && result.best.reached {
-        println!(
-            "  best reaches the goal {:.1}% sooner than commanding it at once",
-            100.0 * (1.0 - result.best.time_s / result.direct.time_s)
-        );
+        let gain = 100.0 * (1.0 - result.best.time_s / result.direct.time_s);
+        let (amount, word) = if gain >= 0.0 { (gain, "sooner") } else { (-gain, "later") };
+        println!("  best reaches the goal {amount:.1}% {word} than commanding it at once");
     }
     if let Some(limit) = result.time_optimal_s {
         println!(
