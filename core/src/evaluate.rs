@@ -97,15 +97,15 @@ impl Evaluator {
         &self.machine
     }
 
+    fn cost_context(&self) -> CostContext<'_> {
+        CostContext { linkage: self.machine.linkage.as_ref(), joints: self.machine.linkage.joints(), task: &self.task }
+    }
+
     /// The cost of search vector `v`: the fast path the optimizers call.
     pub fn cost(&mut self, v: &[f64]) -> f64 {
         match self.simulate(v) {
             Ok(()) => {
-                let ctx = CostContext {
-                    linkage: self.machine.linkage.as_ref(),
-                    joints: self.machine.linkage.joints(),
-                    task: &self.task,
-                };
+                let ctx = self.cost_context();
                 let cost = self.costs.total(self.simulator.rollout(), &ctx);
                 if cost.is_finite() { cost } else { self.fail(format!("cost is {cost}")) }
             }
@@ -154,11 +154,7 @@ impl Evaluator {
         match outcome {
             Ok(()) => {
                 let rollout = self.simulator.rollout();
-                let ctx = CostContext {
-                    linkage: self.machine.linkage.as_ref(),
-                    joints: self.machine.linkage.joints(),
-                    task: &self.task,
-                };
+                let ctx = self.cost_context();
                 Evaluation {
                     cost: self.costs.total(rollout, &ctx),
                     time_s: rollout.time_to_goal.unwrap_or(rollout.horizon),

@@ -46,10 +46,7 @@ impl Default for JointKnotsConfig {
 #[typetag::serde(name = "joint_knots")]
 impl SearchSpaceConfig for JointKnotsConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
-        BuildError::check_count("knots", self.knots, 1)?;
-        if self.knots > 1000 {
-            return Err(BuildError::new("knots", format!("must be at most 1000, got {}", self.knots)));
-        }
+        unit_vector::check_knot_count("knots", self.knots)?;
         BuildError::check_positive("knot_tolerance", self.knot_tolerance)?;
         if let Some(range) = self.tolerance_range {
             unit_vector::check_range("tolerance_range", range, true)?;
@@ -102,10 +99,8 @@ impl SearchSpace for JointKnots {
     fn initial_point(&self) -> Vec<f64> {
         let mut v: Vec<f64> = (1..=self.knots)
             .flat_map(|k| {
-                let s = k as f64 / (self.knots + 1) as f64;
-                self.joints.iter().enumerate().map(move |(j, joint)| {
-                    joint.to_unit(self.start[j] + s * (self.goal[j] - self.start[j])).clamp(0.0, 1.0)
-                })
+                let q = unit_vector::along_line(&self.start, &self.goal, k as f64 / (self.knots + 1) as f64);
+                unit_vector::to_unit(&self.joints, &q)
             })
             .collect();
         if let Some(range) = self.tolerance_range {

@@ -53,10 +53,7 @@ impl Default for SpatialKnotsConfig {
 #[typetag::serde(name = "spatial_knots")]
 impl SearchSpaceConfig for SpatialKnotsConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
-        BuildError::check_count("knots", self.knots, 1)?;
-        if self.knots > 1000 {
-            return Err(BuildError::new("knots", format!("must be at most 1000, got {}", self.knots)));
-        }
+        unit_vector::check_knot_count("knots", self.knots)?;
         BuildError::check_positive("tip_tolerance", self.tip_tolerance)?;
         BuildError::check_range("max_lead", self.max_lead, 0.0, 2.0)?;
         let axes = ctx.linkage.tip_axes();
@@ -101,7 +98,7 @@ impl SpatialKnots {
         let mut v = Vec::with_capacity(self.dimension());
         for k in 1..=self.config.knots {
             let s = k as f64 / (self.config.knots + 1) as f64;
-            let q: Vec<f64> = self.start.iter().zip(&self.goal).map(|(a, b)| a + s * (b - a)).collect();
+            let q = unit_vector::along_line(&self.start, &self.goal, s);
             linkage.tip_coordinates(&q, &mut tip);
             v.extend(tip.iter().zip(&self.axes).map(|(c, axis)| unit_vector::unscale(*c, [axis.min, axis.max])));
             if self.config.knot_lead {

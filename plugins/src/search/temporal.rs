@@ -53,10 +53,7 @@ impl TemporalConfig {
 #[typetag::serde(name = "temporal")]
 impl SearchSpaceConfig for TemporalConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
-        BuildError::check_count("steps", self.steps, 1)?;
-        if self.steps > 1000 {
-            return Err(BuildError::new("steps", format!("must be at most 1000, got {}", self.steps)));
-        }
+        unit_vector::check_knot_count("steps", self.steps)?;
         BuildError::check_positive("step_length", self.step_length)?;
         if let Some(range) = self.searched_range() {
             unit_vector::check_range("step_length_range", range, true)?;
@@ -109,10 +106,10 @@ impl SearchSpace for Temporal {
         let n = self.config.steps;
         let mut v: Vec<f64> = (1..=n)
             .flat_map(|k| {
-                let s = k as f64 / n as f64;
-                self.joints.iter().enumerate().map(move |(j, joint)| {
-                    joint.to_unit(self.start[j] + s * (self.goal[j] - self.start[j])).clamp(0.0, 1.0)
-                })
+                unit_vector::to_unit(
+                    &self.joints,
+                    &unit_vector::along_line(&self.start, &self.goal, k as f64 / n as f64),
+                )
             })
             .collect();
         if let Some(range) = self.config.searched_range() {

@@ -1,4 +1,6 @@
-//! What every search space checks first: a vector of the right length inside the unit box.
+//! What the search spaces share: checking a vector of the right length inside the unit box,
+//! scaling coordinates, the count of knots or steps, and the straight line from start to goal
+//! their initial points lie on.
 
 use hexopt_core::error::SimulationError;
 
@@ -32,4 +34,24 @@ pub fn check_range(key: &str, [lo, hi]: [f64; 2], positive: bool) -> Result<(), 
         let need = if positive { "0 < min < max" } else { "min < max" };
         Err(hexopt_core::BuildError::new(key, format!("must be [min, max] with {need}, got [{lo}, {hi}]")))
     }
+}
+
+/// Checks a count of knots or steps: between 1 and 1000.
+pub fn check_knot_count(key: &str, n: usize) -> Result<(), hexopt_core::BuildError> {
+    hexopt_core::BuildError::check_count(key, n, 1)?;
+    if n > 1000 {
+        return Err(hexopt_core::BuildError::new(key, format!("must be at most 1000, got {n}")));
+    }
+    Ok(())
+}
+
+/// The point a fraction `s` of the way along the straight joint-space line from `start` to
+/// `goal`.
+pub fn along_line(start: &[f64], goal: &[f64], s: f64) -> Vec<f64> {
+    start.iter().zip(goal).map(|(a, b)| a + s * (b - a)).collect()
+}
+
+/// The unit-box coordinates of joint positions `q`, clamped into the box.
+pub fn to_unit(joints: &[hexopt_core::Joint], q: &[f64]) -> Vec<f64> {
+    joints.iter().zip(q).map(|(j, v)| j.to_unit(*v).clamp(0.0, 1.0)).collect()
 }
