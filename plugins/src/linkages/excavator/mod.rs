@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 pub use dynamics::{Arm, Body};
 pub use geometry::{BucketLinkage, JointCylinder};
+pub use kinematics::TipOrientation;
 
 register_plugin!(
     Linkage,
@@ -28,6 +29,7 @@ bucket_tip = 1.45                 # m, bucket pivot to tip (assumption)
 payload_mass = 0.0                # kg: 0 empty, about 1000 half, 2000 full (1.1 m3 of soil)
 payload_position = [0.9, -0.45]   # m, in the bucket frame (pivot origin, x toward the tip)
 swing_gear_ratio = 106.0          # motor turns per swing turn (assumption)
+tip_orientation = "pitch"         # a tip knot's 4th coordinate: "pitch" (bucket from horizontal) or "bucket" (its joint angle)
 "#
 );
 
@@ -47,6 +49,8 @@ pub struct ExcavatorConfig {
     pub payload_position: [f64; 2],
     /// Swing motor turns per swing turn.
     pub swing_gear_ratio: f64,
+    /// What a tip knot's fourth coordinate fixes.
+    pub tip_orientation: TipOrientation,
 }
 
 impl Default for ExcavatorConfig {
@@ -58,6 +62,7 @@ impl Default for ExcavatorConfig {
             payload_mass: 0.0,
             payload_position: [0.9, -0.45],
             swing_gear_ratio: 106.0,
+            tip_orientation: TipOrientation::Pitch,
         }
     }
 }
@@ -115,6 +120,7 @@ impl ExcavatorConfig {
             stick,
             bucket,
             gear_ratio: self.swing_gear_ratio,
+            orientation: self.tip_orientation,
         })
     }
 }
@@ -135,6 +141,7 @@ pub struct Excavator {
     stick: JointCylinder,
     bucket: BucketLinkage,
     gear_ratio: f64,
+    orientation: TipOrientation,
 }
 
 impl Excavator {
@@ -175,9 +182,7 @@ impl LinkageModel for Excavator {
     }
 
     fn tip_coordinates(&self, q: &[f64], out: &mut Vec<f64>) {
-        let tip = self.arm.pose(q).tip;
-        out.clear();
-        out.extend([tip.x, tip.y, tip.z, q[1] + q[2] + q[3]]);
+        kinematics::coordinates(self, q, out);
     }
 
     fn inverse_kinematics(&self, coordinates: &[f64], hint: &[f64]) -> Result<IkSolution, KinematicsError> {

@@ -155,8 +155,9 @@ proptest! {
     }
 
     #[test]
-    fn inverse_kinematics_round_trips_forward_kinematics(u in proptest::array::uniform4(0.02f64..0.98)) {
-        let e = machine(0.0);
+    fn inverse_kinematics_round_trips_forward_kinematics(u in proptest::array::uniform4(0.02f64..0.98), by_bucket in any::<bool>()) {
+        let orientation = if by_bucket { TipOrientation::Bucket } else { TipOrientation::Pitch };
+        let e = ExcavatorConfig { tip_orientation: orientation, ..Default::default() }.excavator().unwrap();
         let q = at(&e, u);
         let mut c = Vec::new();
         e.tip_coordinates(&q, &mut c);
