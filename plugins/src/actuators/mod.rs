@@ -1,4 +1,5 @@
 //! `ActuatorModel` plugins.
 
 pub mod first_order_two_joint;
+pub mod hydraulic;
 pub mod ideal_joints;

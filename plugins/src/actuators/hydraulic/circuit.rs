@@ -1,0 +1,220 @@
+//! The steady-state solution of the two open-centre circuits (seed Sec 6.2.1, Fig. 8): for given
+//! spool positions and actuator loads, the pump pressures, the flow split between the functions,
+//! the bypass and the relief, and the resulting cylinder velocities and swing motor torque. These
+//! are the quantities the seed's learned tables map.
+//!
+//! Each pump feeds its valves in parallel from one pump node, with a load check valve on every
+//! meter-in path, and its centre passages in series to tank. At steady state a cylinder's
+//! velocity follows from its force balance and the two orifices it meters through; the pump node
+//! pressure balances the pump flow against the bypass, the relief and the functions' flows. That
+//! balance is monotone in the pressure (more pressure: less pump flow under the power limit, more
+//! of everything else), so bisection finds it; the two pumps couple only through the total-power
+//! limit and are solved in turn until both pressures settle.
+
+use serde::{Deserialize, Serialize};
+
+use super::components::{Oil, PowerUnit, ValveSection, series_area};
+
+/// What a valve section drives.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Drive {
+    /// Double-acting cylinder(s): cap-side and rod-side (annulus) areas, m² (summed over
+    /// cylinders in parallel).
+    Cylinder {
+        /// Cap-side piston area, m².
+        cap: f64,
+        /// Rod-side annulus area, m².
+        annulus: f64,
+    },
+    /// A hydraulic motor of `displacement` m³ per radian, with crossover reliefs at `relief` Pa.
+    Motor {
+        /// Displacement, m³/rad.
+        displacement: f64,
+        /// Crossover (swing) relief, Pa.
+        relief: f64,
+    },
+}
+
+/// One function: its valve section and what it drives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Function {
+    /// The valve section.
+    pub valve: ValveSection,
+    /// The cylinder or motor.
+    pub drive: Drive,
+}
+
+/// The operating point of one function.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FunctionInput {
+    /// Spool position, m (positive extends the cylinder or turns the motor positively).
+    pub spool: f64,
+    /// Cylinder: the force it must push against, N (positive resists extension). Motor: unused.
+    pub load: f64,
+    /// Motor: its speed, rad/s. Cylinder: unused.
+    pub speed: f64,
+    /// The cylinder is against its end stop in the spool's direction: no flow.
+    pub blocked: bool,
+}
+
+/// What one function does at the operating point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FunctionOutput {
+    /// Cylinder velocity, m/s (0 for a motor).
+    pub velocity: f64,
+    /// Motor torque, N·m (0 for a cylinder).
+    pub torque: f64,
+    /// Flow drawn from the pump node, m³/s.
+    pub flow: f64,
+    /// Pressure in the supplied chamber or port, Pa.
+    pub supply_pressure: f64,
+}
+
+/// The whole machine's steady state.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SteadyState {
+    /// Pump pressures, Pa.
+    pub pump_pressure: [f64; 2],
+    /// Each pump's flow, m³/s.
+    pub pump_flow: [f64; 2],
+    /// Flow through each circuit's centre passages to tank, m³/s.
+    pub bypass_flow: [f64; 2],
+    /// Flow through each main relief, m³/s.
+    pub relief_flow: [f64; 2],
+    /// Each function's output, in circuit order (pump 1's, then pump 2's).
+    pub functions: Vec<FunctionOutput>,
+    /// Engine power drawn, W.
+    pub engine_power: f64,
+}
+
+/// The two circuits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Circuits {
+    /// Oil and orifice constants.
+    pub oil: Oil,
+    /// Engine and pumps.
+    pub power: PowerUnit,
+    /// The functions on pump 1 and on pump 2.
+    pub pumps: [Vec<Function>; 2],
+}
+
+impl Function {
+    /// The function's output at pump pressure `p` (tank at 0).
+    fn at(&self, oil: &Oil, p: f64, input: &FunctionInput) -> FunctionOutput {
+        let (a_in, a_out) = self.valve.metering(input.spool);
+        let direction = input.spool.signum();
+        if a_in <= 0.0 {
+            return match self.drive {
+                Drive::Motor { displacement, relief } => {
+                    // Ports blocked: a turning motor pumps against its crossover relief.
+                    FunctionOutput {
+                        torque: -displacement * relief * (input.speed / 0.05).tanh(),
+                        ..Default::default()
+                    }
+                }
+                Drive::Cylinder { .. } => FunctionOutput::default(),
+            };
+        }
+        let k = |a: f64| oil.density / 2.0 / (oil.discharge * a).powi(2);
+        match self.drive {
+            Drive::Cylinder { cap, annulus } => {
+                if input.blocked {
+                    return FunctionOutput { supply_pressure: p, ..Default::default() };
+                }
+                // Extending: in to the cap side, out of the annulus; retracting the reverse.
+                let (a_sup, a_ret, drive_force) =
+                    if direction > 0.0 { (cap, annulus, -input.load) } else { (annulus, cap, input.load) };
+                let push = a_sup * p + drive_force;
+                if push <= 0.0 {
+                    // The load check valve holds.
+                    return FunctionOutput { supply_pressure: p, ..Default::default() };
+                }
+                let resistance = a_sup.powi(3) * k(a_in) + a_ret.powi(3) * k(a_out);
+                let speed = (push / resistance).sqrt();
+                let flow = a_sup * speed;
+                let supply_pressure = p - k(a_in) * flow * flow;
+                if supply_pressure >= 0.0 {
+                    return FunctionOutput { velocity: direction * speed, torque: 0.0, flow, supply_pressure };
+                }
+                // An overrunning load outruns the pump: the supply chamber falls to tank pressure
+                // and refills through its make-up valve; the meter-out alone sets the speed, and
+                // the pump supplies what the meter-in passes.
+                let speed = (drive_force / (a_ret.powi(3) * k(a_out))).sqrt();
+                let flow = (p.max(0.0) / k(a_in)).sqrt().min(a_sup * speed);
+                FunctionOutput { velocity: direction * speed, torque: 0.0, flow, supply_pressure: 0.0 }
+            }
+            Drive::Motor { displacement, relief } => {
+                let turning_our_way = input.speed * direction;
+                let flow_needed = displacement * turning_our_way.max(0.0);
+                // The meter-in passes at most what the pump pressure can push through it.
+                let flow = flow_needed.min((p.max(0.0) / k(a_in)).sqrt());
+                let port_in = (p - k(a_in) * flow * flow).clamp(0.0, relief);
+                let port_out = (k(a_out) * (displacement * turning_our_way.abs()).powi(2)).min(relief);
+                FunctionOutput {
+                    velocity: 0.0,
+                    torque: direction * displacement * (port_in - port_out),
+                    flow,
+                    supply_pressure: port_in,
+                }
+            }
+        }
+    }
+}
+
+impl Circuits {
+    /// The largest spool opening of a circuit: what its pump's displacement control follows.
+    fn demand(&self, pump: usize, inputs: &[FunctionInput]) -> f64 {
+        self.pumps[pump].iter().zip(inputs).map(|(f, i)| f.valve.opening(i.spool)).fold(0.0, f64::max)
+    }
+
+    fn bypass_area(&self, pump: usize, inputs: &[FunctionInput]) -> f64 {
+        series_area(self.pumps[pump].iter().zip(inputs).map(|(f, i)| f.valve.bypass_area(i.spool)))
+    }
+
+    /// The pressure of one pump node, given the other pump's pressure.
+    fn solve_pump(&self, pump: usize, inputs: &[FunctionInput], other: f64) -> f64 {
+        let demanded = self.power.demanded_flow(self.demand(pump, inputs));
+        let bypass = self.bypass_area(pump, inputs);
+        let residual = |p: f64| {
+            let supply = self.power.limited_flow(demanded, p, other);
+            let used: f64 = self.pumps[pump].iter().zip(inputs).map(|(f, i)| f.at(&self.oil, p, i).flow).sum();
+            supply - used - self.oil.orifice(bypass, p) - self.power.relief_flow(p)
+        };
+        let (mut lo, mut hi) = (0.0, self.power.relief + 3.0 * self.power.relief_override);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if residual(mid) > 0.0 { lo = mid } else { hi = mid }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// The steady state for `inputs`, one per function, pump 1's first.
+    pub fn steady_state(&self, inputs: &[FunctionInput]) -> SteadyState {
+        let n1 = self.pumps[0].len();
+        let (first, second) = inputs.split_at(n1);
+        let mut p = [0.0, 0.0];
+        for _ in 0..50 {
+            let before = p;
+            p[0] = self.solve_pump(0, first, p[1]);
+            p[1] = self.solve_pump(1, second, p[0]);
+            if (p[0] - before[0]).abs() < 1.0 && (p[1] - before[1]).abs() < 1.0 {
+                break;
+            }
+        }
+        let split = [first, second];
+        let flow = |k: usize| self.power.limited_flow(self.power.demanded_flow(self.demand(k, split[k])), p[0], p[1]);
+        let pump_flow = [flow(0), flow(1)];
+        let functions = (0..2)
+            .flat_map(|k| self.pumps[k].iter().zip(split[k]).map(move |(f, i)| f.at(&self.oil, p[k], i)))
+            .collect();
+        SteadyState {
+            pump_pressure: p,
+            pump_flow,
+            bypass_flow: [0, 1].map(|k| self.oil.orifice(self.bypass_area(k, split[k]), p[k])),
+            relief_flow: [0, 1].map(|k| self.power.relief_flow(p[k])),
+            functions,
+            engine_power: (p[0] * pump_flow[0] + p[1] * pump_flow[1]) / self.power.efficiency,
+        }
+    }
+}

@@ -1,0 +1,84 @@
+//! The steady-state circuits against the seed's coupling tests and the conservation laws.
+
+use proptest::prelude::*;
+
+use super::*;
+
+const FULL: f64 = 0.011;
+
+/// Inputs in circuit order: boom, bucket (pump 1), stick, swing (pump 2).
+fn inputs(boom: (f64, f64), bucket: (f64, f64), stick: (f64, f64), swing: (f64, f64)) -> Vec<FunctionInput> {
+    let cyl = |(spool, load): (f64, f64)| FunctionInput { spool, load, ..Default::default() };
+    vec![cyl(boom), cyl(bucket), cyl(stick), FunctionInput { spool: swing.0, speed: swing.1, ..Default::default() }]
+}
+
+#[test]
+fn test_1_the_heavier_boom_gets_little_flow_while_the_bucket_moves() {
+    // Boom and bucket commanded fully together (seed Fig. 10–11), with the loads of a full
+    // bucket at the dig end (`hexopt dynamics`: boom pair 249 kN, bucket 39 kN).
+    let c = excavator_circuits();
+    let together = c.steady_state(&inputs((FULL, 249e3), (FULL, 39e3), (0.0, 0.0), (0.0, 0.0)));
+    let mut bucket_stopped = inputs((FULL, 249e3), (FULL, 39e3), (0.0, 0.0), (0.0, 0.0));
+    bucket_stopped[1].blocked = true;
+    let alone = c.steady_state(&bucket_stopped);
+    let (boom_with, boom_after) = (together.functions[0].velocity, alone.functions[0].velocity);
+    assert!(together.functions[1].velocity > 0.2, "the bucket moves: {:?}", together.functions[1]);
+    assert!(boom_after > 0.05, "the boom moves once the bucket stops: {boom_after}");
+    assert!(boom_with < 0.5 * boom_after, "boom {boom_with} m/s with the bucket moving, {boom_after} m/s after");
+}
+
+#[test]
+fn test_2_the_swing_is_slower_while_the_stick_moves() {
+    // Swing and stick together (seed Fig. 12–13): the stick's lower load pressure caps the pump
+    // pressure, so the swing motor's torque, and its acceleration, drop until the stick stops.
+    let c = excavator_circuits();
+    let swing_speed = 0.3 * 125.0; // motor rad/s, part way up to speed
+    let together = c.steady_state(&inputs((0.0, 0.0), (0.0, 0.0), (FULL, 60e3), (FULL, swing_speed)));
+    let mut stick_stopped = inputs((0.0, 0.0), (0.0, 0.0), (FULL, 60e3), (FULL, swing_speed));
+    stick_stopped[2].blocked = true;
+    let alone = c.steady_state(&stick_stopped);
+    assert!(together.functions[2].velocity > 0.1);
+    assert!(
+        alone.functions[3].torque > 1.5 * together.functions[3].torque,
+        "{} vs {}",
+        alone.functions[3].torque,
+        together.functions[3].torque
+    );
+}
+
+#[test]
+fn the_open_centre_idles_through_the_bypass() {
+    let c = excavator_circuits();
+    let s = c.steady_state(&inputs((0.0, 1e5), (0.0, 1e4), (0.0, 1e4), (0.0, 0.0)));
+    for k in 0..2 {
+        let fraction = s.pump_flow[k] / c.power.max_flow;
+        assert!((0.10..=0.20).contains(&fraction), "{fraction}");
+        assert!((s.bypass_flow[k] - s.pump_flow[k]).abs() < 1e-6 * s.pump_flow[k]);
+        assert!(s.pump_pressure[k] < 2e6, "{}", s.pump_pressure[k]);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn oil_is_conserved_the_engine_is_never_overloaded_and_reliefs_hold(
+        spools in proptest::array::uniform4(-FULL..FULL),
+        loads in proptest::array::uniform3(-2e5f64..6e5),
+        speed in -125.0f64..125.0,
+    ) {
+        let c = excavator_circuits();
+        let s = c.steady_state(&inputs((spools[0], loads[0]), (spools[1], loads[1]), (spools[2], loads[2]), (spools[3], speed)));
+        let split = [0..2, 2..4];
+        for k in 0..2 {
+            let used: f64 = s.functions[split[k].clone()].iter().map(|f| f.flow).sum();
+            let balance = s.pump_flow[k] - used - s.bypass_flow[k] - s.relief_flow[k];
+            prop_assert!(balance.abs() < 1e-6 * c.power.max_flow, "pump {k}: {balance}");
+            prop_assert!(s.pump_pressure[k] <= c.power.relief + 3.0 * c.power.relief_override);
+        }
+        prop_assert!(s.engine_power <= c.power.engine_power * (1.0 + 1e-9), "{}", s.engine_power);
+        for f in &s.functions {
+            prop_assert!(f.velocity.is_finite() && f.torque.is_finite() && f.flow >= 0.0);
+        }
+    }
+}
