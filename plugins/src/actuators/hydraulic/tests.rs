@@ -69,9 +69,8 @@ proptest! {
     ) {
         let c = excavator_circuits();
         let s = c.steady_state(&inputs((spools[0], loads[0]), (spools[1], loads[1]), (spools[2], loads[2]), (spools[3], speed)));
-        let split = [0..2, 2..4];
-        for k in 0..2 {
-            let used: f64 = s.functions[split[k].clone()].iter().map(|f| f.flow).sum();
+        for (k, functions) in [&s.functions[0..2], &s.functions[2..4]].into_iter().enumerate() {
+            let used: f64 = functions.iter().map(|f| f.flow).sum();
             let balance = s.pump_flow[k] - used - s.bypass_flow[k] - s.relief_flow[k];
             prop_assert!(balance.abs() < 1e-6 * c.power.max_flow, "pump {k}: {balance}");
             prop_assert!(s.pump_pressure[k] <= c.power.relief + 3.0 * c.power.relief_override);
