@@ -26,6 +26,10 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
         }
     }
     header.extend(["tip_x", "tip_y", "tip_z"].map(String::from));
+    if rollout.channels.power {
+        header.push("engine_power_kW".into());
+    }
+    header.extend(rollout.extra_names.iter().cloned());
     let mut out = header.join(",");
     out.push('\n');
     let n = joints.len();
@@ -48,7 +52,15 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
             }
         }
         let tip = rollout.tip.get(k).map(|p| [p.x, p.y, p.z]).unwrap_or([f64::NAN; 3]);
-        let _ = writeln!(out, ",{:.6},{:.6},{:.6}", tip[0], tip[1], tip[2]);
+        let _ = write!(out, ",{:.6},{:.6},{:.6}", tip[0], tip[1], tip[2]);
+        if rollout.channels.power {
+            let _ = write!(out, ",{:.3}", rollout.power[k] / 1000.0);
+        }
+        let m = rollout.extra_names.len();
+        for v in &rollout.extras[k * m..(k + 1) * m] {
+            let _ = write!(out, ",{v:.5}");
+        }
+        out.push('\n');
     }
     out
 }

@@ -25,6 +25,12 @@ pub struct Rollout {
     pub force: Vec<f64>,
     /// Actuator displacements (m or rad) where `channels.displacement`.
     pub displacement: Vec<f64>,
+    /// Engine power, W, where `channels.power`.
+    pub power: Vec<f64>,
+    /// Names of the actuator model's extra channels.
+    pub extra_names: Vec<String>,
+    /// Their values, sample-major (`extra_names.len()` per sample).
+    pub extras: Vec<f64>,
     /// Tip positions, m.
     pub tip: Vec<Point3<f64>>,
     /// Which actuator series were recorded.
@@ -83,6 +89,8 @@ impl Rollout {
             v.clear();
         }
         self.tip.clear();
+        self.power.clear();
+        self.extras.clear();
         self.reached = false;
         self.time_to_goal = None;
         self.final_goal_excess = 0.0;

@@ -18,6 +18,7 @@ pub struct Simulator {
     loads: Vec<f64>,
     force: Vec<f64>,
     displacement: Vec<f64>,
+    extras: Vec<f64>,
     rollout: Rollout,
 }
 
@@ -32,6 +33,7 @@ impl Simulator {
             loads: vec![0.0; joints],
             force: vec![0.0; joints],
             displacement: vec![0.0; joints],
+            extras: Vec::new(),
             rollout: Rollout::default(),
         }
     }
@@ -53,6 +55,10 @@ impl Simulator {
         let joints = linkage.joints();
         let channels = machine.actuator.channels();
         self.rollout.clear(joints, channels, task.horizon);
+        if self.rollout.extra_names.is_empty() {
+            self.rollout.extra_names = machine.actuator.extra_channels();
+            self.extras.resize(self.rollout.extra_names.len(), 0.0);
+        }
         self.state.reset_to(&task.start);
         machine.actuator.reset(&self.state);
         machine.controller.reset();
@@ -67,7 +73,7 @@ impl Simulator {
             if !stop {
                 machine.controller.command(&self.target, &self.state, self.dt, &mut self.command);
             }
-            self.record();
+            self.record(machine);
             if reached {
                 self.rollout.reached = true;
                 self.rollout.time_to_goal = Some(match previous {
@@ -99,8 +105,15 @@ impl Simulator {
         Ok(&self.rollout)
     }
 
-    fn record(&mut self) {
+    fn record(&mut self, machine: &Machine) {
         let r = &mut self.rollout;
+        if r.channels.power {
+            r.power.push(machine.actuator.power());
+        }
+        if !r.extra_names.is_empty() {
+            machine.actuator.extras(&mut self.extras);
+            r.extras.extend_from_slice(&self.extras);
+        }
         r.t.push(self.state.t);
         r.q.extend_from_slice(&self.state.q);
         r.qd.extend_from_slice(&self.state.qd);

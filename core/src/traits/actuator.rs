@@ -25,6 +25,8 @@ pub struct ActuatorChannels {
     pub force: bool,
     /// Actuator displacements (cylinder lengths, m, or motor angles, rad).
     pub displacement: bool,
+    /// The power the machine's engine delivers, W.
+    pub power: bool,
 }
 
 /// The inputs of one actuator step.
@@ -51,6 +53,20 @@ pub trait ActuatorModel: Send {
     /// The quantities it writes into `force` and `displacement` in `step`.
     fn channels(&self) -> ActuatorChannels {
         ActuatorChannels::default()
+    }
+
+    /// Names (with units) of further quantities the model reports each step, such as pump
+    /// pressures; they follow the standard columns in trajectory CSV files.
+    fn extra_channels(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// The last step's values of `extra_channels`, written into `out`.
+    fn extras(&self, _out: &mut [f64]) {}
+
+    /// The engine power of the last step, W, where `channels().power`.
+    fn power(&self) -> f64 {
+        0.0
     }
 
     /// Resets internal state for a new rollout starting at `state`.

@@ -92,7 +92,7 @@ impl ActuatorModel for IdealJoints {
     }
 
     fn channels(&self) -> ActuatorChannels {
-        ActuatorChannels { force: self.has_forces, displacement: self.has_forces }
+        ActuatorChannels { force: self.has_forces, displacement: self.has_forces, power: false }
     }
 
     fn reset(&mut self, state: &MachineState) {

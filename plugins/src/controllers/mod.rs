@@ -1,3 +1,4 @@
 //! `Controller` plugins.
 
 pub mod position_target;
+pub mod spool_p;

@@ -15,6 +15,9 @@ use serde::{Deserialize, Serialize};
 
 use super::components::{Oil, PowerUnit, ValveSection, series_area};
 
+/// Pump pressures are solved to this, Pa.
+const PRESSURE_TOLERANCE: f64 = 1.0;
+
 /// What a valve section drives.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -181,12 +184,35 @@ impl Circuits {
             let used: f64 = self.pumps[pump].iter().zip(inputs).map(|(f, i)| f.at(&self.oil, p, i).flow).sum();
             supply - used - self.oil.orifice(bypass, p) - self.power.relief_flow(p)
         };
-        let (mut lo, mut hi) = (0.0, self.power.relief + 3.0 * self.power.relief_override);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if residual(mid) > 0.0 { lo = mid } else { hi = mid }
+        // Regula falsi with the Illinois modification on a bracket where the residual changes
+        // sign: superlinear, and never leaves the bracket.
+        let (mut a, mut b) = (0.0, self.power.relief + 3.0 * self.power.relief_override);
+        let (mut fa, mut fb) = (residual(a), residual(b));
+        if fa <= 0.0 {
+            return a;
         }
-        0.5 * (lo + hi)
+        let mut side = 0;
+        for _ in 0..100 {
+            let c = (a * fb - b * fa) / (fb - fa);
+            let fc = residual(c);
+            if fc > 0.0 {
+                (a, fa) = (c, fc);
+                if side == 1 {
+                    fb *= 0.5;
+                }
+                side = 1;
+            } else {
+                (b, fb) = (c, fc);
+                if side == -1 {
+                    fa *= 0.5;
+                }
+                side = -1;
+            }
+            if b - a < PRESSURE_TOLERANCE || fc.abs() < 1e-12 {
+                break;
+            }
+        }
+        if fa.abs() < fb.abs() { a } else { b }
     }
 
     /// The steady state for `inputs`, one per function, pump 1's first.
@@ -198,7 +224,7 @@ impl Circuits {
             let before = p;
             p[0] = self.solve_pump(0, first, p[1]);
             p[1] = self.solve_pump(1, second, p[0]);
-            if (p[0] - before[0]).abs() < 1.0 && (p[1] - before[1]).abs() < 1.0 {
+            if (p[0] - before[0]).abs() < PRESSURE_TOLERANCE && (p[1] - before[1]).abs() < PRESSURE_TOLERANCE {
                 break;
             }
         }

@@ -1,14 +1,118 @@
-//! The analytic hydraulic model (seed Sec 6.1, Fig. 6–8, Eq. 1–3): an engine driving two
-//! power-limited pumps, open-centre valve sections, cylinders and the swing motor. This session
-//! builds its components and its steady-state mode (the quantities the seed's learned tables
-//! map); the dynamic mode with pressures as states, and the actuator plugin around both, are the
-//! next step.
+//! `hydraulic`: the analytic hydraulic model (seed Sec 6.1, Fig. 6–8, Eq. 1–3): an engine
+//! driving two power-limited pumps, open-centre valve sections, cylinders and the swing motor.
+//! It runs in steady-state mode (the quantities the seed's learned tables map, solved
+//! analytically at every step); a dynamic mode with pressures as states is still to come.
 
 pub mod circuit;
 pub mod components;
+mod model;
 
 pub use circuit::{Circuits, Drive, Function, FunctionInput, FunctionOutput, SteadyState};
 pub use components::{Oil, PowerUnit, ValveSection};
+pub use model::Hydraulic;
+
+use hexopt_core::BuildError;
+use hexopt_core::traits::{ActuatorConfig, ActuatorModel, BuildContext};
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    Actuator,
+    "hydraulic",
+    "Analytic hydraulics: engine, two power-limited pumps, open-centre valves, cylinders, swing motor",
+    r#"type = "hydraulic"
+swing_gear_ratio = 106.0   # swing motor turns per swing turn (as the linkage's)
+
+[machine.actuator.power]
+engine_power = 125000.0    # W (CAT 325)
+efficiency = 0.85
+max_flow = 0.003575        # m3/s per pump (214.5 L/min)
+idle_fraction = 0.15       # pump flow with every spool neutral
+relief = 34300000.0        # Pa, main relief
+relief_override = 1000000.0
+
+[machine.actuator.valve]
+stroke = 0.011             # m, spool stroke each way
+dead_band = 0.001          # m
+meter_in = 0.00012         # m2 at full stroke
+meter_out = 0.00015        # m2
+bypass = 0.00025           # m2 at neutral, closing to 0 at full stroke
+
+[machine.actuator.oil]
+density = 870.0
+discharge = 0.67
+transition = 10000.0       # Pa: the orifice law turns linear below this drop
+"#
+);
+
+/// Configuration of the hydraulic model; the cylinders and the motor are the machine's
+/// (`excavator_circuits`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HydraulicConfig {
+    /// Swing motor turns per swing turn.
+    pub swing_gear_ratio: f64,
+    /// Engine and pumps.
+    pub power: PowerUnit,
+    /// Every valve section.
+    pub valve: ValveSection,
+    /// Oil and orifices.
+    pub oil: Oil,
+}
+
+impl Default for HydraulicConfig {
+    fn default() -> Self {
+        HydraulicConfig {
+            swing_gear_ratio: 106.0,
+            power: PowerUnit::default(),
+            valve: ValveSection::default(),
+            oil: Oil::default(),
+        }
+    }
+}
+
+#[typetag::serde(name = "hydraulic")]
+impl ActuatorConfig for HydraulicConfig {
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
+        let names: Vec<&str> = ctx.joints.iter().map(|j| j.name.as_str()).collect();
+        if names != ["swing", "boom", "stick", "bucket"] {
+            return Err(BuildError::new(
+                "type",
+                format!(
+                    "the hydraulic model drives an excavator's swing, boom, stick and bucket; linkage `{}` has {}",
+                    ctx.linkage.name(),
+                    names.join(", ")
+                ),
+            ));
+        }
+        BuildError::check_positive("swing_gear_ratio", self.swing_gear_ratio)?;
+        let p = &self.power;
+        BuildError::check_positive("power.engine_power", p.engine_power)?;
+        BuildError::check_range("power.efficiency", p.efficiency, 0.1, 1.0)?;
+        BuildError::check_positive("power.max_flow", p.max_flow)?;
+        BuildError::check_range("power.idle_fraction", p.idle_fraction, 0.0, 1.0)?;
+        BuildError::check_positive("power.relief", p.relief)?;
+        BuildError::check_positive("power.relief_override", p.relief_override)?;
+        let v = &self.valve;
+        BuildError::check_positive("valve.stroke", v.stroke)?;
+        BuildError::check_range("valve.dead_band", v.dead_band, 0.0, 0.9 * v.stroke)?;
+        BuildError::check_positive("valve.meter_in", v.meter_in)?;
+        BuildError::check_positive("valve.meter_out", v.meter_out)?;
+        BuildError::check_non_negative("valve.bypass", v.bypass)?;
+        BuildError::check_positive("oil.density", self.oil.density)?;
+        BuildError::check_range("oil.discharge", self.oil.discharge, 0.1, 1.0)?;
+        BuildError::check_positive("oil.transition", self.oil.transition)?;
+        let mut circuits = excavator_circuits();
+        circuits.power = self.power;
+        circuits.oil = self.oil;
+        for f in circuits.pumps.iter_mut().flatten() {
+            f.valve = self.valve;
+        }
+        if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
+            *displacement = 74.0e3 / self.swing_gear_ratio / 29.4e6;
+        }
+        Ok(Box::new(Hydraulic::new(circuits, self.swing_gear_ratio, ctx.joints)))
+    }
+}
 
 /// Piston area of a bore, m².
 fn area(diameter: f64) -> f64 {

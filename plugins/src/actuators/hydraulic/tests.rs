@@ -53,7 +53,7 @@ fn the_open_centre_idles_through_the_bypass() {
     for k in 0..2 {
         let fraction = s.pump_flow[k] / c.power.max_flow;
         assert!((0.10..=0.20).contains(&fraction), "{fraction}");
-        assert!((s.bypass_flow[k] - s.pump_flow[k]).abs() < 1e-6 * s.pump_flow[k]);
+        assert!((s.bypass_flow[k] - s.pump_flow[k]).abs() < 1e-5 * s.pump_flow[k]);
         assert!(s.pump_pressure[k] < 2e6, "{}", s.pump_pressure[k]);
     }
 }
@@ -72,7 +72,7 @@ proptest! {
         for (k, functions) in [&s.functions[0..2], &s.functions[2..4]].into_iter().enumerate() {
             let used: f64 = functions.iter().map(|f| f.flow).sum();
             let balance = s.pump_flow[k] - used - s.bypass_flow[k] - s.relief_flow[k];
-            prop_assert!(balance.abs() < 1e-6 * c.power.max_flow, "pump {k}: {balance}");
+            prop_assert!(balance.abs() < 1e-4 * c.power.max_flow, "pump {k}: {balance}");
             prop_assert!(s.pump_pressure[k] <= c.power.relief + 3.0 * c.power.relief_override);
         }
         prop_assert!(s.engine_power <= c.power.engine_power * (1.0 + 1e-9), "{}", s.engine_power);

@@ -1,0 +1,150 @@
+//! The hydraulic actuator model at run time, in steady-state mode: the seed's serial scheme
+//! (Sec 6.2.2) with the analytic steady state in place of the learned tables. Each step takes
+//! the actuator loads from the linkage (Step #1), solves both circuits for the spool commands and
+//! those loads (Step #2), and integrates (Step #3): the cylinders' steady velocities directly, the
+//! swing through the motor's torque and the swing's own inertia, since the swing is dominated by
+//! its acceleration (seed Sec 6.2.1).
+
+use hexopt_core::error::SimulationError;
+use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind};
+use hexopt_core::{Joint, MachineState};
+
+use super::{Circuits, FunctionInput, SteadyState};
+
+/// Joint order of the excavator (swing, boom, stick, bucket) → circuit order (boom, bucket on
+/// pump 1; stick, swing on pump 2).
+const CIRCUIT_OF_JOINT: [usize; 4] = [3, 0, 2, 1];
+
+/// The hydraulic model at run time.
+pub struct Hydraulic {
+    /// The circuits.
+    pub circuits: Circuits,
+    /// Swing gear ratio (motor turns per swing turn).
+    pub gear_ratio: f64,
+    joints: Vec<Joint>,
+    inputs: Vec<FunctionInput>,
+    length: Vec<f64>,
+    dlength: Vec<f64>,
+    last: SteadyState,
+}
+
+impl Hydraulic {
+    /// A model of `circuits` for an excavator's four joints.
+    pub fn new(circuits: Circuits, gear_ratio: f64, joints: &[Joint]) -> Self {
+        Hydraulic {
+            circuits,
+            gear_ratio,
+            joints: joints.to_vec(),
+            inputs: vec![FunctionInput::default(); 4],
+            length: vec![0.0; 4],
+            dlength: vec![0.0; 4],
+            last: SteadyState::default(),
+        }
+    }
+
+    /// The last step's steady state.
+    pub fn last(&self) -> &SteadyState {
+        &self.last
+    }
+}
+
+impl ActuatorModel for Hydraulic {
+    fn name(&self) -> &str {
+        "hydraulic"
+    }
+
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::Spool
+    }
+
+    fn channels(&self) -> ActuatorChannels {
+        ActuatorChannels { force: true, displacement: true, power: true }
+    }
+
+    fn extra_channels(&self) -> Vec<String> {
+        [
+            "pump1_pressure_MPa",
+            "pump2_pressure_MPa",
+            "pump1_flow_Lmin",
+            "pump2_flow_Lmin",
+            "bypass1_flow_Lmin",
+            "bypass2_flow_Lmin",
+        ]
+        .map(String::from)
+        .into()
+    }
+
+    fn extras(&self, out: &mut [f64]) {
+        let s = &self.last;
+        let lmin = 60_000.0;
+        out.copy_from_slice(&[
+            s.pump_pressure[0] / 1e6,
+            s.pump_pressure[1] / 1e6,
+            s.pump_flow[0] * lmin,
+            s.pump_flow[1] * lmin,
+            s.bypass_flow[0] * lmin,
+            s.bypass_flow[1] * lmin,
+        ]);
+    }
+
+    fn power(&self) -> f64 {
+        self.last.engine_power
+    }
+
+    fn reset(&mut self, _state: &MachineState) {
+        self.last = SteadyState::default();
+    }
+
+    /// Spool commands are in joint terms (positive moves the joint positively); the valve's own
+    /// sign follows the cylinder's ∂C/∂θ.
+    fn step(
+        &mut self,
+        input: &ActuatorStep<'_>,
+        state: &mut MachineState,
+        force: &mut [f64],
+        displacement: &mut [f64],
+    ) -> Result<(), SimulationError> {
+        let fail = |reason: String| SimulationError::Diverged { model: "hydraulic".into(), t: state.t, reason };
+        if !input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength) {
+            return Err(fail(format!("linkage `{}` has no actuator map", input.linkage.name())));
+        }
+        let loads =
+            input.loads.ok_or_else(|| fail(format!("linkage `{}` gives no actuator loads", input.linkage.name())))?;
+        for (j, joint) in self.joints.iter().enumerate() {
+            let c = CIRCUIT_OF_JOINT[j];
+            let spool = input.commands[j] * self.dlength[j].signum();
+            let toward_max = input.commands[j] > 0.0;
+            let at_stop = (toward_max && state.q[j] >= joint.max) || (!toward_max && state.q[j] <= joint.min);
+            self.inputs[c] = FunctionInput {
+                spool,
+                load: loads[j],
+                speed: self.gear_ratio * state.qd[0],
+                blocked: j > 0 && at_stop,
+            };
+        }
+        self.last = self.circuits.steady_state(&self.inputs);
+        let dynamics =
+            input.linkage.dynamics(&state.q, &state.qd).ok_or_else(|| fail("the linkage has no dynamics".into()))?;
+        for j in 0..4 {
+            let out = &self.last.functions[CIRCUIT_OF_JOINT[j]];
+            if j == 0 {
+                // The swing: motor torque through the gear against the swing's bias, over its inertia.
+                let torque = self.gear_ratio * out.torque;
+                let accel = (torque - dynamics.bias[0]) / dynamics.mass[(0, 0)];
+                state.qd[0] += accel * input.dt;
+                if (state.q[0] >= self.joints[0].max && state.qd[0] > 0.0)
+                    || (state.q[0] <= self.joints[0].min && state.qd[0] < 0.0)
+                {
+                    state.qd[0] = 0.0;
+                }
+                force[0] = torque;
+            } else {
+                state.qd[j] = out.velocity / self.dlength[j];
+                force[j] = loads[j];
+            }
+            state.q[j] = self.joints[j].clamp(state.q[j] + state.qd[j] * input.dt);
+            displacement[j] = self.length[j];
+        }
+        Ok(())
+    }
+}
