@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use hexopt_core::results::{trajectory_csv, write_text};
 use hexopt_core::{HexoptError, Scenario};
 
-use crate::plot::{Motion, Style, plot_joint_paths};
+use crate::plot::{Motion, Style, plot_actuators, plot_joint_paths};
 
 /// Options of `hexopt simulate`.
 #[derive(Debug, Clone, Default)]
@@ -18,7 +18,8 @@ pub struct SimulateCommand {
     pub out: Option<PathBuf>,
 }
 
-/// Simulates one rollout and writes `trajectory.csv` and `trajectory.svg`; returns the
+/// Simulates one rollout and writes `trajectory.csv`, `trajectory.svg` and, for a model driven
+/// by spools, `actuators.svg` (spools, joint velocities, cylinder lengths); returns the
 /// evaluation and the directory.
 pub fn simulate(
     scenario: &Scenario,
@@ -55,5 +56,8 @@ pub fn simulate(
         scenario.joints(),
         &[Motion { label, rollout: &rollout, style: Style::Solid }],
     )?;
+    if kind == hexopt_core::traits::CommandKind::Spool {
+        plot_actuators(&dir.join("actuators.svg"), scenario.joints(), &rollout)?;
+    }
     Ok((evaluation, dir))
 }

@@ -1,12 +1,14 @@
 //! SVG plots of a run: the seed's Fig. 28–31. Drawn with plotters' SVG backend and a shipped
 //! font (DejaVu Sans), so no system font library is needed.
 
+mod actuators;
 mod arm;
 mod chart;
 mod history;
 mod paths;
 mod study;
 
+pub use actuators::plot_actuators;
 pub use arm::plot_arm;
 pub use chart::{Series, Style};
 pub use history::plot_history;

@@ -62,6 +62,17 @@ impl Simulator {
         self.state.reset_to(&task.start);
         machine.actuator.reset(&self.state);
         machine.controller.reset();
+        // The first sample's actuator quantities come from the linkage at the start state (the
+        // actuator model reports them only after a step).
+        self.force.iter_mut().for_each(|f| *f = 0.0);
+        self.displacement.iter_mut().for_each(|d| *d = 0.0);
+        if channels.displacement {
+            let mut slope = vec![0.0; joints.len()];
+            linkage.actuator_geometry(&self.state.q, &mut self.displacement, &mut slope);
+        }
+        if channels.force {
+            linkage.actuator_loads(&self.state, &mut self.force);
+        }
 
         let max_steps = (task.horizon / self.dt).ceil() as usize;
         let mut previous: Option<(f64, bool)> = None;

@@ -59,7 +59,7 @@ pub struct ValveSection {
 
 impl Default for ValveSection {
     fn default() -> Self {
-        ValveSection { stroke: 0.011, dead_band: 0.001, meter_in: 1.2e-4, meter_out: 1.5e-4, bypass: 2.5e-4 }
+        ValveSection { stroke: 0.011, dead_band: 0.001, meter_in: 1.2e-4, meter_out: 0.8e-4, bypass: 2.5e-4 }
     }
 }
 

@@ -34,7 +34,7 @@ relief_override = 1000000.0
 stroke = 0.011             # m, spool stroke each way
 dead_band = 0.001          # m
 meter_in = 0.00012         # m2 at full stroke
-meter_out = 0.00015        # m2
+meter_out = 0.00008        # m2: smaller, to hold back overrunning loads
 bypass = 0.00025           # m2 at neutral, closing to 0 at full stroke
 
 [machine.actuator.oil]

@@ -81,3 +81,60 @@ proptest! {
         }
     }
 }
+
+/// The unloaded full-spool speed of circuit function `index` (in circuit order), m/s.
+fn free_speed(c: &Circuits, index: usize) -> f64 {
+    let mut i = inputs((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0));
+    i[index].spool = FULL;
+    c.steady_state(&i).functions[index].velocity
+}
+
+#[test]
+fn full_strokes_take_the_time_one_pump_needs_to_fill_the_cylinder() {
+    // At full spool the centre passage is closed and the whole pump flow goes to the cylinder:
+    // the stroke time is the swept volume over the pump flow (data sheet sanity figures come from
+    // this rule with the CAT 320's smaller bores).
+    let c = excavator_circuits();
+    let strokes = [
+        (0, 1.25, 2.0 * std::f64::consts::PI / 4.0 * 0.135f64.powi(2)),
+        (1, 0.9, std::f64::consts::PI / 4.0 * 0.095f64.powi(2)),
+        (2, 1.64, std::f64::consts::PI / 4.0 * 0.145f64.powi(2)),
+    ];
+    for (index, stroke, cap) in strokes {
+        let ideal = stroke * cap / c.power.max_flow;
+        let time = stroke / free_speed(&c, index);
+        assert!((time - ideal).abs() < 0.03 * ideal, "function {index}: {time} s vs {ideal} s");
+    }
+}
+
+#[test]
+fn the_swing_motor_reaches_the_speed_the_pump_flow_allows_and_stalls_at_its_relief() {
+    let c = excavator_circuits();
+    let Drive::Motor { displacement, relief } = c.pumps[1][1].drive else { panic!("the swing is a motor") };
+    let torque_at =
+        |speed: f64| c.steady_state(&inputs((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (FULL, speed))).functions[3].torque;
+    // Stall: at rest the motor's port pressure is capped at the swing relief.
+    assert!((torque_at(0.0) - displacement * relief).abs() < 0.01 * displacement * relief);
+    // Top speed: where the motor's torque falls to zero.
+    let (mut lo, mut hi) = (0.0, 500.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if torque_at(mid) > 0.0 { lo = mid } else { hi = mid }
+    }
+    let ideal = c.power.max_flow / displacement;
+    assert!((lo - ideal).abs() < 0.05 * ideal, "{lo} vs {ideal} rad/s");
+}
+
+#[test]
+fn a_blocked_boom_stalls_at_the_main_relief() {
+    let c = excavator_circuits();
+    let mut i = inputs((FULL, 2e6), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0));
+    i[0].blocked = true;
+    let s = c.steady_state(&i);
+    assert!(
+        s.pump_pressure[0] > c.power.relief && s.pump_pressure[0] < c.power.relief + c.power.relief_override,
+        "{}",
+        s.pump_pressure[0]
+    );
+    assert!(s.relief_flow[0] > 0.0 && s.functions[0].velocity == 0.0);
+}

@@ -1,0 +1,53 @@
+//! The actuators of one rollout (seed Fig. 10–13): spool commands, joint velocities and cylinder
+//! lengths against time.
+
+use std::path::Path;
+
+use hexopt_core::{HexoptError, Joint, Rollout};
+use plotters::prelude::*;
+
+use super::chart::{Panel, Series, Style, draw_panel, plot_error, register_font};
+
+/// Writes `path` for a rollout whose commands are spools and whose model reports actuator
+/// displacements; the swing's displacement (a motor angle) is left out of the length panel.
+pub fn plot_actuators(path: &Path, joints: &[Joint], rollout: &Rollout) -> Result<(), HexoptError> {
+    register_font();
+    let root = SVGBackend::new(path, (1440, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    let areas = root.split_evenly((1, 3));
+    let series = |flat: &[f64], scale: &dyn Fn(&Joint, f64) -> f64, skip_motor: bool| -> Vec<Series> {
+        joints
+            .iter()
+            .enumerate()
+            .filter(|(j, joint)| !(skip_motor && *j == 0 && joint.name == "swing"))
+            .map(|(j, joint)| Series {
+                label: joint.name.clone(),
+                points: rollout.t.iter().copied().zip(rollout.series(flat, j).map(|v| scale(joint, v))).collect(),
+                color: j,
+                style: Style::Solid,
+            })
+            .collect()
+    };
+    let panel = |title, y_label| Panel { title, x_label: "time (s)", y_label, log_y: false, legend_lower: false };
+    draw_panel(
+        &areas[0],
+        &panel("spool commands", "spool (mm)"),
+        &series(&rollout.command, &|_, v| v * 1000.0, false),
+        path,
+    )?;
+    draw_panel(
+        &areas[1],
+        &panel("joint velocities", "velocity (deg/s)"),
+        &series(&rollout.qd, &|j, v| j.to_display(v), false),
+        path,
+    )?;
+    if rollout.channels.displacement {
+        draw_panel(
+            &areas[2],
+            &panel("cylinder lengths", "length (m)"),
+            &series(&rollout.displacement, &|_, v| v, true),
+            path,
+        )?;
+    }
+    root.present().map_err(|e| plot_error(path, e))
+}
