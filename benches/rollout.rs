@@ -61,6 +61,28 @@ fn obstacle_checks(c: &mut Criterion) {
     group.finish();
 }
 
+/// The hydraulic model: one rollout of the swing–stick coupling test (its direct command), and
+/// its speed against real time.
+fn hydraulic_rollout(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/coupling_swing_stick.toml");
+    let scenario = hexopt::load_scenario(&path).unwrap();
+    let mut evaluator = scenario.evaluator();
+    let simulated = evaluator.evaluate_direct().time_s;
+    c.bench_function("hydraulic rollout: swing and stick together (6.9 s simulated)", |b| {
+        b.iter(|| black_box(evaluator.rollout(None).unwrap().len()))
+    });
+    let runs = 50;
+    let clock = Instant::now();
+    for _ in 0..runs {
+        black_box(evaluator.rollout(None).unwrap().len());
+    }
+    let wall = clock.elapsed().as_secs_f64();
+    println!(
+        "hydraulic rollout: {:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
+        runs as f64 * simulated / wall
+    );
+}
+
 fn full_run(c: &mut Criterion) {
     let scenario = default_scenario();
     let mut group = c.benchmark_group("optimization");
@@ -77,5 +99,5 @@ fn full_run(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rollouts, obstacle_checks, full_run);
+criterion_group!(benches, rollouts, obstacle_checks, hydraulic_rollout, full_run);
 criterion_main!(benches);
