@@ -26,6 +26,8 @@ pub struct Hydraulic {
     length: Vec<f64>,
     dlength: Vec<f64>,
     last: SteadyState,
+    /// Mechanical power the actuators deliver to the linkage in the last step, W.
+    actuator_power: f64,
 }
 
 impl Hydraulic {
@@ -39,6 +41,7 @@ impl Hydraulic {
             length: vec![0.0; 4],
             dlength: vec![0.0; 4],
             last: SteadyState::default(),
+            actuator_power: 0.0,
         }
     }
 
@@ -69,6 +72,8 @@ impl ActuatorModel for Hydraulic {
             "pump2_flow_Lmin",
             "bypass1_flow_Lmin",
             "bypass2_flow_Lmin",
+            "actuator_power_kW",
+            "hydraulic_losses_kW",
         ]
         .map(String::from)
         .into()
@@ -84,6 +89,8 @@ impl ActuatorModel for Hydraulic {
             s.pump_flow[1] * lmin,
             s.bypass_flow[0] * lmin,
             s.bypass_flow[1] * lmin,
+            self.actuator_power / 1e3,
+            (s.engine_power - self.actuator_power) / 1e3,
         ]);
     }
 
@@ -93,6 +100,7 @@ impl ActuatorModel for Hydraulic {
 
     fn reset(&mut self, _state: &MachineState) {
         self.last = SteadyState::default();
+        self.actuator_power = 0.0;
     }
 
     /// Spool commands are in joint terms (positive moves the joint positively); the valve's own
@@ -123,6 +131,7 @@ impl ActuatorModel for Hydraulic {
             };
         }
         self.last = self.circuits.steady_state(&self.inputs);
+        self.actuator_power = 0.0;
         let dynamics =
             input.linkage.dynamics(&state.q, &state.qd).ok_or_else(|| fail("the linkage has no dynamics".into()))?;
         for j in 0..4 {
@@ -138,9 +147,11 @@ impl ActuatorModel for Hydraulic {
                     state.qd[0] = 0.0;
                 }
                 force[0] = torque;
+                self.actuator_power += torque * state.qd[0];
             } else {
                 state.qd[j] = out.velocity / self.dlength[j];
                 force[j] = loads[j];
+                self.actuator_power += loads[j] * out.velocity;
             }
             state.q[j] = self.joints[j].clamp(state.q[j] + state.qd[j] * input.dt);
             displacement[j] = self.length[j];
