@@ -61,26 +61,29 @@ fn obstacle_checks(c: &mut Criterion) {
     group.finish();
 }
 
-/// The hydraulic model: one rollout of the swing–stick coupling test (its direct command), and
-/// its speed against real time.
+/// The hydraulic model in both modes: one rollout of the swing–stick coupling test (its direct
+/// command), and its speed against real time.
 fn hydraulic_rollout(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/coupling_swing_stick.toml");
-    let scenario = hexopt::load_scenario(&path).unwrap();
-    let mut evaluator = scenario.evaluator();
-    let simulated = evaluator.evaluate_direct().time_s;
-    c.bench_function("hydraulic rollout: swing and stick together (6.9 s simulated)", |b| {
-        b.iter(|| black_box(evaluator.rollout(None).unwrap().len()))
-    });
-    let runs = 50;
-    let clock = Instant::now();
-    for _ in 0..runs {
-        black_box(evaluator.rollout(None).unwrap().len());
+    for (mode, runs) in [("steady_state", 50), ("dynamic", 5)] {
+        let set = Override::parse(&format!("machine.actuator.mode=\"{mode}\"")).unwrap();
+        let scenario = hexopt::load_scenario_with(&path, &[set]).unwrap();
+        let mut evaluator = scenario.evaluator();
+        let simulated = evaluator.evaluate_direct().time_s;
+        let mut group = c.benchmark_group("hydraulic rollout, swing and stick together");
+        group.sample_size(10);
+        group.bench_function(mode, |b| b.iter(|| black_box(evaluator.rollout(None).unwrap().len())));
+        group.finish();
+        let clock = Instant::now();
+        for _ in 0..runs {
+            black_box(evaluator.rollout(None).unwrap().len());
+        }
+        let wall = clock.elapsed().as_secs_f64();
+        println!(
+            "hydraulic rollout ({mode}): {:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
+            runs as f64 * simulated / wall
+        );
     }
-    let wall = clock.elapsed().as_secs_f64();
-    println!(
-        "hydraulic rollout: {:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
-        runs as f64 * simulated / wall
-    );
 }
 
 fn full_run(c: &mut Criterion) {

@@ -1,14 +1,17 @@
 //! `hydraulic`: the analytic hydraulic model (seed Sec 6.1, Fig. 6–8, Eq. 1–3): an engine
 //! driving two power-limited pumps, open-centre valve sections, cylinders and the swing motor.
 //! It runs in steady-state mode (the quantities the seed's learned tables map, solved
-//! analytically at every step); a dynamic mode with pressures as states is still to come.
+//! analytically at every step) or in dynamic mode (every pressure a state, sub-stepped with the
+//! linkage dynamics).
 
 pub mod circuit;
 pub mod components;
+pub mod dynamic;
 mod model;
 
 pub use circuit::{Circuits, Drive, Function, FunctionInput, FunctionOutput, SteadyState};
 pub use components::{Oil, PowerUnit, ValveSection};
+pub use dynamic::{DynamicHydraulic, DynamicParameters};
 pub use model::Hydraulic;
 
 use hexopt_core::BuildError;
@@ -20,6 +23,7 @@ register_plugin!(
     "hydraulic",
     "Analytic hydraulics: engine, two power-limited pumps, open-centre valves, cylinders, swing motor",
     r#"type = "hydraulic"
+mode = "steady_state"      # "steady_state" (the seed's learned tables' quantities) or "dynamic" (pressures as states)
 swing_gear_ratio = 106.0   # swing motor turns per swing turn (as the linkage's)
 
 [machine.actuator.power]
@@ -44,11 +48,23 @@ transition = 10000.0       # Pa: the orifice law turns linear below this drop
 "#
 );
 
+/// How the model computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HydraulicMode {
+    /// The steady state of the circuits at every step (fast; no pressure transients).
+    SteadyState,
+    /// Pressures as states, sub-stepped with the linkage dynamics (slow; the reference).
+    Dynamic,
+}
+
 /// Configuration of the hydraulic model; the cylinders and the motor are the machine's
 /// (`excavator_circuits`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HydraulicConfig {
+    /// Steady-state or dynamic.
+    pub mode: HydraulicMode,
     /// Swing motor turns per swing turn.
     pub swing_gear_ratio: f64,
     /// Engine and pumps.
@@ -62,6 +78,7 @@ pub struct HydraulicConfig {
 impl Default for HydraulicConfig {
     fn default() -> Self {
         HydraulicConfig {
+            mode: HydraulicMode::SteadyState,
             swing_gear_ratio: 106.0,
             power: PowerUnit::default(),
             valve: ValveSection::default(),
@@ -110,7 +127,12 @@ impl ActuatorConfig for HydraulicConfig {
         if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
             *displacement = 74.0e3 / self.swing_gear_ratio / 29.4e6;
         }
-        Ok(Box::new(Hydraulic::new(circuits, self.swing_gear_ratio, ctx.joints)))
+        Ok(match self.mode {
+            HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, self.swing_gear_ratio, ctx.joints)),
+            HydraulicMode::Dynamic => {
+                Box::new(DynamicHydraulic::new(circuits, DynamicParameters::default(), self.swing_gear_ratio))
+            }
+        })
     }
 }
 

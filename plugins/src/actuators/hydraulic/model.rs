@@ -65,33 +65,11 @@ impl ActuatorModel for Hydraulic {
     }
 
     fn extra_channels(&self) -> Vec<String> {
-        [
-            "pump1_pressure_MPa",
-            "pump2_pressure_MPa",
-            "pump1_flow_Lmin",
-            "pump2_flow_Lmin",
-            "bypass1_flow_Lmin",
-            "bypass2_flow_Lmin",
-            "actuator_power_kW",
-            "hydraulic_losses_kW",
-        ]
-        .map(String::from)
-        .into()
+        extra_channel_names()
     }
 
     fn extras(&self, out: &mut [f64]) {
-        let s = &self.last;
-        let lmin = 60_000.0;
-        out.copy_from_slice(&[
-            s.pump_pressure[0] / 1e6,
-            s.pump_pressure[1] / 1e6,
-            s.pump_flow[0] * lmin,
-            s.pump_flow[1] * lmin,
-            s.bypass_flow[0] * lmin,
-            s.bypass_flow[1] * lmin,
-            self.actuator_power / 1e3,
-            (s.engine_power - self.actuator_power) / 1e3,
-        ]);
+        write_extras(&self.last, self.actuator_power, out);
     }
 
     fn power(&self) -> f64 {
@@ -158,4 +136,35 @@ impl ActuatorModel for Hydraulic {
         }
         Ok(())
     }
+}
+
+/// The extra channels both modes report.
+pub(super) fn extra_channel_names() -> Vec<String> {
+    [
+        "pump1_pressure_MPa",
+        "pump2_pressure_MPa",
+        "pump1_flow_Lmin",
+        "pump2_flow_Lmin",
+        "bypass1_flow_Lmin",
+        "bypass2_flow_Lmin",
+        "actuator_power_kW",
+        "hydraulic_losses_kW",
+    ]
+    .map(String::from)
+    .into()
+}
+
+/// Their values from a state of the circuits and the actuators' mechanical power (W).
+pub(super) fn write_extras(s: &SteadyState, actuator_power: f64, out: &mut [f64]) {
+    let lmin = 60_000.0;
+    out.copy_from_slice(&[
+        s.pump_pressure[0] / 1e6,
+        s.pump_pressure[1] / 1e6,
+        s.pump_flow[0] * lmin,
+        s.pump_flow[1] * lmin,
+        s.bypass_flow[0] * lmin,
+        s.bypass_flow[1] * lmin,
+        actuator_power / 1e3,
+        (s.engine_power - actuator_power) / 1e3,
+    ]);
 }

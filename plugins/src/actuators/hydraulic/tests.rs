@@ -138,3 +138,106 @@ fn a_blocked_boom_stalls_at_the_main_relief() {
     );
     assert!(s.relief_flow[0] > 0.0 && s.functions[0].velocity == 0.0);
 }
+
+mod dynamic_mode {
+    use super::super::{DynamicHydraulic, DynamicParameters, excavator_circuits};
+    use crate::linkages::excavator::ExcavatorConfig;
+    use hexopt_core::MachineState;
+    use hexopt_core::traits::{ActuatorModel, ActuatorStep, LinkageModel};
+    use proptest::prelude::*;
+
+    /// Runs the dynamic model for `steps` of 10 ms with joint-frame spool `commands` (m) from a
+    /// dig-end pose with a full bucket; calls `check` after every step.
+    fn run(commands: [f64; 4], steps: usize, mut check: impl FnMut(&DynamicHydraulic, &MachineState)) -> MachineState {
+        let linkage = ExcavatorConfig { payload_mass: 2000.0, ..Default::default() }.excavator().unwrap();
+        let mut model = DynamicHydraulic::new(excavator_circuits(), DynamicParameters::default(), 106.0);
+        let q0 = [0.0, (-5f64).to_radians(), (-110f64).to_radians(), 10f64.to_radians()];
+        let mut state = MachineState::at_rest(&q0);
+        model.reset(&state);
+        let (mut loads, mut f, mut d) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for k in 0..steps {
+            linkage.actuator_loads(&state, &mut loads);
+            let input = ActuatorStep { commands: &commands, loads: Some(&loads), linkage: &linkage, dt: 0.01 };
+            model.step(&input, &mut state, &mut f, &mut d).unwrap();
+            state.t = (k + 1) as f64 * 0.01;
+            check(&model, &state);
+        }
+        state
+    }
+
+    #[test]
+    fn pressures_stay_below_the_reliefs_and_the_engine_is_never_overloaded() {
+        let c = excavator_circuits();
+        let p = DynamicParameters::default();
+        run([0.011, 0.011, -0.011, 0.011], 300, |m, _| {
+            let (pump, chambers) = m.pressures();
+            for p_pump in pump {
+                assert!(p_pump <= c.power.relief + 3.0 * c.power.relief_override, "{p_pump}");
+            }
+            for p_chamber in chambers.iter().flatten() {
+                assert!(
+                    *p_chamber <= p.line_relief + 3.0 * c.power.relief_override && *p_chamber > -1e6,
+                    "{p_chamber}"
+                );
+            }
+            assert!(m.power() <= c.power.engine_power * (1.0 + 1e-9), "{}", m.power());
+        });
+    }
+
+    #[test]
+    fn the_oil_pumped_is_the_oil_returned_plus_what_the_volumes_took_in() {
+        // Every orifice flow leaves one volume and enters another or the tank: what the pumps
+        // delivered, less what went to tank, is what the volumes took in (with piston
+        // displacement counted as oil leaving them).
+        // The displacement is checked against the cylinders' own change of volume, from their
+        // lengths at the start and the end.
+        let mut last = None;
+        let start = run([0.0; 4], 1, |_, _| {});
+        let end = run([0.011, 0.011, -0.011, 0.011], 200, |m, _| last = Some((m.oil_through(), m.oil_taken_in())));
+        let ((pumped, to_tank), taken) = last.unwrap();
+        let kept: f64 = taken.iter().sum();
+        let linkage = ExcavatorConfig::default().excavator().unwrap();
+        let model = DynamicHydraulic::new(excavator_circuits(), DynamicParameters::default(), 106.0);
+        let extension = |s: &MachineState| {
+            let (mut l, mut d) = ([0.0; 4], [0.0; 4]);
+            linkage.actuator_geometry(&s.q, &mut l, &mut d);
+            // Circuit order: boom, bucket, stick (closed lengths from the data sheet), motor.
+            [l[1] - 2.48, l[3] - 2.30, l[2] - 2.26, 0.0]
+        };
+        let volume = |s: &MachineState| model.volumes(&extension(s))[2..].iter().sum::<f64>();
+        let grown = volume(&end) - volume(&start);
+        assert!(pumped > 1e-3, "oil was pumped: {pumped}");
+        assert!(grown.abs() > 1e-4, "the cylinders moved: {grown}");
+        let balance = pumped - to_tank - kept;
+        assert!(
+            (balance - grown).abs() < 0.02 * grown.abs(),
+            "pumped {pumped} − to tank {to_tank} − kept {kept} = {balance} m³, cylinders grew {grown} m³"
+        );
+    }
+
+    #[test]
+    fn a_held_load_stays_put() {
+        // Spools neutral: the trapped oil holds the arm.
+        let start = run([0.0; 4], 1, |_, _| {});
+        let end = run([0.0; 4], 200, |m, _| {
+            let (_, chambers) = m.pressures();
+            assert!(chambers.iter().flatten().all(|p| p.is_finite()));
+        });
+        for (a, b) in start.q.iter().zip(&end.q) {
+            assert!((a - b).abs() < 0.01, "the arm drifted: {:?} → {:?}", start.q, end.q);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+
+        #[test]
+        fn no_spool_command_makes_the_model_diverge(spools in proptest::array::uniform4(-0.011f64..0.011)) {
+            let end = run(spools, 50, |m, _| {
+                let (pump, chambers) = m.pressures();
+                assert!(pump.iter().chain(chambers.iter().flatten()).all(|p| p.is_finite()));
+            });
+            prop_assert!(end.q.iter().chain(&end.qd).all(|v| v.is_finite()));
+        }
+    }
+}

@@ -1,0 +1,402 @@
+//! The dynamic mode: the pump nodes' and every chamber's pressure as states (seed Eq. 2,
+//! ṗ = β/V·(Q_in − Q_out − V̇)), coupled to the linkage's rigid-body dynamics at every sub-step
+//! through the cylinder forces (seed Eq. 3–5).
+//!
+//! The oil volumes are stiff: a chamber of a litre behind an orifice near zero pressure drop
+//! relaxes in tens of microseconds, while the machine moves over seconds. Each pressure is
+//! therefore advanced by a linearly implicit Euler step, p ← p + h·f/(1 − h·∂f/∂p), with the
+//! derivative of its own net inflow taken analytically (orifices, reliefs, make-up valves): stable
+//! for the stiff self-coupling at any step, explicit in the weak coupling between volumes. The
+//! mechanics take semi-implicit Euler steps with the new pressures. Sub-steps of 0.1 ms keep the
+//! hydraulic-mechanical oscillations (tens of rad/s) and the end stops well resolved.
+
+use hexopt_core::MachineState;
+use hexopt_core::error::SimulationError;
+use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind, LinkageModel};
+use nalgebra::DVector;
+
+use super::{Circuits, Drive, Oil, SteadyState};
+
+/// Circuit order (boom, bucket, stick, swing) → joint, and each function's pump.
+const JOINT_OF_FUNCTION: [usize; 4] = [1, 3, 2, 0];
+const PUMP_OF_FUNCTION: [usize; 4] = [0, 0, 1, 1];
+
+/// Cylinder closed lengths and strokes (boom, bucket, stick), m, from the data sheet.
+const CYLINDERS: [[f64; 2]; 3] = [[2.48, 1.25], [2.30, 0.9], [2.26, 1.64]];
+
+/// Constants of the dynamic mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicParameters {
+    /// Effective bulk modulus of oil, hoses and cylinder walls, Pa.
+    pub bulk_modulus: f64,
+    /// Oil volume of each pump node (pump, hoses), m³.
+    pub pump_volume: f64,
+    /// Dead volume of each chamber or motor port (hoses, fittings), m³.
+    pub dead_volume: f64,
+    /// Line relief pressure, Pa.
+    pub line_relief: f64,
+    /// Viscous friction of a cylinder, N·s/m.
+    pub friction: f64,
+    /// End-stop stiffness, N/m, and damping, N·s/m.
+    pub end_stop: [f64; 2],
+    /// Largest sub-step, s.
+    pub sub_step: f64,
+}
+
+impl Default for DynamicParameters {
+    fn default() -> Self {
+        DynamicParameters {
+            bulk_modulus: 1.0e9,
+            pump_volume: 0.005,
+            dead_volume: 0.002,
+            line_relief: 37.0e6,
+            friction: 5.0e3,
+            end_stop: [5.0e7, 5.0e5],
+            sub_step: 1.0e-4,
+        }
+    }
+}
+
+/// d/dΔp of the regularized orifice flow.
+fn orifice_slope(oil: &Oil, area: f64, dp: f64) -> f64 {
+    let pt2 = oil.transition * oil.transition;
+    oil.discharge * area * (2.0 / oil.density).sqrt() * (0.5 * dp * dp + pt2) / (dp * dp + pt2).powf(1.25)
+}
+
+/// A relief or make-up valve opening past `crack`, passing `gain` m³/s per Pa beyond it: its
+/// flow and slope.
+fn valve(p: f64, crack: f64, gain: f64) -> (f64, f64) {
+    if p > crack { (gain * (p - crack), gain) } else { (0.0, 0.0) }
+}
+
+/// The hydraulic model in dynamic mode, at run time.
+pub struct DynamicHydraulic {
+    circuits: Circuits,
+    params: DynamicParameters,
+    gear_ratio: f64,
+    /// Whether the chambers have been set to hold the first step's loads.
+    initialized: bool,
+    /// Pump node pressures, Pa.
+    pump: [f64; 2],
+    /// Chamber pressures per function (A = cap or motor port A, B = annulus or port B), Pa.
+    chambers: [[f64; 2]; 4],
+    /// Net oil volume each volume has taken in since the reset, m³ (pump nodes, then chambers),
+    /// counting the displacement of pistons and motors as oil leaving.
+    taken_in: [f64; 10],
+    /// Oil the pumps delivered since the reset, m³.
+    pumped: f64,
+    /// Oil returned to tank since the reset (bypass, reliefs, meter-out, less make-up), m³.
+    to_tank: f64,
+    length: Vec<f64>,
+    dlength: Vec<f64>,
+    last: SteadyState,
+    actuator_power: f64,
+}
+
+impl DynamicHydraulic {
+    /// A dynamic model of `circuits` for an excavator's four joints.
+    pub fn new(circuits: Circuits, params: DynamicParameters, gear_ratio: f64) -> Self {
+        DynamicHydraulic {
+            circuits,
+            params,
+            gear_ratio,
+            initialized: false,
+            pump: [0.0; 2],
+            chambers: [[0.0; 2]; 4],
+            taken_in: [0.0; 10],
+            pumped: 0.0,
+            to_tank: 0.0,
+            length: vec![0.0; 4],
+            dlength: vec![0.0; 4],
+            last: SteadyState::default(),
+            actuator_power: 0.0,
+        }
+    }
+
+    /// Pump node pressures and chamber pressures, Pa.
+    pub fn pressures(&self) -> ([f64; 2], [[f64; 2]; 4]) {
+        (self.pump, self.chambers)
+    }
+
+    /// Oil volume each volume has taken in since the reset, m³: the pump nodes, then each
+    /// function's chambers A and B (piston and motor displacement counted as oil leaving).
+    pub fn oil_taken_in(&self) -> [f64; 10] {
+        self.taken_in
+    }
+
+    /// Oil the pumps delivered and oil returned to tank since the reset, m³.
+    pub fn oil_through(&self) -> (f64, f64) {
+        (self.pumped, self.to_tank)
+    }
+
+    /// Each volume's size, m³, at cylinder extensions `x` (from closed).
+    pub fn volumes(&self, x: &[f64; 4]) -> [f64; 10] {
+        let mut v = [self.params.pump_volume, self.params.pump_volume, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for (f, function) in self.functions().iter().enumerate() {
+            let (a, b) = match function.drive {
+                Drive::Cylinder { cap, annulus } => {
+                    let stroke = CYLINDERS[f.min(2)][1];
+                    let x = x[f].clamp(0.0, stroke);
+                    (cap * x, annulus * (stroke - x))
+                }
+                Drive::Motor { .. } => (0.0, 0.0),
+            };
+            v[2 + 2 * f] = self.params.dead_volume + a;
+            v[3 + 2 * f] = self.params.dead_volume + b;
+        }
+        v
+    }
+
+    fn functions(&self) -> Vec<&super::Function> {
+        self.circuits.pumps.iter().flatten().collect()
+    }
+
+    /// One sub-step of the pressures, for valve-frame spools, cylinder extensions and rates
+    /// (cylinder m/s; the motor, rad/s).
+    fn step_pressures(&mut self, spools: &[f64; 4], x: &[f64; 4], rates: &[f64; 4], h: f64) {
+        let oil = self.circuits.oil;
+        let power = self.circuits.power;
+        let functions: Vec<super::Function> = self.functions().into_iter().cloned().collect();
+        let volumes = self.volumes(x);
+        let beta = self.params.bulk_modulus;
+        let line = |p: f64| valve(p, self.params.line_relief, power.max_flow / power.relief_override);
+        let make_up = |p: f64| valve(-p, 0.0, power.max_flow / 1.0e5);
+        let mut flow = [0.0f64; 10];
+        let mut slope = [0.0f64; 10];
+        // Pumps, bypasses, main reliefs.
+        for k in 0..2 {
+            let on_k: Vec<usize> = (0..4).filter(|&f| PUMP_OF_FUNCTION[f] == k).collect();
+            let demand = on_k.iter().map(|&f| functions[f].valve.opening(spools[f])).fold(0.0, f64::max);
+            let supply = power.limited_flow(power.demanded_flow(demand), self.pump[0], self.pump[1]);
+            let bypass =
+                super::components::series_area(on_k.iter().map(|&f| functions[f].valve.bypass_area(spools[f])));
+            let (relief, relief_slope) = valve(self.pump[k], power.relief, power.max_flow / power.relief_override);
+            flow[k] += supply - oil.orifice(bypass, self.pump[k]) - relief;
+            slope[k] -= orifice_slope(&oil, bypass, self.pump[k]) + relief_slope;
+            self.last.pump_flow[k] = supply;
+            self.pumped += h * supply;
+            self.to_tank += h * (oil.orifice(bypass, self.pump[k]) + relief);
+            self.last.bypass_flow[k] = oil.orifice(bypass, self.pump[k]);
+            self.last.relief_flow[k] = relief;
+        }
+        // The engine's load at the pressures the power limit saw.
+        self.last.engine_power =
+            (self.pump[0] * self.last.pump_flow[0] + self.pump[1] * self.last.pump_flow[1]) / power.efficiency;
+        // Valves, chambers, motor.
+        for (f, function) in functions.iter().enumerate() {
+            let k = PUMP_OF_FUNCTION[f];
+            let (a_in, a_out) = function.valve.metering(spools[f]);
+            let (ia, ib) = (2 + 2 * f, 3 + 2 * f);
+            let [pa, pb] = self.chambers[f];
+            // Which chamber is supplied and which drains, by the spool's sign.
+            let (supplied, drained) = if spools[f] > 0.0 { (ia, ib) } else { (ib, ia) };
+            if a_in > 0.0 {
+                let p_sup = if supplied == ia { pa } else { pb };
+                let dp = self.pump[k] - p_sup;
+                // The load check valve: flow only from the pump into the chamber.
+                if oil.orifice(a_in, dp) > 0.0 {
+                    let q = oil.orifice(a_in, dp);
+                    let s = orifice_slope(&oil, a_in, dp);
+                    flow[k] -= q;
+                    slope[k] -= s;
+                    flow[supplied] += q;
+                    slope[supplied] -= s;
+                }
+                let p_drain = if drained == ia { pa } else { pb };
+                flow[drained] -= oil.orifice(a_out, p_drain);
+                self.to_tank += h * oil.orifice(a_out, p_drain);
+                slope[drained] -= orifice_slope(&oil, a_out, p_drain);
+            }
+            // Displacement: the cylinder's piston or the motor's rotation.
+            match function.drive {
+                Drive::Cylinder { cap, annulus } => {
+                    flow[ia] -= cap * rates[f];
+                    flow[ib] += annulus * rates[f];
+                }
+                Drive::Motor { displacement, relief } => {
+                    flow[ia] -= displacement * rates[f];
+                    flow[ib] += displacement * rates[f];
+                    // Crossover reliefs, from the high port to the low.
+                    let gain = power.max_flow / power.relief_override;
+                    let (q, s) = valve((pa - pb).abs(), relief, gain);
+                    let q = q * (pa - pb).signum();
+                    flow[ia] -= q;
+                    flow[ib] += q;
+                    slope[ia] -= s;
+                    slope[ib] -= s;
+                }
+            }
+            for (i, p) in [(ia, pa), (ib, pb)] {
+                let (q_line, s_line) = line(p);
+                let (q_up, s_up) = make_up(p);
+                flow[i] += q_up - q_line;
+                self.to_tank += h * (q_line - q_up);
+                slope[i] -= s_line + s_up;
+            }
+        }
+        // Linearly implicit Euler on each pressure.
+        let mut pressures = [self.pump[0], self.pump[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for f in 0..4 {
+            pressures[2 + 2 * f] = self.chambers[f][0];
+            pressures[3 + 2 * f] = self.chambers[f][1];
+        }
+        for i in 0..10 {
+            let rate = beta / volumes[i] * flow[i];
+            let stiffness = beta / volumes[i] * slope[i];
+            pressures[i] += h * rate / (1.0 - h * stiffness);
+            self.taken_in[i] += h * flow[i];
+        }
+        self.pump = [pressures[0], pressures[1]];
+        for f in 0..4 {
+            self.chambers[f] = [pressures[2 + 2 * f], pressures[3 + 2 * f]];
+        }
+        self.last.pump_pressure = self.pump;
+    }
+
+    /// Cylinder or motor forces from the pressures, with friction and end stops; joint torques.
+    fn torques(&self, x: &[f64; 4], rates: &[f64; 4]) -> [f64; 4] {
+        let mut tau = [0.0; 4];
+        let [k_stop, c_stop] = self.params.end_stop;
+        for (f, function) in self.functions().iter().enumerate() {
+            let j = JOINT_OF_FUNCTION[f];
+            let [pa, pb] = self.chambers[f];
+            tau[j] = match function.drive {
+                Drive::Cylinder { cap, annulus } => {
+                    let stroke = CYLINDERS[f.min(2)][1];
+                    let mut force = pa * cap - pb * annulus - self.params.friction * rates[f];
+                    if x[f] < 0.0 {
+                        force += k_stop * -x[f] - c_stop * rates[f].min(0.0);
+                    } else if x[f] > stroke {
+                        force -= k_stop * (x[f] - stroke) + c_stop * rates[f].max(0.0);
+                    }
+                    force * self.dlength[j]
+                }
+                Drive::Motor { displacement, .. } => self.gear_ratio * displacement * (pa - pb),
+            };
+        }
+        tau
+    }
+
+    /// Valve-frame spools, cylinder extensions and rates at the state.
+    fn kinematics(
+        &mut self,
+        linkage: &dyn LinkageModel,
+        commands: &[f64],
+        state: &MachineState,
+    ) -> ([f64; 4], [f64; 4], [f64; 4]) {
+        linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength);
+        let (mut spools, mut x, mut rates) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for f in 0..4 {
+            let j = JOINT_OF_FUNCTION[f];
+            spools[f] = commands[j] * self.dlength[j].signum();
+            rates[f] = self.dlength[j] * state.qd[j];
+            x[f] = if f < 3 { self.length[j] - CYLINDERS[f][0] } else { 0.0 };
+        }
+        (spools, x, rates)
+    }
+}
+
+impl ActuatorModel for DynamicHydraulic {
+    fn name(&self) -> &str {
+        "hydraulic"
+    }
+
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::Spool
+    }
+
+    fn channels(&self) -> ActuatorChannels {
+        ActuatorChannels { force: true, displacement: true, power: true }
+    }
+
+    fn extra_channels(&self) -> Vec<String> {
+        super::model::extra_channel_names()
+    }
+
+    fn extras(&self, out: &mut [f64]) {
+        super::model::write_extras(&self.last, self.actuator_power, out);
+    }
+
+    fn power(&self) -> f64 {
+        self.last.engine_power
+    }
+
+    /// Starts with the pump nodes at rest; the chambers are set at the first step to the
+    /// pressures that hold the loads there (the oil trapped behind closed spools).
+    fn reset(&mut self, _state: &MachineState) {
+        self.initialized = false;
+        self.pump = [0.0; 2];
+        self.chambers = [[0.0; 2]; 4];
+        self.taken_in = [0.0; 10];
+        self.pumped = 0.0;
+        self.to_tank = 0.0;
+        self.last = SteadyState::default();
+        self.actuator_power = 0.0;
+    }
+
+    fn step(
+        &mut self,
+        input: &ActuatorStep<'_>,
+        state: &mut MachineState,
+        force: &mut [f64],
+        displacement: &mut [f64],
+    ) -> Result<(), SimulationError> {
+        let fail = |t: f64, reason: String| SimulationError::Diverged { model: "hydraulic".into(), t, reason };
+        if !self.initialized {
+            self.hold(input, state);
+        }
+        let n = (input.dt / self.params.sub_step).ceil().max(1.0) as usize;
+        let h = input.dt / n as f64;
+        for _ in 0..n {
+            let (spools, x, rates) = self.kinematics(input.linkage, input.commands, state);
+            self.step_pressures(&spools, &x, &rates, h);
+            let tau = self.torques(&x, &rates);
+            let dynamics = input
+                .linkage
+                .dynamics(&state.q, &state.qd)
+                .ok_or_else(|| fail(state.t, "the linkage has no dynamics".into()))?;
+            let rhs = DVector::from_row_slice(&tau) - &dynamics.bias;
+            let qdd = dynamics
+                .mass
+                .cholesky()
+                .ok_or_else(|| fail(state.t, "the mass matrix is not positive definite".into()))?
+                .solve(&rhs);
+            for j in 0..4 {
+                state.qd[j] += h * qdd[j];
+                state.q[j] += h * state.qd[j];
+            }
+            if !self.pump.iter().chain(self.chambers.iter().flatten()).all(|p| p.is_finite()) {
+                return Err(fail(state.t, "a pressure became non-finite".into()));
+            }
+        }
+        let (_, _, rates) = self.kinematics(input.linkage, input.commands, state);
+        let tau = self.torques(&[0.0; 4], &rates);
+        self.actuator_power = (0..4).map(|j| tau[j] * state.qd[j]).sum();
+        for j in 0..4 {
+            force[j] = if j == 0 { tau[0] } else { tau[j] / self.dlength[j] };
+            displacement[j] = self.length[j];
+        }
+        Ok(())
+    }
+}
+
+impl DynamicHydraulic {
+    /// Sets each cylinder's chambers to hold its load with 1 MPa on the lighter side.
+    fn hold(&mut self, input: &ActuatorStep<'_>, state: &MachineState) {
+        self.initialized = true;
+        let Some(loads) = input.loads else { return };
+        input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength);
+        let back = 1.0e6;
+        let drives: Vec<Drive> = self.functions().iter().map(|f| f.drive).collect();
+        for (f, drive) in drives.into_iter().enumerate() {
+            if let Drive::Cylinder { cap, annulus } = drive {
+                let load = loads[JOINT_OF_FUNCTION[f]];
+                self.chambers[f] = if load >= 0.0 {
+                    [(load + back * annulus) / cap, back]
+                } else {
+                    [back, (back * cap - load) / annulus]
+                };
+            }
+        }
+    }
+}
