@@ -37,6 +37,11 @@ pub struct DynamicParameters {
     pub line_relief: f64,
     /// Viscous friction of a cylinder, N·s/m.
     pub friction: f64,
+    /// Coulomb friction of a cylinder as a fraction of its chambers' pressure forces (seals
+    /// pressed harder at higher pressure), smoothed over `coulomb_speed`.
+    pub coulomb: f64,
+    /// Speed over which Coulomb friction builds up, m/s.
+    pub coulomb_speed: f64,
     /// End-stop stiffness, N/m, and damping, N·s/m.
     pub end_stop: [f64; 2],
     /// Largest sub-step, s.
@@ -51,6 +56,8 @@ impl Default for DynamicParameters {
             dead_volume: 0.002,
             line_relief: 37.0e6,
             friction: 5.0e3,
+            coulomb: 0.01,
+            coulomb_speed: 0.005,
             end_stop: [5.0e7, 5.0e5],
             sub_step: 1.0e-4,
         }
@@ -263,7 +270,10 @@ impl DynamicHydraulic {
             tau[j] = match function.drive {
                 Drive::Cylinder { cap, annulus } => {
                     let stroke = CYLINDERS[f.min(2)][1];
-                    let mut force = pa * cap - pb * annulus - self.params.friction * rates[f];
+                    let seal = self.params.coulomb
+                        * (pa.abs() * cap + pb.abs() * annulus)
+                        * (rates[f] / self.params.coulomb_speed).tanh();
+                    let mut force = pa * cap - pb * annulus - self.params.friction * rates[f] - seal;
                     if x[f] < 0.0 {
                         force += k_stop * -x[f] - c_stop * rates[f].min(0.0);
                     } else if x[f] > stroke {

@@ -73,7 +73,7 @@ proptest! {
             let used: f64 = functions.iter().map(|f| f.flow).sum();
             let balance = s.pump_flow[k] - used - s.bypass_flow[k] - s.relief_flow[k];
             prop_assert!(balance.abs() < 1e-4 * c.power.max_flow, "pump {k}: {balance}");
-            prop_assert!(s.pump_pressure[k] <= c.power.relief + 3.0 * c.power.relief_override);
+            prop_assert!(s.pump_pressure[k] <= c.power.relief + c.power.relief_override);
         }
         prop_assert!(s.engine_power <= c.power.engine_power * (1.0 + 1e-9), "{}", s.engine_power);
         for f in &s.functions {
@@ -148,8 +148,17 @@ mod dynamic_mode {
 
     /// Runs the dynamic model for `steps` of 10 ms with joint-frame spool `commands` (m) from a
     /// dig-end pose with a full bucket; calls `check` after every step.
-    fn run(commands: [f64; 4], steps: usize, mut check: impl FnMut(&DynamicHydraulic, &MachineState)) -> MachineState {
-        let linkage = ExcavatorConfig { payload_mass: 2000.0, ..Default::default() }.excavator().unwrap();
+    fn run(commands: [f64; 4], steps: usize, check: impl FnMut(&DynamicHydraulic, &MachineState)) -> MachineState {
+        run_with(2000.0, commands, steps, check)
+    }
+
+    fn run_with(
+        payload: f64,
+        commands: [f64; 4],
+        steps: usize,
+        mut check: impl FnMut(&DynamicHydraulic, &MachineState),
+    ) -> MachineState {
+        let linkage = ExcavatorConfig { payload_mass: payload, ..Default::default() }.excavator().unwrap();
         let mut model = DynamicHydraulic::new(excavator_circuits(), DynamicParameters::default(), 106.0);
         let q0 = [0.0, (-5f64).to_radians(), (-110f64).to_radians(), 10f64.to_radians()];
         let mut state = MachineState::at_rest(&q0);
@@ -172,13 +181,10 @@ mod dynamic_mode {
         run([0.011, 0.011, -0.011, 0.011], 300, |m, _| {
             let (pump, chambers) = m.pressures();
             for p_pump in pump {
-                assert!(p_pump <= c.power.relief + 3.0 * c.power.relief_override, "{p_pump}");
+                assert!(p_pump <= c.power.relief + c.power.relief_override, "{p_pump}");
             }
             for p_chamber in chambers.iter().flatten() {
-                assert!(
-                    *p_chamber <= p.line_relief + 3.0 * c.power.relief_override && *p_chamber > -1e6,
-                    "{p_chamber}"
-                );
+                assert!(*p_chamber <= p.line_relief + c.power.relief_override && *p_chamber > -1e6, "{p_chamber}");
             }
             assert!(m.power() <= c.power.engine_power * (1.0 + 1e-9), "{}", m.power());
         });
@@ -232,8 +238,11 @@ mod dynamic_mode {
         #![proptest_config(ProptestConfig::with_cases(12))]
 
         #[test]
-        fn no_spool_command_makes_the_model_diverge(spools in proptest::array::uniform4(-0.011f64..0.011)) {
-            let end = run(spools, 50, |m, _| {
+        fn no_spool_command_or_load_makes_the_model_diverge(
+            spools in proptest::array::uniform4(-0.011f64..0.011),
+            payload in 0.0f64..2500.0,
+        ) {
+            let end = run_with(payload, spools, 50, |m, _| {
                 let (pump, chambers) = m.pressures();
                 assert!(pump.iter().chain(chambers.iter().flatten()).all(|p| p.is_finite()));
             });
