@@ -192,7 +192,7 @@ impl Circuits {
             return a;
         }
         let mut side = 0;
-        for _ in 0..100 {
+        for _ in 0..200 {
             let c = (a * fb - b * fa) / (fb - fa);
             let fc = residual(c);
             if fc > 0.0 {
@@ -208,7 +208,9 @@ impl Circuits {
                 }
                 side = -1;
             }
-            if b - a < PRESSURE_TOLERANCE || fc.abs() < 1e-12 {
+            // A function's flow rises like a square root where its check valve opens, so the
+            // bracket is closed far below the outer tolerance to keep the flows balanced.
+            if b - a < 1e-3 * PRESSURE_TOLERANCE || fc.abs() < 1e-12 {
                 break;
             }
         }
