@@ -15,14 +15,14 @@ use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind, LinkageModel};
 use nalgebra::DVector;
 
-use super::{Circuits, Drive, Oil, SteadyState};
+use super::{Circuits, Drive, JOINT_OF_FUNCTION, Oil, SteadyState};
+use crate::linkages::excavator::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
 
-/// Circuit order (boom, bucket, stick, swing) → joint, and each function's pump.
-const JOINT_OF_FUNCTION: [usize; 4] = [1, 3, 2, 0];
+/// Each function's pump, in circuit order (boom, bucket, stick, swing).
 const PUMP_OF_FUNCTION: [usize; 4] = [0, 0, 1, 1];
 
-/// Cylinder closed lengths and strokes (boom, bucket, stick), m, from the data sheet.
-const CYLINDERS: [[f64; 2]; 3] = [[2.48, 1.25], [2.30, 0.9], [2.26, 1.64]];
+/// Cylinder closed lengths and strokes in circuit order (boom, bucket, stick), m: the linkage's.
+const CYLINDERS: [[f64; 2]; 3] = [BOOM_STROKE, BUCKET_STROKE, STICK_STROKE];
 
 /// Constants of the dynamic mode.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -136,6 +136,22 @@ impl ActuatorConfig for HydraulicConfig {
     }
 }
 
+/// The joint each function of `excavator_circuits` drives, in circuit order (boom and bucket on
+/// pump 1, stick and swing on pump 2); joints in the excavator's order (swing, boom, stick,
+/// bucket).
+pub(crate) const JOINT_OF_FUNCTION: [usize; 4] = [1, 3, 2, 0];
+
+/// The function (circuit order) that drives each joint: the inverse of `JOINT_OF_FUNCTION`.
+pub(crate) const FUNCTION_OF_JOINT: [usize; 4] = {
+    let mut inverse = [0; 4];
+    let mut f = 0;
+    while f < 4 {
+        inverse[JOINT_OF_FUNCTION[f]] = f;
+        f += 1;
+    }
+    inverse
+};
+
 /// Piston area of a bore, m².
 fn area(diameter: f64) -> f64 {
     std::f64::consts::PI / 4.0 * diameter * diameter

@@ -9,11 +9,7 @@ use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind};
 use hexopt_core::{Joint, MachineState};
 
-use super::{Circuits, FunctionInput, SteadyState};
-
-/// Joint order of the excavator (swing, boom, stick, bucket) → circuit order (boom, bucket on
-/// pump 1; stick, swing on pump 2).
-const CIRCUIT_OF_JOINT: [usize; 4] = [3, 0, 2, 1];
+use super::{Circuits, FUNCTION_OF_JOINT, FunctionInput, SteadyState};
 
 /// The hydraulic model at run time.
 pub struct Hydraulic {
@@ -97,7 +93,7 @@ impl ActuatorModel for Hydraulic {
         let loads =
             input.loads.ok_or_else(|| fail(format!("linkage `{}` gives no actuator loads", input.linkage.name())))?;
         for (j, joint) in self.joints.iter().enumerate() {
-            let c = CIRCUIT_OF_JOINT[j];
+            let c = FUNCTION_OF_JOINT[j];
             let spool = input.commands[j] * self.dlength[j].signum();
             let toward_max = input.commands[j] > 0.0;
             let at_stop = (toward_max && state.q[j] >= joint.max) || (!toward_max && state.q[j] <= joint.min);
@@ -113,7 +109,7 @@ impl ActuatorModel for Hydraulic {
         let dynamics =
             input.linkage.dynamics(&state.q, &state.qd).ok_or_else(|| fail("the linkage has no dynamics".into()))?;
         for j in 0..4 {
-            let out = &self.last.functions[CIRCUIT_OF_JOINT[j]];
+            let out = &self.last.functions[FUNCTION_OF_JOINT[j]];
             if j == 0 {
                 // The swing: motor torque through the gear against the swing's bias, over its inertia.
                 let torque = self.gear_ratio * out.torque;

@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 pub use dynamics::{Arm, Body};
 pub use geometry::{BucketLinkage, JointCylinder};
 pub use kinematics::TipOrientation;
+pub use parameters::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
 
 register_plugin!(
     Linkage,
