@@ -67,8 +67,8 @@ impl Simulator {
         self.force.iter_mut().for_each(|f| *f = 0.0);
         self.displacement.iter_mut().for_each(|d| *d = 0.0);
         if channels.displacement {
-            let mut slope = vec![0.0; joints.len()];
-            linkage.actuator_geometry(&self.state.q, &mut self.displacement, &mut slope);
+            // `loads` is overwritten before its first use in the loop: a scratch buffer here.
+            linkage.actuator_geometry(&self.state.q, &mut self.displacement, &mut self.loads);
         }
         if channels.force {
             linkage.actuator_loads(&self.state, &mut self.force);

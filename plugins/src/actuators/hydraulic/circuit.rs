@@ -40,7 +40,7 @@ pub enum Drive {
 }
 
 /// One function: its valve section and what it drives.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Function {
     /// The valve section.
     pub valve: ValveSection,

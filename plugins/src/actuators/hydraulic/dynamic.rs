@@ -15,7 +15,7 @@ use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind, LinkageModel};
 use nalgebra::DVector;
 
-use super::{Circuits, Drive, JOINT_OF_FUNCTION, Oil, SteadyState};
+use super::{Circuits, Drive, Function, JOINT_OF_FUNCTION, Oil, SteadyState};
 use crate::linkages::excavator::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
 
 /// Each function's pump, in circuit order (boom, bucket, stick, swing).
@@ -79,6 +79,8 @@ fn valve(p: f64, crack: f64, gain: f64) -> (f64, f64) {
 /// The hydraulic model in dynamic mode, at run time.
 pub struct DynamicHydraulic {
     circuits: Circuits,
+    /// The circuits' four functions in circuit order, kept flat for the sub-step loop.
+    functions: [Function; 4],
     params: DynamicParameters,
     gear_ratio: f64,
     /// Whether the chambers have been set to hold the first step's loads.
@@ -101,9 +103,12 @@ pub struct DynamicHydraulic {
 }
 
 impl DynamicHydraulic {
-    /// A dynamic model of `circuits` for an excavator's four joints.
+    /// A dynamic model of `circuits` for an excavator's four joints (two functions per pump).
     pub fn new(circuits: Circuits, params: DynamicParameters, gear_ratio: f64) -> Self {
+        let [boom, bucket] = [circuits.pumps[0][0], circuits.pumps[0][1]];
+        let [stick, swing] = [circuits.pumps[1][0], circuits.pumps[1][1]];
         DynamicHydraulic {
+            functions: [boom, bucket, stick, swing],
             circuits,
             params,
             gear_ratio,
@@ -139,7 +144,7 @@ impl DynamicHydraulic {
     /// Each volume's size, m³, at cylinder extensions `x` (from closed).
     pub fn volumes(&self, x: &[f64; 4]) -> [f64; 10] {
         let mut v = [self.params.pump_volume, self.params.pump_volume, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        for (f, function) in self.functions().iter().enumerate() {
+        for (f, function) in self.functions.iter().enumerate() {
             let (a, b) = match function.drive {
                 Drive::Cylinder { cap, annulus } => {
                     let stroke = CYLINDERS[f.min(2)][1];
@@ -154,16 +159,12 @@ impl DynamicHydraulic {
         v
     }
 
-    fn functions(&self) -> Vec<&super::Function> {
-        self.circuits.pumps.iter().flatten().collect()
-    }
-
     /// One sub-step of the pressures, for valve-frame spools, cylinder extensions and rates
     /// (cylinder m/s; the motor, rad/s).
     fn step_pressures(&mut self, spools: &[f64; 4], x: &[f64; 4], rates: &[f64; 4], h: f64) {
         let oil = self.circuits.oil;
         let power = self.circuits.power;
-        let functions: Vec<super::Function> = self.functions().into_iter().cloned().collect();
+        let functions = self.functions;
         let volumes = self.volumes(x);
         let beta = self.params.bulk_modulus;
         let line = |p: f64| valve(p, self.params.line_relief, power.max_flow / power.relief_override);
@@ -172,11 +173,10 @@ impl DynamicHydraulic {
         let mut slope = [0.0f64; 10];
         // Pumps, bypasses, main reliefs.
         for k in 0..2 {
-            let on_k: Vec<usize> = (0..4).filter(|&f| PUMP_OF_FUNCTION[f] == k).collect();
-            let demand = on_k.iter().map(|&f| functions[f].valve.opening(spools[f])).fold(0.0, f64::max);
+            let on_k = || (0..4).filter(move |&f| PUMP_OF_FUNCTION[f] == k);
+            let demand = on_k().map(|f| functions[f].valve.opening(spools[f])).fold(0.0, f64::max);
             let supply = power.limited_flow(power.demanded_flow(demand), self.pump[0], self.pump[1]);
-            let bypass =
-                super::components::series_area(on_k.iter().map(|&f| functions[f].valve.bypass_area(spools[f])));
+            let bypass = super::components::series_area(on_k().map(|f| functions[f].valve.bypass_area(spools[f])));
             let (relief, relief_slope) = valve(self.pump[k], power.relief, power.max_flow / power.relief_override);
             flow[k] += supply - oil.orifice(bypass, self.pump[k]) - relief;
             slope[k] -= orifice_slope(&oil, bypass, self.pump[k]) + relief_slope;
@@ -264,7 +264,7 @@ impl DynamicHydraulic {
     fn torques(&self, x: &[f64; 4], rates: &[f64; 4]) -> [f64; 4] {
         let mut tau = [0.0; 4];
         let [k_stop, c_stop] = self.params.end_stop;
-        for (f, function) in self.functions().iter().enumerate() {
+        for (f, function) in self.functions.iter().enumerate() {
             let j = JOINT_OF_FUNCTION[f];
             let [pa, pb] = self.chambers[f];
             tau[j] = match function.drive {
@@ -397,7 +397,7 @@ impl DynamicHydraulic {
         let Some(loads) = input.loads else { return };
         input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength);
         let back = 1.0e6;
-        let drives: Vec<Drive> = self.functions().iter().map(|f| f.drive).collect();
+        let drives = self.functions.map(|f| f.drive);
         for (f, drive) in drives.into_iter().enumerate() {
             if let Drive::Cylinder { cap, annulus } = drive {
                 let load = loads[JOINT_OF_FUNCTION[f]];
