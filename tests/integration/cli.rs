@@ -238,3 +238,24 @@ fn overrides_change_a_run_and_bad_ones_are_refused() {
         .unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("not a TOML value"));
 }
+
+#[test]
+fn the_budget_is_a_hard_limit_even_below_the_initial_simplex() {
+    // Five knots: a 10-dimensional simplex needs 11 evaluations before its first step.
+    let scenario = scenarios_dir().join("two_joint_swing_simplex.toml");
+    for budget in [0u64, 1, 4] {
+        let dir = temp_dir(&format!("budget-{budget}"));
+        let out = hexopt()
+            .args(["run", scenario.to_str().unwrap(), "--set", "search.knots=5", "--quiet", "--budget"])
+            .arg(budget.to_string())
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let result: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
+        assert!(result["evaluations"].as_u64().unwrap() <= budget, "budget {budget}: {}", result["evaluations"]);
+        assert_eq!(result["budget"], budget);
+    }
+}

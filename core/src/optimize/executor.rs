@@ -56,5 +56,7 @@ pub fn minimize(
     };
     observer.on_end(termination);
     let (best_x, best_f) = problem.best();
-    Outcome { best_x: best_x.to_vec(), best_f, evaluations: problem.evaluations(), steps, termination }
+    // With a budget of 0 nothing was evaluated: the best point is the initial one.
+    let best_x = if problem.evaluations() == 0 { x0.to_vec() } else { best_x.to_vec() };
+    Outcome { best_x, best_f, evaluations: problem.evaluations(), steps, termination }
 }

@@ -32,9 +32,14 @@ impl<'a> Problem<'a> {
     }
 
     /// Evaluates the cost at `x` (each coordinate clamped into [0, 1]). A NaN cost counts as
-    /// +∞, so that no comparison is ever undefined.
+    /// +∞, so that no comparison is ever undefined. The budget is a hard limit: once it is spent
+    /// the objective is not called again and every further point costs +∞ (and is not counted),
+    /// whatever the optimizer asks for in the middle of its step.
     pub fn evaluate(&mut self, x: &[f64]) -> f64 {
         debug_assert_eq!(x.len(), self.dimension);
+        if self.budget_spent() {
+            return f64::INFINITY;
+        }
         self.evaluations += 1;
         let f = (self.objective)(x);
         let f = if f.is_nan() { f64::INFINITY } else { f };
@@ -84,7 +89,7 @@ impl<'a> Problem<'a> {
         self.local_limit
     }
 
-    /// The best point ever evaluated, and its cost.
+    /// The best point ever evaluated, and its cost (+∞ before the first evaluation).
     pub fn best(&self) -> (&[f64], f64) {
         (&self.best_x, self.best_f)
     }
@@ -107,6 +112,22 @@ mod tests {
             prop_assert_eq!(problem.best().1, expected);
             prop_assert!(problem.budget_spent());
             prop_assert_eq!(problem.evaluations(), points.len());
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn the_objective_is_never_called_past_the_budget(budget in 0usize..20, asks in 0usize..40) {
+            let mut calls = 0usize;
+            let mut f = |_: &[f64]| { calls += 1; 1.0 };
+            let mut problem = Problem::new(&mut f, 1, budget);
+            for _ in 0..asks {
+                let cost = problem.evaluate(&[0.5]);
+                prop_assert!(cost == 1.0 || (cost == f64::INFINITY && problem.budget_spent()));
+            }
+            prop_assert_eq!(problem.evaluations(), asks.min(budget));
+            drop(problem);
+            prop_assert_eq!(calls, asks.min(budget));
         }
     }
 

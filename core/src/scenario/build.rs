@@ -56,7 +56,7 @@ impl Scenario {
 
     fn from_file(file: ScenarioFile, path: &Path) -> Result<Scenario, BuildError> {
         BuildError::check_positive("machine.time_step", file.machine.time_step)?;
-        BuildError::check_count("budget", file.budget, 1)?;
+        BuildError::check_count("budget", file.budget, 0)?;
         BuildError::check_non_negative("failure_cost", file.failure_cost)?;
         let linkage: Arc<dyn LinkageModel> =
             Arc::from(file.machine.linkage.build().map_err(|e| e.within("machine.linkage"))?);
