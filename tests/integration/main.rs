@@ -3,6 +3,7 @@
 mod book;
 mod cli;
 mod determinism;
+mod energy;
 mod hydraulics;
 mod registry;
 mod scenario_errors;

@@ -21,7 +21,8 @@ pub struct Rollout {
     pub target: Vec<f64>,
     /// Controller outputs (position targets or spool positions, SI).
     pub command: Vec<f64>,
-    /// Actuator forces (N or N·m) where `channels.force`.
+    /// Actuator forces where `channels.force`: each actuator's own (cylinder N, motor N·m),
+    /// paired with `displacement`.
     pub force: Vec<f64>,
     /// Actuator displacements (m or rad) where `channels.displacement`.
     pub displacement: Vec<f64>,

@@ -382,8 +382,10 @@ impl ActuatorModel for DynamicHydraulic {
         let (_, _, rates) = self.kinematics(input.linkage, input.commands, state);
         let tau = self.torques(&[0.0; 4], &rates);
         self.actuator_power = (0..4).map(|j| tau[j] * state.qd[j]).sum();
+        // Each actuator's own pair: cylinder force with cylinder length, motor torque with
+        // motor angle.
         for j in 0..4 {
-            force[j] = if j == 0 { tau[0] } else { tau[j] / self.dlength[j] };
+            force[j] = tau[j] / self.dlength[j];
             displacement[j] = self.length[j];
         }
         Ok(())

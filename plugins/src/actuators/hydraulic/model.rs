@@ -120,16 +120,19 @@ impl ActuatorModel for Hydraulic {
                 {
                     state.qd[0] = 0.0;
                 }
-                force[0] = torque;
-                self.actuator_power += torque * state.qd[0];
+                // The motor's own torque, paired with the motor angle.
+                force[0] = out.torque;
             } else {
                 state.qd[j] = out.velocity / self.dlength[j];
                 force[j] = loads[j];
-                self.actuator_power += loads[j] * out.velocity;
             }
             state.q[j] = self.joints[j].clamp(state.q[j] + state.qd[j] * input.dt);
-            displacement[j] = self.length[j];
         }
+        // Displacements at the new state, so that each sample's force and displacement pair up
+        // with its joint positions; the power is Σ F·ẋ = Σ τ·q̇ there.
+        input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength);
+        displacement.copy_from_slice(&self.length);
+        self.actuator_power = (0..4).map(|j| force[j] * self.dlength[j] * state.qd[j]).sum();
         Ok(())
     }
 }

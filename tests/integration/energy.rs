@@ -1,0 +1,132 @@
+//! Energy bookkeeping as physics: every actuator model reports each actuator's own force and
+//! displacement pair (cylinder force with cylinder length, motor torque with motor angle), so
+//! Σ F·ẋ = Σ τ·q̇ at every step, and the actuators never do more work than the engine delivers.
+
+use hexopt::core::Rollout;
+use hexopt::core::optimize::History;
+use hexopt::core::results::{RunOptions, optimize};
+use hexopt::core::scenario::{Override, Scenario};
+
+use super::support::{scenarios_dir, shipped_scenarios};
+
+/// Both energy terms: the actuators' positive work and the engine's energy.
+const BOTH_ENERGIES: &str = r#"costs=[{ type = "time" }, { type = "energy" }, { type = "energy", mode = "engine" }]"#;
+
+fn load(name: &str, sets: &[&str]) -> Scenario {
+    let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+    hexopt::load_scenario_with(&scenarios_dir().join(format!("{name}.toml")), &overrides).unwrap()
+}
+
+/// The loaded 25 t machine swinging to dump through the hydraulic model and spool controllers.
+fn loaded_hydraulic(mode: &str) -> Scenario {
+    load(
+        "excavator_swing_dump",
+        &[
+            r#"machine.actuator={ type = "hydraulic" }"#,
+            &format!(r#"machine.actuator.mode="{mode}""#),
+            r#"machine.controller={ type = "spool_p", gain = [6.0, 6.0, 6.0, 6.0] }"#,
+            BOTH_ENERGIES,
+        ],
+    )
+}
+
+/// A few search vectors of a scenario: its initial point and points spread over the box.
+fn vectors(scenario: &Scenario) -> Vec<Vec<f64>> {
+    let d = scenario.search.dimension();
+    let mut out = vec![scenario.search.initial_point()];
+    for k in 1..4 {
+        out.push((0..d).map(|i| ((k * 7 + i * 3) % 10) as f64 / 9.0).collect());
+    }
+    out
+}
+
+/// Each sample's displacement is the linkage's actuator map at that sample's joint positions,
+/// and the force-displacement power Σ F·(∂C/∂θ)·q̇ equals the model's own joint power where it
+/// reports one (`actuator_power_kW`).
+fn check_pairs(scenario: &Scenario, r: &Rollout, label: &str) {
+    let n = r.joints;
+    let (mut length, mut dlength) = (vec![0.0; n], vec![0.0; n]);
+    let power_channel = r.extra_names.iter().position(|c| c == "actuator_power_kW");
+    for k in 0..r.len() {
+        assert!(scenario.linkage.actuator_geometry(r.q_at(k), &mut length, &mut dlength));
+        let mut pair_power = 0.0;
+        for j in 0..n {
+            let x = r.displacement[k * n + j];
+            assert!((x - length[j]).abs() <= 1e-9 * length[j].abs().max(1.0), "{label}: sample {k} joint {j}: {x}");
+            pair_power += r.force[k * n + j] * dlength[j] * r.qd[k * n + j];
+        }
+        if let (Some(c), true) = (power_channel, k > 0) {
+            let reported = 1e3 * r.extras[k * r.extra_names.len() + c];
+            assert!(
+                (pair_power - reported).abs() <= 1e-6 * reported.abs().max(1.0),
+                "{label}: sample {k}: Σ F·ẋ = {pair_power} W, the model's Σ τ·q̇ = {reported} W"
+            );
+        }
+    }
+}
+
+/// Positive actuator work ≤ the engine's energy, as the two energy terms compute them.
+fn check_work_within_engine_energy(terms: &std::collections::BTreeMap<String, f64>, label: &str) {
+    let (work, engine) = (terms["energy"], terms["energy#2"]);
+    assert!(work > 0.0 && engine > 0.0, "{label}: work {work} J, engine {engine} J");
+    assert!(work <= engine, "{label}: the actuators did {work} J, the engine delivered {engine} J");
+}
+
+#[test]
+fn every_shipped_model_pairs_forces_with_their_own_displacements() {
+    let mut checked = 0;
+    for path in shipped_scenarios() {
+        let scenario = hexopt::load_scenario(&path).unwrap();
+        if !(scenario.actuator.channels.force && scenario.actuator.channels.displacement) {
+            continue;
+        }
+        let mut evaluator = scenario.evaluator();
+        let label = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let direct = evaluator.rollout(None).unwrap().clone();
+        check_pairs(&scenario, &direct, &format!("{label} direct"));
+        for (i, v) in vectors(&scenario).iter().enumerate() {
+            let r = evaluator.rollout(Some(v)).unwrap().clone();
+            check_pairs(&scenario, &r, &format!("{label} vector {i}"));
+        }
+        checked += 1;
+    }
+    assert!(checked >= 4, "scenarios with forces: {checked}");
+}
+
+#[test]
+fn the_loaded_machine_does_no_more_work_than_its_engine_delivers_in_both_modes() {
+    for mode in ["steady_state", "dynamic"] {
+        let scenario = loaded_hydraulic(mode);
+        let output = optimize(&scenario, RunOptions { seed: Some(2), budget: Some(12) }, &mut History::default())
+            .unwrap()
+            .result;
+        for (name, e) in [("direct", &output.direct), ("initial", &output.initial), ("best", &output.best)] {
+            assert!(e.failure.is_none(), "{mode} {name}: {:?}", e.failure);
+            check_work_within_engine_energy(&e.terms, &format!("{mode} {name}"));
+        }
+        let mut evaluator = scenario.evaluator();
+        let r = evaluator.rollout(None).unwrap().clone();
+        check_pairs(&scenario, &r, &format!("{mode} direct"));
+    }
+}
+
+#[test]
+fn the_hydraulic_scenarios_do_no_more_work_than_the_engine_delivers_for_any_command() {
+    for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_truck_loading"] {
+        let scenario = load(
+            name,
+            &[
+                r#"machine.actuator={ type = "hydraulic" }"#,
+                r#"machine.controller={ type = "spool_p", gain = [6.0, 6.0, 6.0, 6.0] }"#,
+                BOTH_ENERGIES,
+            ],
+        );
+        let mut evaluator = scenario.evaluator();
+        check_work_within_engine_energy(&evaluator.evaluate_direct().terms, &format!("{name} direct"));
+        for (i, v) in vectors(&scenario).iter().enumerate() {
+            let e = evaluator.evaluate(v);
+            assert!(e.failure.is_none(), "{name} vector {i}: {:?}", e.failure);
+            check_work_within_engine_energy(&e.terms, &format!("{name} vector {i}"));
+        }
+    }
+}
