@@ -61,3 +61,58 @@ fn test_2_the_swing_speeds_up_once_the_stick_stops() {
     swing_speeds_up_once_the_stick_stops("steady_state");
     swing_speeds_up_once_the_stick_stops("dynamic");
 }
+
+/// The swing alone at full lever across its whole range, in `mode`: (t, swing speed, pump 2 MPa)
+/// while the spool is at full stroke toward the goal.
+fn swing_alone(mode: &str) -> Vec<(f64, f64, f64)> {
+    let path = scenarios_dir().join("coupling_swing_stick.toml");
+    let overrides: Vec<Override> = [
+        format!("machine.actuator.mode=\"{mode}\""),
+        "task.start=[-170.0, 20.0, -110.0, 60.0]".into(),
+        "task.goal=[170.0, 20.0, -110.0, 60.0]".into(),
+        "machine.controller.gain=[60.0, 6.0, 6.0, 6.0]".into(),
+    ]
+    .iter()
+    .map(|s| Override::parse(s).unwrap())
+    .collect();
+    let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
+    let mut evaluator = scenario.evaluator();
+    let r = evaluator.rollout(None).unwrap().clone();
+    let pump2 = r.extra_names.iter().position(|c| c == "pump2_pressure_MPa").unwrap();
+    (0..r.len())
+        .take_while(|&k| r.command[k * r.joints] > 0.0109)
+        .map(|k| (r.t[k], r.qd[k * r.joints], r.extras[k * r.extra_names.len() + pump2]))
+        .collect()
+}
+
+#[test]
+fn the_swing_starts_at_its_relief_and_runs_at_top_speed_with_a_steady_pump_pressure() {
+    for mode in ["steady_state", "dynamic"] {
+        let samples = swing_alone(mode);
+        // Accelerating from rest: pump 2 sits just above the 29.4 MPa swing relief.
+        let starting: Vec<f64> = samples.iter().filter(|s| s.0 > 0.1 && s.0 < 2.0).map(|s| s.2).collect();
+        assert!(starting.iter().all(|&p| p > 29.4 && p < 29.4 + 1.8), "{mode}: {starting:?}");
+        // At top speed (from a tenth of a second after it is first within 0.1% of it, while the
+        // spool is full): no jumps in the pressure.
+        let top = samples.iter().map(|s| s.1).fold(0.0, f64::max);
+        let arrived = samples.iter().find(|s| s.1 > 0.999 * top).unwrap().0;
+        let cruising: Vec<f64> = samples.iter().filter(|s| s.0 > arrived + 0.1).map(|s| s.2).collect();
+        let speeds: Vec<f64> = samples.iter().filter(|s| s.0 > arrived + 0.1).map(|s| s.1).collect();
+        let mean_speed = speeds.iter().sum::<f64>() / speeds.len().max(1) as f64;
+        assert!(cruising.len() >= 5, "{mode}: {} samples at top speed", cruising.len());
+        let (lo, hi) = cruising.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        // The motor swallows all of pump 2's flow: the pump sits at the valve's drops, far below
+        // the relief, and the steady-state mode holds it there (the dynamic mode rings as the oil
+        // volumes settle, within a few MPa).
+        assert!(hi < 5.0, "{mode}: pump 2 up to {hi} MPa at top speed");
+        if mode == "steady_state" {
+            assert!(hi - lo < 0.5, "{mode}: pump 2 between {lo} and {hi} MPa at top speed");
+        }
+        // The top speed is what the pump's flow allows: 214.5 L/min through 23.7 cm³/rad at 106:1.
+        // (The dynamic mode overshoots it as the pressurized oil expands, and coasts down slowly
+        // on the meter-out's braking: 7% above it here.)
+        let ideal = 214.5e-3 / 60.0 / (74.0e3 / 106.0 / 29.4e6) / 106.0;
+        let band = if mode == "steady_state" { 0.01 } else { 0.1 };
+        assert!((mean_speed - ideal).abs() < band * ideal, "{mode}: top speed {mean_speed} rad/s vs {ideal}");
+    }
+}

@@ -86,7 +86,11 @@ fn out_of_range_values_name_the_key_and_the_allowed_range() {
         &["at `optimizer.inner.accept`", "[0.000001, 0.999999]"],
     );
     assert_mentions(&error_for("weight = 10.0", "weight = -10.0"), &["at `costs[1].weight`", ">= 0"]);
-    assert_mentions(&error_for("budget = 20000", "budget = 0"), &["at `budget`", ">= 1"]);
+    assert_mentions(
+        &error_for("horizon = 20.0", "horizon = 20.0\nvelocity_tolerance = 0.0"),
+        &["at `task.velocity_tolerance`", "> 0"],
+    );
+    assert_mentions(&error_for("horizon = 20.0", "horizon = 20.0\nsettle_time = -0.5"), &["at `task.settle_time`"]);
 }
 
 #[test]

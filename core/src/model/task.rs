@@ -9,9 +9,14 @@ pub struct Task {
     pub start: Vec<f64>,
     /// Goal joint positions.
     pub goal: Vec<f64>,
-    /// Per joint: the goal is reached when every joint is within its tolerance (and the final
-    /// target is active).
+    /// Per joint: the machine is at the goal when every joint is within its tolerance of it (and
+    /// the final target is active).
     pub goal_tolerance: Vec<f64>,
+    /// Per joint: ... and moves no faster than this (SI per second): at rest there.
+    pub velocity_tolerance: Vec<f64>,
+    /// The task is done once the machine has stayed at rest at the goal this long, s; the time
+    /// to goal is when that stay began.
+    pub settle_time: f64,
     /// Simulated time after which a rollout that has not reached the goal stops, s.
     pub horizon: f64,
     /// Fixed obstacles in the workspace.
@@ -19,10 +24,12 @@ pub struct Task {
 }
 
 impl Task {
-    /// The largest joint error relative to its tolerance: `<= 1` means every joint is within
-    /// tolerance of the goal.
-    pub fn goal_error_ratio(&self, q: &[f64]) -> f64 {
-        q.iter().zip(&self.goal).zip(&self.goal_tolerance).map(|((q, g), tol)| (q - g).abs() / tol).fold(0.0, f64::max)
+    /// The largest joint error or speed relative to its tolerance: `<= 1` means every joint is
+    /// within tolerance of the goal and at rest there.
+    pub fn settle_ratio(&self, q: &[f64], qd: &[f64]) -> f64 {
+        let position = q.iter().zip(&self.goal).zip(&self.goal_tolerance).map(|((q, g), tol)| (q - g).abs() / tol);
+        let speed = qd.iter().zip(&self.velocity_tolerance).map(|(v, tol)| v.abs() / tol);
+        position.chain(speed).fold(0.0, f64::max)
     }
 
     /// How far the worst joint is outside its goal tolerance, in display units (0 when inside).

@@ -157,6 +157,8 @@ impl Scenario {
 fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Task, BuildError> {
     let t = &file.task;
     BuildError::check_positive("task.goal_tolerance", t.goal_tolerance)?;
+    BuildError::check_positive("task.velocity_tolerance", t.velocity_tolerance)?;
+    BuildError::check_non_negative("task.settle_time", t.settle_time)?;
     BuildError::check_positive("task.horizon", t.horizon)?;
     if t.horizon / file.machine.time_step > 1e7 {
         return Err(BuildError::new(
@@ -206,7 +208,16 @@ fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Ta
     for (i, obstacle) in t.obstacles.iter().enumerate() {
         obstacle.check().map_err(|m| BuildError::new(format!("task.obstacles[{i}]"), m))?;
     }
-    Ok(Task { start, goal, goal_tolerance, horizon: t.horizon, obstacles: t.obstacles.clone() })
+    let velocity_tolerance = joints.iter().map(|j| j.from_display(t.velocity_tolerance)).collect();
+    Ok(Task {
+        start,
+        goal,
+        goal_tolerance,
+        velocity_tolerance,
+        settle_time: t.settle_time,
+        horizon: t.horizon,
+        obstacles: t.obstacles.clone(),
+    })
 }
 
 /// A limit shown without the noise of a degree–radian round trip.

@@ -63,10 +63,17 @@ pub struct TaskSection {
     pub start: Vec<f64>,
     /// Goal position of each joint, display units.
     pub goal: Vec<f64>,
-    /// The goal is reached when every joint is within this distance of it (display units) and
-    /// the final target is active.
+    /// The machine is at the goal when every joint is within this distance of it (display
+    /// units) and the final target is active.
     #[serde(default = "default_goal_tolerance")]
     pub goal_tolerance: f64,
+    /// ... and at rest there: every joint moves no faster than this, display units per second.
+    #[serde(default = "default_velocity_tolerance")]
+    pub velocity_tolerance: f64,
+    /// The goal is reached once the machine has stayed at rest at the goal this long, s; the
+    /// time to goal is when that stay began.
+    #[serde(default = "default_settle_time")]
+    pub settle_time: f64,
     /// Simulated time after which a rollout stops, s.
     #[serde(default = "default_horizon")]
     pub horizon: f64,
@@ -86,6 +93,12 @@ fn default_time_step() -> f64 {
 }
 fn default_goal_tolerance() -> f64 {
     2.0
+}
+fn default_velocity_tolerance() -> f64 {
+    5.0
+}
+fn default_settle_time() -> f64 {
+    0.5
 }
 fn default_horizon() -> f64 {
     20.0

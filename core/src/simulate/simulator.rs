@@ -43,8 +43,9 @@ impl Simulator {
         &self.rollout
     }
 
-    /// Simulates `program` on `machine` from the task's start until the goal is reached or the
-    /// horizon passes, and returns the record.
+    /// Simulates `program` on `machine` from the task's start until the machine has come to rest
+    /// at the goal and stayed there for the task's settle time, or the horizon passes, and
+    /// returns the record.
     pub fn run(
         &mut self,
         machine: &mut Machine,
@@ -74,12 +75,27 @@ impl Simulator {
             linkage.actuator_loads(&self.state, &mut self.force);
         }
 
-        let max_steps = (task.horizon / self.dt).ceil() as usize;
+        // The rollout runs past the horizon by the settle time, so that a machine coming to
+        // rest by the horizon can show it stays there.
+        let max_steps = ((task.horizon + task.settle_time) / self.dt).ceil() as usize;
         let mut previous: Option<(f64, bool)> = None;
+        let mut settled_since: Option<f64> = None;
         for k in 0..=max_steps {
             let final_active = program.update(&self.state, linkage.as_ref(), &mut self.target);
-            let error = task.goal_error_ratio(&self.state.q);
-            let reached = final_active && error <= 1.0;
+            let ratio = task.settle_ratio(&self.state.q, &self.state.qd);
+            let at_rest = final_active && ratio <= 1.0;
+            if !at_rest {
+                settled_since = None;
+            } else if settled_since.is_none() {
+                settled_since = Some(match previous {
+                    // Interpolate the crossing into the settled set inside the last step, so that
+                    // the time to goal is continuous in the search vector.
+                    Some((r0, true)) if r0 > 1.0 => self.state.t - self.dt * (1.0 - (r0 - 1.0) / (r0 - ratio)),
+                    _ => self.state.t,
+                });
+            }
+            let reached = settled_since
+                .is_some_and(|t0| t0 <= task.horizon && self.state.t - t0 >= task.settle_time - 1e-9 * self.dt);
             let stop = reached || k == max_steps;
             if !stop {
                 machine.controller.command(&self.target, &self.state, self.dt, &mut self.command);
@@ -87,18 +103,13 @@ impl Simulator {
             self.record(machine);
             if reached {
                 self.rollout.reached = true;
-                self.rollout.time_to_goal = Some(match previous {
-                    // Interpolate the crossing of the tolerance inside the last step, so that the
-                    // time to goal is continuous in the search vector.
-                    Some((e0, true)) if e0 > 1.0 => self.state.t - self.dt * (1.0 - (e0 - 1.0) / (e0 - error)),
-                    _ => self.state.t,
-                });
+                self.rollout.time_to_goal = settled_since;
                 break;
             }
             if stop {
                 break;
             }
-            previous = Some((error, final_active));
+            previous = Some((ratio, final_active));
             let has_loads = linkage.actuator_loads(&self.state, &mut self.loads);
             let input = ActuatorStep {
                 commands: &self.command,

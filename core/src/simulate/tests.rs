@@ -106,8 +106,83 @@ fn machine(speed: f64) -> Machine {
     Machine::new(Arc::new(Slider(vec![joint])), Box::new(ConstantSpeed { speed }), Box::new(PassThrough)).unwrap()
 }
 
+/// Reached as soon as the slider is within 0.1 m of 1 m, at any speed, with no hold.
 fn task() -> Task {
-    Task { start: vec![0.0], goal: vec![1.0], goal_tolerance: vec![0.1], horizon: 5.0, obstacles: Vec::new() }
+    Task {
+        start: vec![0.0],
+        goal: vec![1.0],
+        goal_tolerance: vec![0.1],
+        velocity_tolerance: vec![f64::INFINITY],
+        settle_time: 0.0,
+        horizon: 5.0,
+        obstacles: Vec::new(),
+    }
+}
+
+/// A mass on a spring and damper pulled toward its target: q̈ = ω²(target − q) − 2ζω·q̇,
+/// underdamped, so it flies through the goal before it settles (semi-implicit Euler).
+struct Spring {
+    omega: f64,
+    zeta: f64,
+}
+impl ActuatorModel for Spring {
+    fn name(&self) -> &str {
+        "spring"
+    }
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::PositionTarget
+    }
+    fn reset(&mut self, _state: &MachineState) {}
+    fn step(
+        &mut self,
+        input: &ActuatorStep<'_>,
+        state: &mut MachineState,
+        _f: &mut [f64],
+        _d: &mut [f64],
+    ) -> Result<(), SimulationError> {
+        let accel = self.omega.powi(2) * (input.commands[0] - state.q[0]) - 2.0 * self.zeta * self.omega * state.qd[0];
+        state.qd[0] += accel * input.dt;
+        state.q[0] += state.qd[0] * input.dt;
+        Ok(())
+    }
+}
+
+proptest::proptest! {
+    #[test]
+    fn reached_means_at_rest_at_the_goal_for_the_settle_time(
+        zeta in 0.05f64..0.9, omega in 2.0f64..8.0, dt in 0.002f64..0.02, hold in 0.0f64..0.8,
+    ) {
+        let joint = Joint { name: "x".into(), kind: JointKind::Prismatic, min: -5.0, max: 5.0 };
+        let mut machine =
+            Machine::new(Arc::new(Slider(vec![joint])), Box::new(Spring { omega, zeta }), Box::new(PassThrough)).unwrap();
+        let task = Task { velocity_tolerance: vec![0.05], settle_time: hold, horizon: 30.0, ..task() };
+        let mut sim = Simulator::new(1, dt);
+        let r = sim.run(&mut machine, &mut GoalProgram::new(&[1.0]), &task).unwrap();
+        proptest::prop_assert!(r.reached);
+        let t0 = r.time_to_goal.unwrap();
+        let inside = |k: usize| (r.q[k] - 1.0).abs() <= 0.1 && r.qd[k].abs() <= 0.05;
+        // Every sample from the time to goal on is at rest at the goal, for at least the hold ...
+        let first = r.t.iter().position(|&t| t >= t0).unwrap();
+        proptest::prop_assert!((first..r.len()).all(inside), "left the goal after {t0} s");
+        proptest::prop_assert!(r.t[r.len() - 1] - t0 >= hold - 1e-9);
+        // ... and the sample before it was not (the time to goal is where it settled).
+        proptest::prop_assert!(first == 0 || !inside(first - 1));
+        proptest::prop_assert!(first == 0 || t0 > r.t[first - 1] - 1e-12);
+    }
+}
+
+#[test]
+fn a_machine_flying_through_the_goal_has_not_reached_it() {
+    let joint = Joint { name: "x".into(), kind: JointKind::Prismatic, min: -5.0, max: 5.0 };
+    let spring = Spring { omega: 4.0, zeta: 0.1 };
+    let mut machine = Machine::new(Arc::new(Slider(vec![joint])), Box::new(spring), Box::new(PassThrough)).unwrap();
+    let at_rest = Task { velocity_tolerance: vec![0.05], settle_time: 0.5, horizon: 30.0, ..task() };
+    let mut sim = Simulator::new(1, 0.005);
+    let r = sim.run(&mut machine, &mut GoalProgram::new(&[1.0]), &at_rest).unwrap();
+    let first_pass = r.q.iter().position(|&q| q >= 0.9).unwrap();
+    let t = r.time_to_goal.unwrap();
+    assert!(t > r.t[first_pass] + 1.0, "settled at {t} s, first passed at {} s", r.t[first_pass]);
+    assert!(r.q.iter().any(|&q| q > 1.1), "it overshoots the tolerance");
 }
 
 #[test]

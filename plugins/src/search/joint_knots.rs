@@ -189,6 +189,8 @@ mod tests {
             start: vec![0.0, (-90f64).to_radians()],
             goal: vec![std::f64::consts::PI, (-90f64).to_radians()],
             goal_tolerance: vec![2f64.to_radians(); 2],
+            velocity_tolerance: vec![f64::INFINITY; 2],
+            settle_time: 0.0,
             horizon: 20.0,
             obstacles: Vec::new(),
         };

@@ -166,6 +166,8 @@ mod tests {
             start: vec![0.0, -1.5],
             goal: vec![3.0, -1.5],
             goal_tolerance: vec![0.03; 2],
+            velocity_tolerance: vec![f64::INFINITY; 2],
+            settle_time: 0.0,
             horizon: 20.0,
             obstacles: Vec::new(),
         };

@@ -186,6 +186,8 @@ mod tests {
             start: vec![0.0; 2],
             goal: vec![0.0; 2],
             goal_tolerance: vec![0.01; 2],
+            velocity_tolerance: vec![f64::INFINITY; 2],
+            settle_time: 0.0,
             horizon: 10.0,
             obstacles: Vec::new(),
         };

@@ -91,6 +91,27 @@ pub struct SteadyState {
     pub engine_power: f64,
 }
 
+impl SteadyState {
+    /// Sets every quantity to `share`·`a` + (1 − `share`)·`b`, reusing the buffers.
+    pub fn interpolate(&mut self, a: &SteadyState, b: &SteadyState, share: f64) {
+        let mix = |x: f64, y: f64| share * x + (1.0 - share) * y;
+        for k in 0..2 {
+            self.pump_pressure[k] = mix(a.pump_pressure[k], b.pump_pressure[k]);
+            self.pump_flow[k] = mix(a.pump_flow[k], b.pump_flow[k]);
+            self.bypass_flow[k] = mix(a.bypass_flow[k], b.bypass_flow[k]);
+            self.relief_flow[k] = mix(a.relief_flow[k], b.relief_flow[k]);
+        }
+        self.functions.clear();
+        self.functions.extend(a.functions.iter().zip(&b.functions).map(|(x, y)| FunctionOutput {
+            velocity: mix(x.velocity, y.velocity),
+            torque: mix(x.torque, y.torque),
+            flow: mix(x.flow, y.flow),
+            supply_pressure: mix(x.supply_pressure, y.supply_pressure),
+        }));
+        self.engine_power = mix(a.engine_power, b.engine_power);
+    }
+}
+
 /// The two circuits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Circuits {
@@ -110,9 +131,9 @@ impl Function {
         if a_in <= 0.0 {
             return match self.drive {
                 Drive::Motor { displacement, relief } => {
-                    // Ports blocked: a turning motor pumps against its crossover relief.
+                    // Ports blocked: a turning motor pumps against its port relief.
                     FunctionOutput {
-                        torque: -displacement * relief * (input.speed / 0.05).tanh(),
+                        torque: -displacement * relief * (input.speed / MOTOR_SMOOTHING_SPEED).tanh(),
                         ..Default::default()
                     }
                 }
@@ -148,21 +169,62 @@ impl Function {
                 FunctionOutput { velocity: direction * speed, torque: 0.0, flow, supply_pressure: 0.0 }
             }
             Drive::Motor { displacement, relief } => {
-                let turning_our_way = input.speed * direction;
-                let flow_needed = displacement * turning_our_way.max(0.0);
-                // The meter-in passes at most what the pump pressure can push through it.
-                let flow = flow_needed.min((p.max(0.0) / k(a_in)).sqrt());
-                let port_in = (p - k(a_in) * flow * flow).clamp(0.0, relief);
-                let port_out = (k(a_out) * (displacement * turning_our_way.abs()).powi(2)).min(relief);
-                FunctionOutput {
-                    velocity: 0.0,
-                    torque: direction * displacement * (port_in - port_out),
-                    flow,
-                    supply_pressure: port_in,
-                }
+                motor_at(p, k(a_in), k(a_out), direction, displacement, relief, input.speed)
             }
         }
     }
+}
+
+/// Speed over which a motor driven against its spool builds its port up to the relief, rad/s
+/// (the same smoothing as the blocked motor's).
+const MOTOR_SMOOTHING_SPEED: f64 = 0.05;
+
+/// The swing motor's steady state at pump pressure `p`, with meter-in and meter-out constants
+/// `k_in`, `k_out` (Δp = k·Q²), spool direction ±1 and motor speed `speed` (rad/s). The port
+/// reliefs open from the supplied port to the return line at `relief`, so while the motor turns
+/// slower than the flow it is given the surplus goes over the relief, and the pump sits at the
+/// relief plus the meter-in's drop.
+fn motor_at(
+    p: f64,
+    k_in: f64,
+    k_out: f64,
+    direction: f64,
+    displacement: f64,
+    relief: f64,
+    speed: f64,
+) -> FunctionOutput {
+    let turning_our_way = speed * direction;
+    let output = |torque_dp: f64, flow: f64, supply_pressure: f64| FunctionOutput {
+        velocity: 0.0,
+        torque: direction * displacement * torque_dp,
+        flow,
+        supply_pressure,
+    };
+    if turning_our_way >= 0.0 {
+        let swallowed = displacement * turning_our_way;
+        let port_out = (k_out * swallowed * swallowed).min(relief);
+        let port_in = p - k_in * swallowed * swallowed;
+        if port_in > relief {
+            // The relief holds port A: the meter-in passes what the drop to it allows, the motor
+            // takes what it swallows and the rest returns to tank over the relief.
+            let flow = ((p - relief) / k_in).sqrt();
+            return output(relief - port_out, flow, relief);
+        }
+        if port_in >= 0.0 {
+            return output(port_in - port_out, swallowed, port_in);
+        }
+        // The pump cannot keep up: port A falls to tank pressure and refills through its
+        // make-up valve; the meter-in passes what the pump pressure pushes through it.
+        let flow = (p.max(0.0) / k_in).sqrt();
+        return output(-port_out, flow, 0.0);
+    }
+    // Turned against the spool (braking by counter-lever): the motor pumps into port A, whose only
+    // way out is its relief; port B refills from tank. The meter-in feeds A while the pump is
+    // above it.
+    let at_rest = p.clamp(0.0, relief);
+    let port_in = at_rest + (relief - at_rest) * (-turning_our_way / MOTOR_SMOOTHING_SPEED).tanh();
+    let flow = ((p - port_in).max(0.0) / k_in).sqrt();
+    output(port_in, flow, port_in)
 }
 
 impl Circuits {

@@ -223,14 +223,15 @@ impl DynamicHydraulic {
                 Drive::Motor { displacement, relief } => {
                     flow[ia] -= displacement * rates[f];
                     flow[ib] += displacement * rates[f];
-                    // Crossover reliefs, from the high port to the low.
+                    // Port reliefs, from each port to the return line (the make-up valves
+                    // refill the other port from tank).
                     let gain = power.max_flow / power.relief_override;
-                    let (q, s) = valve((pa - pb).abs(), relief, gain);
-                    let q = q * (pa - pb).signum();
-                    flow[ia] -= q;
-                    flow[ib] += q;
-                    slope[ia] -= s;
-                    slope[ib] -= s;
+                    for (i, p) in [(ia, pa), (ib, pb)] {
+                        let (q, s) = valve(p, relief, gain);
+                        flow[i] -= q;
+                        slope[i] -= s;
+                        self.to_tank += h * q;
+                    }
                 }
             }
             for (i, p) in [(ia, pa), (ib, pb)] {

@@ -22,6 +22,8 @@ pub struct Hydraulic {
     length: Vec<f64>,
     dlength: Vec<f64>,
     last: SteadyState,
+    /// The steady states on either side of the swing speed's bracket (see `swing_speed`).
+    bracket: [SteadyState; 2],
     /// Mechanical power the actuators deliver to the linkage in the last step, W.
     actuator_power: f64,
 }
@@ -37,6 +39,7 @@ impl Hydraulic {
             length: vec![0.0; 4],
             dlength: vec![0.0; 4],
             last: SteadyState::default(),
+            bracket: Default::default(),
             actuator_power: 0.0,
         }
     }
@@ -44,6 +47,77 @@ impl Hydraulic {
     /// The last step's steady state.
     pub fn last(&self) -> &SteadyState {
         &self.last
+    }
+
+    /// The swing joint torque of the circuits' steady state at swing speed `speed` (rad/s),
+    /// which is left in `self.last`.
+    fn swing_torque_at(&mut self, speed: f64) -> f64 {
+        let swing = FUNCTION_OF_JOINT[0];
+        self.inputs[swing].speed = self.gear_ratio * speed;
+        self.last = self.circuits.steady_state(&self.inputs);
+        self.gear_ratio * self.last.functions[swing].torque
+    }
+
+    /// The swing speed at the end of a step of `dt` from `speed`, by backward Euler on
+    /// `mass`·ω̇ = τ(ω) − `bias`, leaving the circuits' steady state at that speed in `self.last`.
+    ///
+    /// Where the motor comes to swallow all the flow its pump can give, its torque falls from
+    /// the relief's to below nothing within a hair of speed: in the steady state (no oil
+    /// compressibility) it jumps. A forward step there overshoots that speed and chatters between
+    /// the relief and tank pressure every few steps; the backward step settles on the speed the
+    /// flow allows. τ falls with ω, so the residual g(ω) = ω − speed − dt·(τ(ω) − bias)/mass
+    /// rises, and its root lies between the start speed and the forward step's: regula falsi
+    /// (Illinois) between them finds it, or the jump. At the jump the motor takes just the pump's
+    /// flow and its pressure is whatever gives the torque the step needs: the state between the
+    /// jump's two sides that gives that torque.
+    fn swing_speed(&mut self, speed: f64, mass: f64, bias: f64, dt: f64) -> f64 {
+        let tolerance = 1e-5; // rad/s
+        let residual = |w: f64, tau: f64| (w - speed) - dt * (tau - bias) / mass;
+        let t0 = self.swing_torque_at(speed);
+        let forward = speed + dt * (t0 - bias) / mass;
+        if (forward - speed).abs() <= tolerance {
+            return forward;
+        }
+        self.bracket[0].clone_from(&self.last);
+        let (mut a, mut fa, mut ta) = (speed, residual(speed, t0), t0);
+        let tf = self.swing_torque_at(forward);
+        let (mut b, mut fb, mut tb) = (forward, residual(forward, tf), tf);
+        if fb.abs() <= tolerance || fa.signum() == fb.signum() {
+            return forward;
+        }
+        self.bracket[1].clone_from(&self.last);
+        let mut side = 0;
+        for _ in 0..60 {
+            let c = (a * fb - b * fa) / (fb - fa);
+            let tc = self.swing_torque_at(c);
+            let fc = residual(c, tc);
+            if fc.abs() <= tolerance {
+                return c;
+            }
+            if fc.signum() == fa.signum() {
+                (a, fa, ta) = (c, fc, tc);
+                self.bracket[0].clone_from(&self.last);
+                if side == 1 {
+                    fb *= 0.5;
+                }
+                side = 1;
+            } else {
+                (b, fb, tb) = (c, fc, tc);
+                self.bracket[1].clone_from(&self.last);
+                if side == -1 {
+                    fa *= 0.5;
+                }
+                side = -1;
+            }
+            if (b - a).abs() <= tolerance {
+                break;
+            }
+        }
+        let w = 0.5 * (a + b);
+        let needed = bias + mass * (w - speed) / dt;
+        let share = if ta == tb { 0.5 } else { ((needed - tb) / (ta - tb)).clamp(0.0, 1.0) };
+        self.last.interpolate(&self.bracket[0], &self.bracket[1], share);
+        w
     }
 }
 
@@ -104,17 +178,14 @@ impl ActuatorModel for Hydraulic {
                 blocked: j > 0 && at_stop,
             };
         }
-        self.last = self.circuits.steady_state(&self.inputs);
-        self.actuator_power = 0.0;
         let dynamics =
             input.linkage.dynamics(&state.q, &state.qd).ok_or_else(|| fail("the linkage has no dynamics".into()))?;
+        // The swing's speed is implicit: the circuits are solved at the speed the step ends with,
+        // which also gives every other function its flow at that speed.
+        state.qd[0] = self.swing_speed(state.qd[0], dynamics.mass[(0, 0)], dynamics.bias[0], input.dt);
         for j in 0..4 {
             let out = &self.last.functions[FUNCTION_OF_JOINT[j]];
             if j == 0 {
-                // The swing: motor torque through the gear against the swing's bias, over its inertia.
-                let torque = self.gear_ratio * out.torque;
-                let accel = (torque - dynamics.bias[0]) / dynamics.mass[(0, 0)];
-                state.qd[0] += accel * input.dt;
                 if (state.q[0] >= self.joints[0].max && state.qd[0] > 0.0)
                     || (state.q[0] <= self.joints[0].min && state.qd[0] < 0.0)
                 {

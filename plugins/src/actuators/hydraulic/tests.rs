@@ -250,3 +250,20 @@ mod dynamic_mode {
         }
     }
 }
+
+#[test]
+fn the_swing_relief_takes_the_surplus_of_a_swing_starting_alone() {
+    // Swing alone at full lever, from rest and part way up to speed: the motor swallows little,
+    // the rest of pump 2's flow goes over the swing's port relief, not the main relief.
+    let c = excavator_circuits();
+    let Drive::Motor { displacement, relief } = c.pumps[1][1].drive else { panic!("the swing is a motor") };
+    for motor_speed in [0.0, 20.0, 60.0] {
+        let s = c.steady_state(&inputs((0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (FULL, motor_speed)));
+        let p = s.pump_pressure[1];
+        assert!(p > relief && p < relief + 1.5e6, "motor at {motor_speed} rad/s: pump 2 at {p} Pa");
+        assert!(s.relief_flow[1] < 1e-3 * c.power.max_flow, "the main relief stays shut: {}", s.relief_flow[1]);
+        let swing = s.functions[3];
+        assert!(swing.flow > 0.95 * s.pump_flow[1], "the swing section takes pump 2's flow: {swing:?}");
+        assert!(swing.flow > displacement * motor_speed, "more than the motor swallows");
+    }
+}
