@@ -18,7 +18,7 @@ fn default_scenario() -> hexopt::core::Scenario {
 
 fn rollouts(c: &mut Criterion) {
     let scenario = default_scenario();
-    let mut evaluator = scenario.evaluator();
+    let mut evaluator = scenario.evaluator().unwrap();
     let x0 = evaluator.search().initial_point();
     let best = [0.1296, 0.0];
     c.bench_function("toy rollout: initial point (11.5 s simulated)", |b| b.iter(|| evaluator.cost(black_box(&x0))));
@@ -55,7 +55,7 @@ fn obstacle_checks(c: &mut Criterion) {
     let without = hexopt::load_scenario_with(&path, &[time_only]).unwrap();
     let x0 = with.search.initial_point();
     let mut group = c.benchmark_group("obstacle scenario, initial point (15.7 s simulated)");
-    let (mut a, mut b) = (without.evaluator(), with.evaluator());
+    let (mut a, mut b) = (without.evaluator().unwrap(), with.evaluator().unwrap());
     group.bench_function("time term only", |bench| bench.iter(|| a.cost(black_box(&x0))));
     group.bench_function("time + obstacle depth + kinematic limit", |bench| bench.iter(|| b.cost(black_box(&x0))));
     group.finish();
@@ -68,7 +68,7 @@ fn hydraulic_rollout(c: &mut Criterion) {
     for (mode, runs) in [("steady_state", 50), ("dynamic", 5)] {
         let set = Override::parse(&format!("machine.actuator.mode=\"{mode}\"")).unwrap();
         let scenario = hexopt::load_scenario_with(&path, &[set]).unwrap();
-        let mut evaluator = scenario.evaluator();
+        let mut evaluator = scenario.evaluator().unwrap();
         let simulated = evaluator.evaluate_direct().time_s;
         let mut group = c.benchmark_group("hydraulic rollout, swing and stick together");
         group.sample_size(10);

@@ -71,7 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         1,
     );
     let scenario = hexopt::scenario_from_toml(&text, std::path::Path::new("joint_travel_example.toml"))?;
-    let mut evaluator = scenario.evaluator();
+    let mut evaluator = scenario.evaluator()?;
     for (label, v) in [("stick pulled fully in", [0.13, 0.0]), ("stick kept at -90 deg", [0.13, 0.5])] {
         let e = evaluator.evaluate(&v);
         println!(

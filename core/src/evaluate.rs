@@ -126,6 +126,26 @@ impl Evaluator {
         self.record(Vec::new(), outcome)
     }
 
+    /// The full record of search vector `v`, or of the direct command for `None`, with its
+    /// rollout (tip path included), or the reason the simulation failed.
+    pub fn evaluate_with_rollout(&mut self, v: Option<&[f64]>) -> (Evaluation, Result<Rollout, String>) {
+        let outcome = match v {
+            Some(v) => self.simulate(v),
+            None => {
+                let mut program = GoalProgram::new(&self.task.goal);
+                self.simulator.run(&mut self.machine, &mut program, &self.task).map(|_| ())
+            }
+        };
+        let rollout = match &outcome {
+            Ok(()) => {
+                self.simulator.compute_tip_path(&self.machine);
+                Ok(self.simulator.rollout().clone())
+            }
+            Err(e) => Err(e.to_string()),
+        };
+        (self.record(v.map(<[f64]>::to_vec).unwrap_or_default(), outcome), rollout)
+    }
+
     /// Simulates `v` and returns its rollout, tip path included.
     pub fn rollout(&mut self, v: Option<&[f64]>) -> Result<&Rollout, SimulationError> {
         match v {

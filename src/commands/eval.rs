@@ -19,7 +19,7 @@ pub fn eval(
     input: impl BufRead,
     mut output: impl Write,
 ) -> Result<usize, HexoptError> {
-    let mut evaluator = scenario.evaluator();
+    let mut evaluator = scenario.evaluator()?;
     let dimension = evaluator.search().dimension();
     let stdout_error = |e: std::io::Error| HexoptError::io("(standard output)", e);
     let mut count = 0;

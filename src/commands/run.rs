@@ -44,32 +44,34 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
     if let Some(resolution) = command.bound {
         result.time_optimal_s = Some(super::bound(scenario, resolution)?.time_s);
     }
-    write_outputs(scenario, &result, &dir)?;
+    write_outputs(scenario, &result, &output.rollouts, &dir)?;
     if !command.quiet {
         print_summary(&result, &dir);
     }
     Ok((result, dir))
 }
 
-fn write_outputs(scenario: &Scenario, result: &RunResult, dir: &Path) -> Result<(), HexoptError> {
+fn write_outputs(
+    scenario: &Scenario,
+    result: &RunResult,
+    rollouts: &[(&str, Result<Rollout, String>)],
+    dir: &Path,
+) -> Result<(), HexoptError> {
     let json = serde_json::to_string_pretty(result)
         .map_err(|e| HexoptError::Output { what: "result.json".into(), message: e.to_string() })?;
     write_text(&dir.join("result.json"), &json)?;
     write_text(&dir.join("scenario.resolved.toml"), &scenario.resolved_toml()?)?;
 
-    let mut evaluator = scenario.evaluator();
-    let kind = evaluator.machine().actuator.command_kind();
+    let kind = scenario.actuator.command_kind;
     let joints = scenario.joints();
-    let mut rollouts: Vec<(&str, Rollout)> = Vec::new();
-    for (name, vector) in
-        [("best", Some(&result.best.vector)), ("initial", Some(&result.initial.vector)), ("direct", None)]
-    {
-        let rollout = evaluator.rollout(vector.map(Vec::as_slice)).map_err(|e| HexoptError::Output {
+    let mut simulated: Vec<(&str, &Rollout)> = Vec::new();
+    for (name, rollout) in rollouts {
+        let rollout = rollout.as_ref().map_err(|e| HexoptError::Output {
             what: format!("{name}.csv"),
             message: format!("its rollout failed: {e}"),
         })?;
         write_text(&dir.join(format!("{name}.csv")), &trajectory_csv(rollout, joints, kind))?;
-        rollouts.push((name, rollout.clone()));
+        simulated.push((name, rollout));
     }
     let label = |name: &str, e: &hexopt_core::Evaluation| {
         if e.reached { format!("{name} ({:.2} s)", e.time_s) } else { format!("{name} (not reached)") }
@@ -77,11 +79,11 @@ fn write_outputs(scenario: &Scenario, result: &RunResult, dir: &Path) -> Result<
     let labels =
         [label("optimized", &result.best), label("initial", &result.initial), label("goal at once", &result.direct)];
     let styles = [Style::Solid, Style::Dashed, Style::Dashed];
-    let motions: Vec<Motion<'_>> = rollouts
+    let motions: Vec<Motion<'_>> = simulated
         .iter()
         .zip(labels)
         .zip(styles)
-        .map(|(((_, rollout), label), style)| Motion { label, rollout, style })
+        .map(|(((_, rollout), label), style)| Motion { label, rollout: *rollout, style })
         .collect();
     plot_joint_paths(&dir.join("joint_paths.svg"), joints, &motions)?;
     plot_history(&result.history, dir)?;

@@ -26,7 +26,7 @@ pub fn simulate(
     command: &SimulateCommand,
 ) -> Result<(hexopt_core::Evaluation, PathBuf), HexoptError> {
     let dir = super::output_dir(command.out.as_deref(), scenario)?;
-    let mut evaluator = scenario.evaluator();
+    let mut evaluator = scenario.evaluator()?;
     let dimension = evaluator.search().dimension();
     let vector = match (&command.vector, command.direct) {
         (Some(_), true) => return Err(HexoptError::Input("give either --vector or --direct, not both".into())),

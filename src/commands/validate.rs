@@ -11,7 +11,7 @@ pub fn validate(paths: &[impl AsRef<Path>], overrides: &[Override]) -> Vec<Resul
         .iter()
         .map(|path| {
             let scenario = crate::load_scenario_with(path.as_ref(), overrides)?;
-            let mut evaluator = scenario.evaluator();
+            let mut evaluator = scenario.evaluator()?;
             let x0 = evaluator.search().initial_point();
             let initial = evaluator.evaluate(&x0);
             let direct = evaluator.evaluate_direct();

@@ -81,7 +81,7 @@ fn eval_answers_each_line_in_order_with_the_libraries_cost() {
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success());
     let costs: Vec<f64> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
-    let mut evaluator = shipped("two_joint_swing").evaluator();
+    let mut evaluator = shipped("two_joint_swing").evaluator().unwrap();
     assert_eq!(costs.len(), vectors.len());
     for (cost, v) in costs.iter().zip(&vectors) {
         assert_eq!(cost.to_bits(), evaluator.cost(v).to_bits());

@@ -36,7 +36,7 @@ proptest! {
     #[test]
     fn evaluating_a_vector_is_a_pure_function(u in 0.0f64..=1.0, v in 0.0f64..=1.0) {
         let scenario = shipped("two_joint_swing");
-        let mut evaluator = scenario.evaluator();
+        let mut evaluator = scenario.evaluator().unwrap();
         let first = evaluator.evaluate(&[u, v]);
         evaluator.evaluate(&[1.0 - u, 1.0 - v]);
         let again = evaluator.evaluate(&[u, v]);

@@ -80,7 +80,7 @@ fn every_shipped_model_pairs_forces_with_their_own_displacements() {
         if !(scenario.actuator.channels.force && scenario.actuator.channels.displacement) {
             continue;
         }
-        let mut evaluator = scenario.evaluator();
+        let mut evaluator = scenario.evaluator().unwrap();
         let label = path.file_stem().unwrap().to_string_lossy().into_owned();
         let direct = evaluator.rollout(None).unwrap().clone();
         check_pairs(&scenario, &direct, &format!("{label} direct"));
@@ -104,7 +104,7 @@ fn the_loaded_machine_does_no_more_work_than_its_engine_delivers_in_both_modes()
             assert!(e.failure.is_none(), "{mode} {name}: {:?}", e.failure);
             check_work_within_engine_energy(&e.terms, &format!("{mode} {name}"));
         }
-        let mut evaluator = scenario.evaluator();
+        let mut evaluator = scenario.evaluator().unwrap();
         let r = evaluator.rollout(None).unwrap().clone();
         check_pairs(&scenario, &r, &format!("{mode} direct"));
     }
@@ -121,7 +121,7 @@ fn the_hydraulic_scenarios_do_no_more_work_than_the_engine_delivers_for_any_comm
                 BOTH_ENERGIES,
             ],
         );
-        let mut evaluator = scenario.evaluator();
+        let mut evaluator = scenario.evaluator().unwrap();
         check_work_within_engine_energy(&evaluator.evaluate_direct().terms, &format!("{name} direct"));
         for (i, v) in vectors(&scenario).iter().enumerate() {
             let e = evaluator.evaluate(v);

@@ -9,7 +9,7 @@ fn direct(name: &str, mode: &str) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let path = scenarios_dir().join(format!("{name}.toml"));
     let overrides = [Override::parse(&format!("machine.actuator.mode=\"{mode}\"")).unwrap()];
     let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
-    let mut evaluator = scenario.evaluator();
+    let mut evaluator = scenario.evaluator().unwrap();
     let r = evaluator.rollout(None).unwrap().clone();
     let rows = |flat: &[f64]| (0..r.len()).map(|k| flat[k * r.joints..(k + 1) * r.joints].to_vec()).collect::<Vec<_>>();
     (r.t.clone(), rows(&r.q), rows(&r.qd))
@@ -76,7 +76,7 @@ fn swing_alone(mode: &str) -> Vec<(f64, f64, f64)> {
     .map(|s| Override::parse(s).unwrap())
     .collect();
     let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
-    let mut evaluator = scenario.evaluator();
+    let mut evaluator = scenario.evaluator().unwrap();
     let r = evaluator.rollout(None).unwrap().clone();
     let pump2 = r.extra_names.iter().position(|c| c == "pump2_pressure_MPa").unwrap();
     (0..r.len())

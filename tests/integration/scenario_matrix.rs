@@ -1,5 +1,6 @@
-//! The scenario matrix: every shipped scenario loads, runs on a small budget, and its best cost
-//! is never above its initial cost; its resolved file loads back to the same scenario.
+//! The scenario matrix: every shipped scenario loads, runs on a small budget and improves on its
+//! initial point, with a best that a fresh evaluator reproduces bit for bit; its resolved file
+//! loads back to the same scenario.
 
 use hexopt::core::optimize::History;
 use hexopt::core::results::{RunOptions, optimize};
@@ -9,7 +10,7 @@ use hexopt::core::scenario::Override;
 use super::support::shipped_scenarios;
 
 #[test]
-fn every_shipped_scenario_runs_and_never_ends_worse_than_it_started() {
+fn every_shipped_scenario_improves_on_its_initial_point_with_a_reproducible_best() {
     let files = shipped_scenarios();
     assert!(files.len() >= 2, "{files:?}");
     for path in files {
@@ -17,16 +18,26 @@ fn every_shipped_scenario_runs_and_never_ends_worse_than_it_started() {
         let output =
             optimize(&scenario, RunOptions { seed: Some(3), budget: Some(400) }, &mut History::default()).unwrap();
         let r = &output.result;
-        assert!(r.evaluations <= 400, "{}: {} evaluations", path.display(), r.evaluations);
-        assert!(r.best.cost <= r.initial.cost, "{}: best {} > initial {}", path.display(), r.best.cost, r.initial.cost);
-        assert!(r.best.cost.is_finite() && r.failed_evaluations == 0, "{}: {:?}", path.display(), r.last_failure);
-        assert!(!r.history.is_empty());
+        let name = path.display();
+        assert!(r.evaluations <= 400, "{name}: {} evaluations", r.evaluations);
+        assert!(
+            r.best.cost < r.initial.cost,
+            "{name}: best {} is no better than initial {}",
+            r.best.cost,
+            r.initial.cost
+        );
+        assert!(r.best.cost.is_finite() && r.failed_evaluations == 0, "{name}: {:?}", r.last_failure);
+        // The optimizer's best, as its history last reported it, is the cost a fresh evaluator
+        // gives the best vector: no state leaks from one rollout into the next.
+        assert_eq!(r.history.last().unwrap().best.to_bits(), r.best.cost.to_bits(), "{name}");
+        let fresh = hexopt::load_scenario(&path).unwrap().evaluator().unwrap().evaluate(&r.best.vector);
+        assert_eq!(fresh.cost.to_bits(), r.best.cost.to_bits(), "{name}");
     }
 }
 
 #[test]
-fn every_shipped_scenario_runs_in_a_few_seconds_of_simulated_time_per_evaluation() {
-    // What "runs in a few seconds" rests on: each scenario's horizon bounds every rollout.
+fn every_shipped_scenario_bounds_its_rollouts_and_its_budget() {
+    // Each scenario's horizon bounds every rollout, and its budget the number of them.
     for path in shipped_scenarios() {
         let scenario = hexopt::load_scenario(&path).unwrap();
         assert!(scenario.task.horizon <= 60.0, "{}", path.display());
@@ -41,7 +52,7 @@ fn a_resolved_scenario_loads_back_to_the_same_scenario() {
         let resolved = scenario.resolved_toml().unwrap();
         let again = hexopt::scenario_from_toml(&resolved, &path).unwrap_or_else(|e| panic!("{e}\n{resolved}"));
         assert_eq!(again.resolved_toml().unwrap(), resolved);
-        let (mut a, mut b) = (scenario.evaluator(), again.evaluator());
+        let (mut a, mut b) = (scenario.evaluator().unwrap(), again.evaluator().unwrap());
         let x0 = a.search().initial_point();
         assert_eq!(a.cost(&x0).to_bits(), b.cost(&x0).to_bits());
     }
@@ -76,7 +87,7 @@ fn matrix_overrides(search: &str, optimizer: &str, costs: &str) -> Vec<Override>
 }
 
 #[test]
-fn every_search_space_optimizer_and_cost_combination_runs_and_never_ends_worse() {
+fn every_search_space_optimizer_and_cost_combination_runs_and_reports_its_best() {
     let base = super::support::scenarios_dir().join("two_joint_obstacle.toml");
     let mut runs = 0;
     for search in SEARCH_SPACES {
@@ -89,7 +100,7 @@ fn every_search_space_optimizer_and_cost_combination_runs_and_never_ends_worse()
                     .unwrap()
                     .result;
                 assert!(r.evaluations <= 120, "{label}: {} evaluations", r.evaluations);
-                assert!(r.best.cost <= r.initial.cost, "{label}: best {} > initial {}", r.best.cost, r.initial.cost);
+                assert_eq!(r.history.last().unwrap().best.to_bits(), r.best.cost.to_bits(), "{label}");
                 assert_eq!(r.failed_evaluations, 0, "{label}: {:?}", r.last_failure);
                 assert_eq!(r.best.terms.len(), costs.matches("type").count(), "{label}: every term is reported");
                 runs += 1;

@@ -35,7 +35,7 @@ fn every_search_space_beats_the_direct_command_and_the_best_is_within_10_percent
 /// The deepest any link reaches into an obstacle along the rollout, by sampling each link
 /// segment densely (independent of the cost term's exact segment geometry).
 fn deepest_penetration(scenario: &hexopt::core::Scenario, vector: Option<&[f64]>) -> f64 {
-    let mut evaluator = scenario.evaluator();
+    let mut evaluator = scenario.evaluator().unwrap();
     let rollout = evaluator.rollout(vector).unwrap().clone();
     let mut points = Vec::new();
     let mut deepest: f64 = 0.0;

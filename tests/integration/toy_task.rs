@@ -8,7 +8,7 @@ use super::support::shipped;
 
 #[test]
 fn commanding_the_goal_at_once_takes_about_6_75_s() {
-    let mut evaluator = shipped("two_joint_swing").evaluator();
+    let mut evaluator = shipped("two_joint_swing").evaluator().unwrap();
     let direct = evaluator.evaluate_direct();
     assert!(direct.reached);
     // τ_sw = 1.5 s at stick −90°: 1.5·ln(180°/2°) = 6.7495 s.
@@ -24,7 +24,7 @@ fn annealing_beats_the_direct_command_by_10_percent_for_seeds_1_to_5_by_pulling_
             optimize(&scenario, RunOptions { seed: Some(seed), budget: None }, &mut History::default()).unwrap().result;
         assert!(r.best.reached, "seed {seed}");
         assert!(r.best.time_s <= 0.9 * r.direct.time_s, "seed {seed}: {} s vs {} s", r.best.time_s, r.direct.time_s);
-        let mut evaluator = scenario.evaluator();
+        let mut evaluator = scenario.evaluator().unwrap();
         let rollout = evaluator.rollout(Some(&r.best.vector)).unwrap();
         let deepest_stick = rollout.series(&rollout.q, 1).fold(f64::INFINITY, f64::min).to_degrees();
         assert!(deepest_stick < -120.0, "seed {seed}: the stick only went to {deepest_stick}°");
@@ -51,7 +51,7 @@ proptest! {
     #[test]
     fn the_time_cost_is_nearly_continuous_in_the_knot(u in 0.05f64..0.95, v in 0.05f64..0.95) {
         let scenario = shipped("two_joint_swing");
-        let mut evaluator = scenario.evaluator();
+        let mut evaluator = scenario.evaluator().unwrap();
         let a = evaluator.evaluate(&[u, v]);
         let b = evaluator.evaluate(&[u + 1e-7, v + 1e-7]);
         prop_assume!(a.reached && b.reached);

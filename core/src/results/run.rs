@@ -9,6 +9,7 @@ use crate::evaluate::Evaluation;
 use crate::optimize::{History, Observer, Observers, Outcome, Problem, StepRecord, minimize};
 use crate::rng;
 use crate::scenario::Scenario;
+use crate::simulate::Rollout;
 use crate::traits::Termination;
 
 /// Overrides of a scenario's run settings from the command line.
@@ -56,12 +57,15 @@ pub struct RunResult {
     pub time_optimal_s: Option<f64>,
 }
 
-/// A finished optimization: the record and the optimizer's outcome.
+/// A finished optimization: the record, the optimizer's outcome and the rollouts of the best,
+/// initial and direct motions (each simulated once, for the record and the output files).
 pub struct RunOutput {
     /// What `result.json` holds.
     pub result: RunResult,
     /// The optimizer's outcome.
     pub outcome: Outcome,
+    /// The rollouts, by name (`best`, `initial`, `direct`), or why one failed.
+    pub rollouts: Vec<(&'static str, Result<Rollout, String>)>,
 }
 
 /// Optimizes `scenario` from its initial point. `observer` sees every step (a progress bar).
@@ -72,12 +76,8 @@ pub fn optimize(
 ) -> Result<RunOutput, HexoptError> {
     let seed = options.seed.unwrap_or(scenario.file.seed);
     let budget = options.budget.unwrap_or(scenario.file.budget);
-    let mut optimizer = scenario.optimizer().map_err(|e| HexoptError::Scenario {
-        file: scenario.path.clone(),
-        key: e.key,
-        message: e.message,
-    })?;
-    let mut evaluator = scenario.evaluator();
+    let mut optimizer = scenario.optimizer()?;
+    let mut evaluator = scenario.evaluator()?;
     let x0 = evaluator.search().initial_point();
     let dimension = x0.len();
     let mut history = History::default();
@@ -94,6 +94,9 @@ pub fn optimize(
         let (n, last) = evaluator.failures();
         (n, last.map(str::to_string))
     };
+    let (initial, initial_rollout) = evaluator.evaluate_with_rollout(Some(&x0));
+    let (best, best_rollout) = evaluator.evaluate_with_rollout(Some(&outcome.best_x));
+    let (direct, direct_rollout) = evaluator.evaluate_with_rollout(None);
     let result = RunResult {
         scenario: scenario.name().to_string(),
         optimizer: optimizer.name().to_string(),
@@ -105,11 +108,12 @@ pub fn optimize(
         failed_evaluations,
         last_failure,
         coordinates: evaluator.search().coordinate_names(),
-        initial: evaluator.evaluate(&x0),
-        best: evaluator.evaluate(&outcome.best_x),
-        direct: evaluator.evaluate_direct(),
+        initial,
+        best,
+        direct,
         history: history.records,
         time_optimal_s: None,
     };
-    Ok(RunOutput { result, outcome })
+    let rollouts = vec![("best", best_rollout), ("initial", initial_rollout), ("direct", direct_rollout)];
+    Ok(RunOutput { result, outcome, rollouts })
 }

@@ -2,7 +2,7 @@
 //! checked once, at load time.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use super::overrides::{self, Override};
 use super::{ScenarioFile, load};
@@ -26,6 +26,9 @@ pub struct Scenario {
     pub search: Arc<dyn SearchSpace>,
     /// The actuator model's name and channels.
     pub actuator: ActuatorInfo,
+    /// The parts built when the scenario was checked, kept for its first evaluator so that
+    /// nothing is built twice.
+    built: Mutex<Option<(Machine, CostFunction)>>,
 }
 
 impl Scenario {
@@ -64,16 +67,29 @@ impl Scenario {
         if file.costs.is_empty() {
             return Err(BuildError::new("costs", "needs at least one [[costs]] table"));
         }
-        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
+        let dir = scenario_dir(path);
+        let ctx = BuildContext::new(linkage.as_ref(), &task, &dir);
         let actuator = file.machine.actuator.build(&ctx).map_err(|e| e.within("machine.actuator"))?;
-        let actuator = ActuatorInfo { name: actuator.name().to_string(), channels: actuator.channels() };
-        let ctx = BuildContext { actuator: Some(&actuator), ..ctx };
+        let info = ActuatorInfo {
+            name: actuator.name().to_string(),
+            channels: actuator.channels(),
+            command_kind: actuator.command_kind(),
+        };
+        let ctx = ctx.with_actuator(&info);
         let search: Arc<dyn SearchSpace> = Arc::from(file.search.build(&ctx).map_err(|e| e.within("search"))?);
-        let scenario = Scenario { path: path.to_path_buf(), file, task, linkage, search, actuator };
-        scenario.machine()?;
-        scenario.cost_function()?;
-        scenario.optimizer()?;
-        Ok(scenario)
+        let controller = file.machine.controller.build(&ctx).map_err(|e| e.within("machine.controller"))?;
+        let machine = Machine::new(linkage.clone(), actuator, controller)?;
+        let costs = build_costs(&file, &ctx)?;
+        file.optimizer.build(search.dimension()).map_err(|e| e.within("optimizer"))?;
+        Ok(Scenario {
+            path: path.to_path_buf(),
+            file,
+            task,
+            linkage,
+            search,
+            actuator: info,
+            built: Mutex::new(Some((machine, costs))),
+        })
     }
 
     /// The scenario's name.
@@ -86,64 +102,65 @@ impl Scenario {
         self.linkage.joints()
     }
 
-    fn context(&self) -> BuildContext<'_> {
-        BuildContext {
-            joints: self.linkage.joints(),
-            task: &self.task,
-            linkage: self.linkage.as_ref(),
-            actuator: Some(&self.actuator),
-        }
+    /// The directory of the scenario file, against which the files it names are found.
+    pub fn dir(&self) -> PathBuf {
+        scenario_dir(&self.path)
     }
 
     /// A fresh machine model (actuator and controller keep per-rollout state).
-    pub fn machine(&self) -> Result<Machine, BuildError> {
-        let ctx = self.context();
-        let actuator = self.file.machine.actuator.build(&ctx).map_err(|e| e.within("machine.actuator"))?;
-        let controller = self.file.machine.controller.build(&ctx).map_err(|e| e.within("machine.controller"))?;
-        Machine::new(self.linkage.clone(), actuator, controller)
+    pub fn machine(&self) -> Result<Machine, HexoptError> {
+        let dir = self.dir();
+        let ctx = BuildContext::new(self.linkage.as_ref(), &self.task, &dir).with_actuator(&self.actuator);
+        let actuator = self.file.machine.actuator.build(&ctx).map_err(|e| self.error(e.within("machine.actuator")))?;
+        let controller =
+            self.file.machine.controller.build(&ctx).map_err(|e| self.error(e.within("machine.controller")))?;
+        Machine::new(self.linkage.clone(), actuator, controller).map_err(|e| self.error(e))
     }
 
     /// The weighted cost terms.
-    pub fn cost_function(&self) -> Result<CostFunction, BuildError> {
-        let ctx = self.context();
-        let mut terms = Vec::with_capacity(self.file.costs.len());
-        for (i, config) in self.file.costs.iter().enumerate() {
-            let key = format!("costs[{i}]");
-            BuildError::check_non_negative(&format!("{key}.weight"), config.weight())?;
-            terms.push((config.weight(), config.build(&ctx).map_err(|e| e.within(&key))?));
-        }
-        Ok(CostFunction::new(terms))
+    pub fn cost_function(&self) -> Result<CostFunction, HexoptError> {
+        let dir = self.dir();
+        let ctx = BuildContext::new(self.linkage.as_ref(), &self.task, &dir).with_actuator(&self.actuator);
+        build_costs(&self.file, &ctx).map_err(|e| self.error(e))
     }
 
     /// A fresh optimizer for the search space's dimension.
-    pub fn optimizer(&self) -> Result<Box<dyn Optimizer>, BuildError> {
-        self.file.optimizer.build(self.search.dimension()).map_err(|e| e.within("optimizer"))
+    pub fn optimizer(&self) -> Result<Box<dyn Optimizer>, HexoptError> {
+        self.file.optimizer.build(self.search.dimension()).map_err(|e| self.error(e.within("optimizer")))
     }
 
     /// An evaluator: the machine, the search space and the cost function, with their buffers.
-    pub fn evaluator(&self) -> Evaluator {
-        let machine = self.machine().expect("checked when the scenario was loaded");
-        let costs = self.cost_function().expect("checked when the scenario was loaded");
-        Evaluator::new(
+    /// The first one gets the parts built when the scenario was checked; later ones build their
+    /// own.
+    pub fn evaluator(&self) -> Result<Evaluator, HexoptError> {
+        let built = self.built.lock().map(|mut b| b.take()).unwrap_or(None);
+        let (machine, costs) = match built {
+            Some(parts) => parts,
+            None => (self.machine()?, self.cost_function()?),
+        };
+        Ok(Evaluator::new(
             machine,
             self.search.clone(),
             costs,
             self.task.clone(),
             self.file.machine.time_step,
             self.file.failure_cost,
-        )
+        ))
+    }
+
+    fn error(&self, e: BuildError) -> HexoptError {
+        HexoptError::Scenario { file: self.path.clone(), key: e.key, message: e.message }
     }
 
     /// The task's time-optimal limit at grid spacing `resolution` (display units), where the
     /// actuator model can compute one.
     pub fn time_optimal_limit(&self, resolution: f64) -> Result<Option<TimeOptimalLimit>, HexoptError> {
-        match self.file.machine.actuator.time_optimal_limit(&self.context(), resolution) {
+        let dir = self.dir();
+        let ctx = BuildContext::new(self.linkage.as_ref(), &self.task, &dir).with_actuator(&self.actuator);
+        match self.file.machine.actuator.time_optimal_limit(&ctx, resolution) {
             None => Ok(None),
             Some(Ok(limit)) => Ok(Some(limit)),
-            Some(Err(e)) => {
-                let e = e.within("machine.actuator");
-                Err(HexoptError::Scenario { file: self.path.clone(), key: e.key, message: e.message })
-            }
+            Some(Err(e)) => Err(self.error(e.within("machine.actuator"))),
         }
     }
 
@@ -152,6 +169,22 @@ impl Scenario {
         toml::to_string(&self.file)
             .map_err(|e| HexoptError::Output { what: "the resolved scenario".into(), message: e.to_string() })
     }
+}
+
+/// The folder a scenario file's relative paths start from.
+fn scenario_dir(path: &Path) -> PathBuf {
+    path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf()
+}
+
+/// The scenario's weighted cost terms, each weight checked.
+fn build_costs(file: &ScenarioFile, ctx: &BuildContext<'_>) -> Result<CostFunction, BuildError> {
+    let mut terms = Vec::with_capacity(file.costs.len());
+    for (i, config) in file.costs.iter().enumerate() {
+        let key = format!("costs[{i}]");
+        BuildError::check_non_negative(&format!("{key}.weight"), config.weight())?;
+        terms.push((config.weight(), config.build(ctx).map_err(|e| e.within(&key))?));
+    }
+    Ok(CostFunction::new(terms))
 }
 
 fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Task, BuildError> {

@@ -1,10 +1,14 @@
 //! `SearchSpace`: how a point of the unit box becomes a command program (seed Sec 7.1).
 
+use std::path::Path;
+
 use crate::error::{BuildError, SimulationError};
 use crate::model::{Joint, MachineState, Task};
-use crate::traits::{ActuatorChannels, LinkageModel};
+use crate::traits::{ActuatorChannels, CommandKind, LinkageModel};
 
-/// What a plugin's `build` step may look at.
+/// What a plugin's `build` step may look at. More may be added: build one with
+/// [`BuildContext::new`].
+#[non_exhaustive]
 pub struct BuildContext<'a> {
     /// The linkage's joint table.
     pub joints: &'a [Joint],
@@ -14,6 +18,22 @@ pub struct BuildContext<'a> {
     pub linkage: &'a dyn LinkageModel,
     /// The actuator model's name and channels; `None` while the actuator itself is built.
     pub actuator: Option<&'a ActuatorInfo>,
+    /// The directory of the scenario file: data files a plugin reads (learned tables, command
+    /// files) are found relative to it.
+    pub scenario_dir: &'a Path,
+}
+
+impl<'a> BuildContext<'a> {
+    /// The context for `linkage` and `task` of a scenario in `scenario_dir`, before the actuator
+    /// model is built.
+    pub fn new(linkage: &'a dyn LinkageModel, task: &'a Task, scenario_dir: &'a Path) -> Self {
+        BuildContext { joints: linkage.joints(), task, linkage, actuator: None, scenario_dir }
+    }
+
+    /// The same context once the actuator model is known.
+    pub fn with_actuator(&self, actuator: &'a ActuatorInfo) -> Self {
+        BuildContext { actuator: Some(actuator), ..*self }
+    }
 }
 
 /// What other plugins may know of the actuator model.
@@ -23,6 +43,8 @@ pub struct ActuatorInfo {
     pub name: String,
     /// Which quantities it reports.
     pub channels: ActuatorChannels,
+    /// The kind of command it takes.
+    pub command_kind: CommandKind,
 }
 
 /// A stream of position targets, advanced by the simulation loop at every step.

@@ -194,7 +194,7 @@ mod tests {
             horizon: 20.0,
             obstacles: Vec::new(),
         };
-        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
+        let ctx = BuildContext::new(linkage.as_ref(), &task, std::path::Path::new("."));
         let space = JointKnotsConfig { knots, knot_tolerance: 2.0, tolerance_range: None }.build(&ctx).unwrap();
         (linkage, space)
     }

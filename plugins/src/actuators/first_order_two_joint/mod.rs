@@ -191,7 +191,7 @@ mod tests {
             horizon: 10.0,
             obstacles: Vec::new(),
         };
-        let ctx = BuildContext { joints: linkage.joints(), task: &task, linkage: linkage.as_ref(), actuator: None };
+        let ctx = BuildContext::new(linkage.as_ref(), &task, std::path::Path::new("."));
         let actuator = config.build(&ctx).unwrap();
         (linkage, actuator)
     }

@@ -22,9 +22,22 @@ fn joint_ranges_derived_from_the_strokes_match_the_data_sheet() {
     let [s0, s1] = deg(2);
     assert!((b0 + 16.5).abs() < 0.2 && (b1 - 54.3).abs() < 0.2, "boom {b0}..{b1}");
     assert!((s0 + 145.7).abs() < 0.2 && (s1 + 22.3).abs() < 0.2, "stick {s0}..{s1}");
-    let [k0, k1] = deg(3);
-    eprintln!("bucket {k0}..{k1}");
-    assert!(k1 - k0 > 90.0 && k1 - k0 < 200.0, "bucket {k0}..{k1}");
+    // The bucket's range is where its cylinder runs from closed to fully out through the
+    // four-bar: at each end the cylinder is at a stroke end, and in between the four-bar closes
+    // and the length changes monotonically (one joint angle per cylinder length).
+    let (k0, k1) = (e.joints()[3].min, e.joints()[3].max);
+    let [closed, stroke] = BUCKET_STROKE;
+    let length = |t: f64| e.actuators(&[0.0, 0.0, -1.5, t]).0[3];
+    let ends = [length(k0), length(k1)];
+    assert!((ends[0].min(ends[1]) - closed).abs() < 1e-6, "bucket cylinder at the range ends: {ends:?}");
+    assert!((ends[0].max(ends[1]) - (closed + stroke)).abs() < 1e-6, "bucket cylinder at the range ends: {ends:?}");
+    let samples: Vec<f64> = (0..=200).map(|i| length(k0 + (k1 - k0) * i as f64 / 200.0)).collect();
+    assert!(samples.iter().all(|l| l.is_finite()), "the four-bar closes across the range");
+    let rising = samples[1] > samples[0];
+    assert!(samples.windows(2).all(|w| (w[1] > w[0]) == rising), "the cylinder length is monotone in the angle");
+    // The span this geometry gives (134°), a typical bucket rotation for the class.
+    let span = (k1 - k0).to_degrees();
+    assert!((span - 134.1).abs() < 0.5, "bucket span {span}°");
     // At the range ends the cylinders are closed and fully out.
     let q = [0.0, e.joints()[1].max, e.joints()[2].min, e.joints()[3].min];
     let (l, _) = e.actuators(&q);
