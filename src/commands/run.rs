@@ -83,7 +83,7 @@ fn write_outputs(
         .iter()
         .zip(labels)
         .zip(styles)
-        .map(|(((_, rollout), label), style)| Motion { label, rollout: *rollout, style })
+        .map(|(((_, rollout), label), style)| Motion { label, rollout, style })
         .collect();
     plot_joint_paths(&dir.join("joint_paths.svg"), joints, &motions)?;
     plot_history(&result.history, dir)?;
