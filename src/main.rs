@@ -1,4 +1,4 @@
-//! The `hexopt` command line (DESIGN.md's contract).
+//! The `hexopt` command line (the contract the README and the book's output reference state).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -123,7 +123,7 @@ enum Command {
 /// The studies.
 #[derive(Subcommand)]
 enum Study {
-    /// Optimize for each knot count (seed Fig. 32 and 33): CSV, JSON and two SVG plots.
+    /// Optimize for each knot count (proposal Fig. 32 and 33): CSV, JSON and two SVG plots.
     Knots {
         /// The scenario file (its search space's `knots`, or `steps`, is varied).
         scenario: PathBuf,

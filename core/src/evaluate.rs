@@ -1,5 +1,5 @@
 //! From a search vector to a cost: decode, simulate, and sum the weighted cost terms
-//! C = Σ λ·term (seed Eq. 10). A failed simulation costs the scenario's `failure_cost` and is
+//! C = Σ λ·term (proposal Eq. 10). A failed simulation costs the scenario's `failure_cost` and is
 //! counted with its reason; it never stops the optimization.
 
 use std::collections::BTreeMap;

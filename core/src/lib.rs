@@ -1,6 +1,6 @@
 //! # hexopt-core
 //!
-//! The traits every hexopt plugin implements, the simulation loop (the seed's serial scheme,
+//! The traits every hexopt plugin implements, the simulation loop (the proposal's serial scheme,
 //! Sec 6.2.2), cost aggregation, the optimizer executor, the plugin registry, scenario loading and
 //! result files. No concrete model, search space, cost term or optimizer lives here: those are
 //! in `hexopt-plugins`.

@@ -1,4 +1,4 @@
-//! The commands of the `hexopt` binary (DESIGN.md's command-line contract).
+//! The commands of the `hexopt` binary (the command-line contract the README and the book's output reference state).
 
 mod bound;
 mod dynamics;

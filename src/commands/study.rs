@@ -1,4 +1,4 @@
-//! `hexopt study knots`: the optimization repeated for each knot count, as the seed's Fig. 32
+//! `hexopt study knots`: the optimization repeated for each knot count, as the proposal's Fig. 32
 //! (the optimum against the knot count) and Fig. 33 (computation time, with a fitted power law).
 
 use std::fmt::Write as _;

@@ -1,4 +1,4 @@
-//! The actuators of one rollout (seed Fig. 10–13): spool commands, joint velocities and cylinder
+//! The actuators of one rollout (proposal Fig. 10–13): spool commands, joint velocities and cylinder
 //! lengths against time.
 
 use std::path::Path;

@@ -1,4 +1,4 @@
-//! The optimizer's history: cost per step (seed Fig. 28), the cooling curve (Fig. 29) and the
+//! The optimizer's history: cost per step (proposal Fig. 28), the cooling curve (Fig. 29) and the
 //! evaluations per step (Fig. 30).
 
 use std::path::{Path, PathBuf};
@@ -22,7 +22,7 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
 
     let path = dir.join("cost_per_step.svg");
     let panel = Panel {
-        title: "Cost per step (seed Fig. 28)",
+        title: "Cost per step (proposal Fig. 28)",
         x_label: "step",
         y_label: "cost",
         log_y: false,
@@ -34,7 +34,7 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
     if records.iter().any(|r| r.temperature.is_some()) {
         let path = dir.join("cooling_curve.svg");
         let panel = Panel {
-            title: "Cooling curve (seed Fig. 29)",
+            title: "Cooling curve (proposal Fig. 29)",
             x_label: "step",
             y_label: "temperature",
             log_y: true,
@@ -59,7 +59,7 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
 
     let path = dir.join("evaluations_per_step.svg");
     let panel = Panel {
-        title: "Cost evaluations per step (seed Fig. 30)",
+        title: "Cost evaluations per step (proposal Fig. 30)",
         x_label: "step",
         y_label: "evaluations",
         log_y: false,

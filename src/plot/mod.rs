@@ -1,4 +1,4 @@
-//! SVG plots of a run: the seed's Fig. 28–31. Drawn with plotters' SVG backend and a shipped
+//! SVG plots of a run: the proposal's Fig. 28–31. Drawn with plotters' SVG backend and a shipped
 //! font (DejaVu Sans), so no system font library is needed.
 
 mod actuators;

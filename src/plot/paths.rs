@@ -1,4 +1,4 @@
-//! Joint paths of several motions against time, and in joint space (seed Fig. 31).
+//! Joint paths of several motions against time, and in joint space (proposal Fig. 31).
 
 use std::path::Path;
 

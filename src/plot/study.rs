@@ -1,4 +1,4 @@
-//! The knot-count study: the optimum against the knot count (seed Fig. 32) and the computation
+//! The knot-count study: the optimum against the knot count (proposal Fig. 32) and the computation
 //! time against it with the fitted power law (Fig. 33).
 
 use std::path::Path;
@@ -18,7 +18,7 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
         style: Style::Solid,
     };
     let panel = Panel {
-        title: "Optimum cost against knot count (seed Fig. 32)",
+        title: "Optimum cost against knot count (proposal Fig. 32)",
         x_label: "knots",
         y_label: "best cost",
         log_y: false,
@@ -43,7 +43,7 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
         });
     }
     let panel = Panel {
-        title: "Computation time against knot count (seed Fig. 33)",
+        title: "Computation time against knot count (proposal Fig. 33)",
         x_label: "knots",
         y_label: "time (s)",
         log_y: false,

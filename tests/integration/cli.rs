@@ -1,4 +1,4 @@
-//! The command-line contract (DESIGN.md), through the real binary.
+//! The command-line contract (the README's and the book's), through the real binary.
 
 use std::io::Write;
 use std::process::{Command, Stdio};

@@ -1,4 +1,4 @@
-//! The hydraulic model through whole simulations: the seed's two coupling tests, in both modes.
+//! The hydraulic model through whole simulations: the proposal's two coupling tests, in both modes.
 
 use hexopt::core::scenario::Override;
 

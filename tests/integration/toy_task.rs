@@ -1,4 +1,4 @@
-//! The seed's two-joint task (Sec 8, Fig. 31): what the optimized motion must show.
+//! The proposal's two-joint task (Sec 8, Fig. 31): what the optimized motion must show.
 
 use hexopt::core::optimize::History;
 use hexopt::core::results::{RunOptions, optimize};

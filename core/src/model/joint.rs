@@ -47,7 +47,7 @@ impl Joint {
         q.clamp(self.min, self.max)
     }
 
-    /// The unit-box coordinate of `q`: 0 at the minimum, 1 at the maximum (seed Sec 7.4).
+    /// The unit-box coordinate of `q`: 0 at the minimum, 1 at the maximum (proposal Sec 7.4).
     pub fn to_unit(&self, q: f64) -> f64 {
         (q - self.min) / self.range()
     }

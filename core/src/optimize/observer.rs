@@ -1,4 +1,4 @@
-//! Observers see every optimizer step; the progress bar and the history behind the seed's
+//! Observers see every optimizer step; the progress bar and the history behind the proposal's
 //! Fig. 28–30 are two of them.
 
 use serde::{Deserialize, Serialize};

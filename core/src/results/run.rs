@@ -28,7 +28,7 @@ pub struct RunResult {
     pub scenario: String,
     /// The optimizer's name.
     pub optimizer: String,
-    /// The seed used.
+    /// The proposal used.
     pub seed: u64,
     /// The evaluation budget.
     pub budget: usize,

@@ -1,4 +1,4 @@
-//! Trajectory CSV files (DESIGN.md): `t`, then per joint `<joint>`, `<joint>_vel`,
+//! Trajectory CSV files (the book's output reference): `t`, then per joint `<joint>`, `<joint>_vel`,
 //! `<joint>_cmd`, where the model has them `<joint>_spool` (mm) and `<joint>_force`, then
 //! `tip_x`, `tip_y`, `tip_z` (m). Angles in degrees.
 

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use crate::error::BuildError;
 use crate::traits::{ActuatorModel, Controller, LinkageModel};
 
-/// The closed-loop machine model of seed Fig. 20.
+/// The closed-loop machine model of proposal Fig. 20.
 pub struct Machine {
     /// The links.
     pub linkage: Arc<dyn LinkageModel>,

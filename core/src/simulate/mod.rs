@@ -1,4 +1,4 @@
-//! The simulation loop: the seed's serial scheme (Sec 6.2.2) around a command program.
+//! The simulation loop: the proposal's serial scheme (Sec 6.2.2) around a command program.
 
 mod goal_program;
 mod machine;

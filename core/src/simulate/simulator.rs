@@ -1,4 +1,4 @@
-//! The simulation loop. One step is the seed's serial scheme (Sec 6.2.2): the linkage gives the
+//! The simulation loop. One step is the proposal's serial scheme (Sec 6.2.2): the linkage gives the
 //! actuator loads for the current state (Step #1), the actuator model turns commands and loads
 //! into motion (Step #2) and advances the state (Step #3).
 

@@ -33,7 +33,7 @@ pub struct ActuatorChannels {
 pub struct ActuatorStep<'a> {
     /// One command per joint, of the model's `CommandKind`.
     pub commands: &'a [f64],
-    /// Actuator loads from the linkage dynamics (Step #1 of the seed's scheme), when it has them.
+    /// Actuator loads from the linkage dynamics (Step #1 of the proposal's scheme), when it has them.
     pub loads: Option<&'a [f64]>,
     /// The linkage, for models that couple to its dynamics themselves.
     pub linkage: &'a dyn LinkageModel,

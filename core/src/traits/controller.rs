@@ -1,5 +1,5 @@
 //! `Controller`: the machine's low-level joint controllers, from the active target to commands
-//! (seed Fig. 2 and 20).
+//! (proposal Fig. 2 and 20).
 
 use super::{BuildContext, CommandKind};
 use crate::error::BuildError;

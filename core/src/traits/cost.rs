@@ -1,4 +1,4 @@
-//! `CostTerm`: one named, weighted term of the cost C = Σ λ·term (seed Eq. 10).
+//! `CostTerm`: one named, weighted term of the cost C = Σ λ·term (proposal Eq. 10).
 
 use super::BuildContext;
 use crate::error::BuildError;

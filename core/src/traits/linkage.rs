@@ -1,6 +1,6 @@
 //! `LinkageModel`: the machine's links: joint table, kinematics, and (where the model has it)
 //! rigid-body dynamics M(q)q̈ + V(q,q̇) + G(q) = τ and the joint↔actuator map x = C(θ)
-//! (seed Eq. 4–5).
+//! (proposal Eq. 4–5).
 
 use nalgebra::{DMatrix, DVector, Point3};
 
@@ -23,7 +23,7 @@ pub enum KinematicsError {
     },
 }
 
-/// One coordinate of the tip space that spatial knots live in (seed Sec 7.1.1, Fig. 23).
+/// One coordinate of the tip space that spatial knots live in (proposal Sec 7.1.1, Fig. 23).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TipAxis {
     /// Its name (`x`, `y`, `z`, `pitch`).
@@ -56,7 +56,7 @@ pub struct LinkageDynamics {
     pub gravity: DVector<f64>,
 }
 
-/// A machine's linkage. Frames: y up, the swing about y (DESIGN.md).
+/// A machine's linkage. Frames: y up, the swing about y (the book's machine data).
 pub trait LinkageModel: Send + Sync {
     /// The plugin name, for messages.
     fn name(&self) -> &str;
@@ -94,14 +94,14 @@ pub trait LinkageModel: Send + Sync {
         None
     }
 
-    /// The actuator map x = C(θ) (seed Eq. 5): each joint's actuator displacement (cylinder
+    /// The actuator map x = C(θ) (proposal Eq. 5): each joint's actuator displacement (cylinder
     /// length, m, or motor angle, rad) into `length` and ∂C/∂θ into `dlength`. Returns `false`
     /// for a linkage without actuator geometry, and then leaves both untouched.
     fn actuator_geometry(&self, _q: &[f64], _length: &mut [f64], _dlength: &mut [f64]) -> bool {
         false
     }
 
-    /// Step #1 of the seed's serial scheme: the actuator loads (cylinder forces, motor torques)
+    /// Step #1 of the proposal's serial scheme: the actuator loads (cylinder forces, motor torques)
     /// for the current state, written into `out`. Returns `false` when the linkage has no
     /// dynamics, and then `out` is untouched.
     fn actuator_loads(&self, _state: &MachineState, _out: &mut [f64]) -> bool {

@@ -1,4 +1,4 @@
-//! `SearchSpace`: how a point of the unit box becomes a command program (seed Sec 7.1).
+//! `SearchSpace`: how a point of the unit box becomes a command program (proposal Sec 7.1).
 
 use std::path::Path;
 
@@ -63,7 +63,7 @@ pub trait CommandProgram {
 
     /// How far the program's requested knots lay outside the workspace (m summed over knots;
     /// 0 when every knot was reachable). Such knots are replaced by the nearest reachable point,
-    /// and the `kinematic_limit` cost term scores the distance (seed Eq. 9).
+    /// and the `kinematic_limit` cost term scores the distance (proposal Eq. 9).
     fn infeasibility(&self) -> f64 {
         0.0
     }

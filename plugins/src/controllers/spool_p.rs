@@ -1,5 +1,5 @@
 //! `spool_p`: the machine's joint position controllers as proportional spool commands: each
-//! joint's spool is opened in proportion to its position error, up to the full stroke (seed Fig.
+//! joint's spool is opened in proportion to its position error, up to the full stroke (proposal Fig.
 //! 20: individual joint controllers). The command is in joint terms (positive moves the joint
 //! positively); the hydraulic model turns it into the valve's own direction.
 

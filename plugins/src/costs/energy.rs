@@ -1,9 +1,9 @@
-//! `energy`: the seed's energy term (Eq. 7), E = Σ over actuators of ∫ F dx, from the forces
+//! `energy`: the proposal's energy term (Eq. 7), E = Σ over actuators of ∫ F dx, from the forces
 //! and displacements the actuator model reports. By default only positive work counts (a
 //! hydraulic machine does not recover the energy of a lowered load); `mode = "signed"` is the
 //! plain integral, `"absolute"` counts every joule moved either way. `mode = "engine"` counts
 //! what the engine delivers instead, ∫ P dt: the actuators' work plus every hydraulic loss, which
-//! the seed notes its learned model could not give; it needs a model that reports engine power.
+//! the proposal notes its learned model could not give; it needs a model that reports engine power.
 
 use hexopt_core::error::BuildError;
 use hexopt_core::simulate::Rollout;
@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 register_plugin!(
     CostTerm,
     "energy",
-    "Seed Eq. 7: work of the actuators, sum of the integral of F dx, J (needs actuator forces)",
+    "Proposal Eq. 7: work of the actuators, sum of the integral of F dx, J (needs actuator forces)",
     r#"type = "energy"
 weight = 1.0
 mode = "positive"   # "positive" (work done by the actuators), "signed", "absolute" or "engine"

@@ -1,4 +1,4 @@
-//! `kinematic_limit`: the seed's kinematic limit factor K (Eq. 9): 1 when the path leaves the
+//! `kinematic_limit`: the proposal's kinematic limit factor K (Eq. 9): 1 when the path leaves the
 //! workspace, 0 otherwise. The workspace is the joint limits (positions and commanded targets),
 //! the reachable set of spatial knots (a knot outside it is replaced by the nearest reachable
 //! point, and the distance counts) and, optionally, the ground under the tip. `mode = "depth"`
@@ -13,10 +13,10 @@ use serde::{Deserialize, Serialize};
 register_plugin!(
     CostTerm,
     "kinematic_limit",
-    "Seed Eq. 9: 1 when the path leaves the workspace (joint limits, unreachable knots, ground), or how far",
+    "Proposal Eq. 9: 1 when the path leaves the workspace (joint limits, unreachable knots, ground), or how far",
     r#"type = "kinematic_limit"
 weight = 1.0
-mode = "indicator"      # "indicator" (seed Eq. 9: 0 or 1) or "depth" (deepest violation)
+mode = "indicator"      # "indicator" (proposal Eq. 9: 0 or 1) or "depth" (deepest violation)
 # ground_height = 0.0   # m; when set, the tip must stay above it
 "#
 );
@@ -25,7 +25,7 @@ mode = "indicator"      # "indicator" (seed Eq. 9: 0 or 1) or "depth" (deepest v
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LimitMode {
-    /// 1 when anything is violated, else 0 (seed Eq. 9).
+    /// 1 when anything is violated, else 0 (proposal Eq. 9).
     Indicator,
     /// The deepest violation: display units for joints, m for the ground.
     Depth,

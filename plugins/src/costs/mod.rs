@@ -1,4 +1,4 @@
-//! `CostTerm` plugins (seed Sec 7.2, Eq. 7–10).
+//! `CostTerm` plugins (proposal Sec 7.2, Eq. 7–10).
 
 pub mod energy;
 pub mod kinematic_limit;

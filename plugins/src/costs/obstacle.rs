@@ -1,7 +1,7 @@
-//! `obstacle`: the seed's obstacle factor (Eq. 8), O = 1 when the path collides with a fixed
+//! `obstacle`: the proposal's obstacle factor (Eq. 8), O = 1 when the path collides with a fixed
 //! obstacle, checked on the tip and on every link segment the linkage exposes, at every
 //! simulation step. A flat 0-or-1 penalty gives an optimizer no direction out of a collision, a
-//! risk the seed names; `mode = "depth"` scores instead how deep the path reaches into any
+//! risk the proposal names; `mode = "depth"` scores instead how deep the path reaches into any
 //! obstacle (m, the deepest point along the whole path), plus `margin` of clearance wanted.
 
 use hexopt_core::error::BuildError;
@@ -14,10 +14,10 @@ use serde::{Deserialize, Serialize};
 register_plugin!(
     CostTerm,
     "obstacle",
-    "Seed Eq. 8: 1 when the links touch an obstacle, or the deepest penetration (m) along the path",
+    "Proposal Eq. 8: 1 when the links touch an obstacle, or the deepest penetration (m) along the path",
     r#"type = "obstacle"
 weight = 1.0
-mode = "depth"    # "indicator" (seed Eq. 8: 0 or 1) or "depth" (deepest penetration, m)
+mode = "depth"    # "indicator" (proposal Eq. 8: 0 or 1) or "depth" (deepest penetration, m)
 margin = 0.0      # m of clearance wanted: closer than this counts as penetration
 "#
 );
@@ -26,7 +26,7 @@ margin = 0.0      # m of clearance wanted: closer than this counts as penetratio
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ObstacleMode {
-    /// 1 when any link comes within the margin of an obstacle, else 0 (seed Eq. 8).
+    /// 1 when any link comes within the margin of an obstacle, else 0 (proposal Eq. 8).
     Indicator,
     /// The deepest penetration along the path, m (0 when clear by the margin).
     Depth,

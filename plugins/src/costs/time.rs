@@ -1,4 +1,4 @@
-//! `time`: the time to reach the goal (seed Sec 7.2), interpolated inside the step in which the
+//! `time`: the time to reach the goal (proposal Sec 7.2), interpolated inside the step in which the
 //! goal is reached. A rollout that does not reach the goal within the horizon costs the horizon
 //! plus a penalty that grows with how far it ended from the goal and how much of its command
 //! program it had still to go through, so the cost stays continuous and still points an

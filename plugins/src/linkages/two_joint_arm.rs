@@ -1,4 +1,4 @@
-//! `two_joint_arm`: the seed's two-joint robot (Fig. 27: the excavator with boom and bucket
+//! `two_joint_arm`: the proposal's two-joint robot (Fig. 27: the excavator with boom and bucket
 //! fixed): swing about the vertical axis and stick in the swinging plane, kinematics only.
 
 use hexopt_core::traits::{IkSolution, KinematicsError, LinkageConfig, LinkageModel, TipAxis};
@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 register_plugin!(
     Linkage,
     "two_joint_arm",
-    "Swing and stick of an excavator with boom and bucket fixed (seed Fig. 27); kinematics only",
+    "Swing and stick of an excavator with boom and bucket fixed (proposal Fig. 27); kinematics only",
     r#"type = "two_joint_arm"
 swing_limits = [-30.0, 210.0]   # deg
 stick_limits = [-150.0, -30.0]  # deg, relative to the boom axis
@@ -21,7 +21,7 @@ stick_length = 3.654            # m
 );
 
 /// Configuration of the two-joint arm. Lengths from the 25 t machine of
-/// `shared/data/excavator-25t.md` (OpenHydraulics excavator).
+/// `book/src/reference/machine_data.md` (OpenHydraulics excavator).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TwoJointArmConfig {

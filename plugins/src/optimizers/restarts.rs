@@ -1,6 +1,6 @@
 //! `restarts`: runs an inner optimizer several times, the first from the scenario's initial
 //! point and each later one from a uniformly random point of the box, sharing the remaining
-//! budget evenly among the runs left; the best point over all runs is the result (the seed's
+//! budget evenly among the runs left; the best point over all runs is the result (the proposal's
 //! recommendation for annealing, Sec 7.4).
 
 use hexopt_core::Rng;

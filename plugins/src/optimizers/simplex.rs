@@ -1,4 +1,4 @@
-//! `simplex`: the Nelder–Mead downhill simplex (the seed's first optimizer, Sec 7.4) on the unit
+//! `simplex`: the Nelder–Mead downhill simplex (the proposal's first optimizer, Sec 7.4) on the unit
 //! box. Standard coefficients (reflection 1, expansion 2, contraction ½, shrink ½) or Gao and
 //! Han's adaptive ones for higher dimensions (Comput. Optim. Appl. 51, 2012). Trial points are
 //! clipped into the box. It stops when the spread of the simplex's costs is within `fatol` and

@@ -1,4 +1,4 @@
-//! `joint_knots`: the seed's joint-space knots (Sec 7.1.1, Fig. 24). The search vector holds n
+//! `joint_knots`: the proposal's joint-space knots (Sec 7.1.1, Fig. 24). The search vector holds n
 //! knots, each a position of every joint in unit-box coordinates (0 = the joint's minimum,
 //! 1 = its maximum). Each joint advances through its knots on its own: it moves on to its next
 //! knot once it is within the knot tolerance of the current one, and to the goal after the last.
@@ -14,7 +14,7 @@ use super::unit_vector;
 register_plugin!(
     SearchSpace,
     "joint_knots",
-    "Knots in joint space, each joint advancing through its own knots (seed Fig. 24)",
+    "Knots in joint space, each joint advancing through its own knots (proposal Fig. 24)",
     r#"type = "joint_knots"
 knots = 1               # intermediate knots between start and goal
 knot_tolerance = 2.0    # deg (m for prismatic joints): a joint moves on within this of its knot

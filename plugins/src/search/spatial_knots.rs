@@ -1,11 +1,11 @@
-//! `spatial_knots`: knots of the tip's path in cartesian space (seed Sec 7.1.1, Fig. 23). Each
+//! `spatial_knots`: knots of the tip's path in cartesian space (proposal Sec 7.1.1, Fig. 23). Each
 //! knot is a point of the workspace's bounding box along the linkage's tip axes; inverse
 //! kinematics turns it into joint targets, and the controller moves on to the next knot once the
 //! tip is within `tip_tolerance` of the current one, every joint together. A knot outside the
 //! reachable workspace is replaced by the nearest reachable point and the distance is scored by
 //! the `kinematic_limit` cost term, so the optimizer is pushed back inside instead of crashing.
 //!
-//! Knots without velocity slow the machine down at every knot (seed Sec 7.1.2). With
+//! Knots without velocity slow the machine down at every knot (proposal Sec 7.1.2). With
 //! `knot_lead = true` each knot has one more coordinate: how far beyond the knot, along the
 //! chord from the previous knot to the next, the position controllers are commanded while they
 //! head for it (up to `max_lead` of the chord). A position controller passes the knot at a speed
@@ -21,7 +21,7 @@ use super::unit_vector;
 register_plugin!(
     SearchSpace,
     "spatial_knots",
-    "Knots of the tip path in cartesian space, through inverse kinematics (seed Fig. 23)",
+    "Knots of the tip path in cartesian space, through inverse kinematics (proposal Fig. 23)",
     r#"type = "spatial_knots"
 knots = 1               # intermediate tip knots between start and goal
 tip_tolerance = 0.25    # m: every joint moves on once the tip is this close to its knot

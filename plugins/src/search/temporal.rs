@@ -1,5 +1,5 @@
-//! `temporal`: a command stream discretized in time (seed Sec 7.1.2, Fig. 25): n steps of
-//! length T, each holding one position command per joint, then the goal held. The seed's
+//! `temporal`: a command stream discretized in time (proposal Sec 7.1.2, Fig. 25): n steps of
+//! length T, each holding one position command per joint, then the goal held. The proposal's
 //! drawback is that the duration n·T must be chosen before the search; here the step length is
 //! itself a search coordinate (in `step_length_range`), so the search chooses the duration: a
 //! stream that ends sooner is simply another point of the space. With
@@ -15,7 +15,7 @@ use super::unit_vector;
 register_plugin!(
     SearchSpace,
     "temporal",
-    "A command stream of n time steps, then the goal; the step length is searched too (seed Fig. 25)",
+    "A command stream of n time steps, then the goal; the step length is searched too (proposal Fig. 25)",
     r#"type = "temporal"
 steps = 4                          # commands in the stream, each held for one step
 step_length = 1.0                  # s: the initial step length (the fixed one when not searched)

@@ -1,4 +1,4 @@
-//! `first_order_two_joint`: the seed's toy model (Sec 7.4, Eq. 11–12), exactly as DESIGN.md
+//! `first_order_two_joint`: the proposal's toy model (Sec 7.4, Eq. 11–12), exactly as the book's chapter
 //! specifies it. Each joint follows its position target as a first-order lag whose time constant
 //! depends on the other joint:
 //!
@@ -21,7 +21,7 @@ mod time_optimal;
 register_plugin!(
     Actuator,
     "first_order_two_joint",
-    "The seed's two-joint toy model: first-order swing and stick with coupled time constants (Eq. 11-12)",
+    "The proposal's two-joint toy model: first-order swing and stick with coupled time constants (Eq. 11-12)",
     r#"type = "first_order_two_joint"
 swing_tau_stick_in = 1.0    # s, swing time constant with the stick fully in
 swing_tau_stick_out = 2.0   # s, with the stick fully out
@@ -31,7 +31,7 @@ swing_speed_max = 90.0      # deg/s, swing speed of full coupling
 "#
 );
 
-/// Configuration of the toy model; defaults are the seed's.
+/// Configuration of the toy model; defaults are the proposal's.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FirstOrderTwoJointConfig {
@@ -248,7 +248,7 @@ mod tests {
     }
 
     #[test]
-    fn time_constants_span_the_seeds_ranges() {
+    fn time_constants_span_the_proposals_ranges() {
         let linkage = TwoJointArmConfig::default().build().unwrap();
         let m = FirstOrderTwoJointConfig::default().model(linkage.joints());
         let (in_, out) = ((-150f64).to_radians(), (-30f64).to_radians());

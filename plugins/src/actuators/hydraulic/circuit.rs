@@ -1,7 +1,7 @@
-//! The steady-state solution of the two open-centre circuits (seed Sec 6.2.1, Fig. 8): for given
+//! The steady-state solution of the two open-centre circuits (proposal Sec 6.2.1, Fig. 8): for given
 //! spool positions and actuator loads, the pump pressures, the flow split between the functions,
 //! the bypass and the relief, and the resulting cylinder velocities and swing motor torque. These
-//! are the quantities the seed's learned tables map.
+//! are the quantities the proposal's learned tables map.
 //!
 //! Each pump feeds its valves in parallel from one pump node, with a load check valve on every
 //! meter-in path, and its centre passages in series to tank. At steady state a cylinder's

@@ -1,4 +1,4 @@
-//! The hydraulic components of the seed's Fig. 6, each a small function of pressures and spool
+//! The hydraulic components of the proposal's Fig. 6, each a small function of pressures and spool
 //! positions: turbulent orifices (Eq. 1, regularized near zero pressure drop), open-centre valve
 //! areas, the power-limited pump, and relief valves. SI units: Pa, m³/s, m².
 
@@ -23,7 +23,7 @@ impl Default for Oil {
 }
 
 impl Oil {
-    /// Turbulent orifice flow Q = Cq·A·sqrt(2Δp/ρ) (seed Eq. 1), regularized as
+    /// Turbulent orifice flow Q = Cq·A·sqrt(2Δp/ρ) (proposal Eq. 1), regularized as
     /// Q = Cq·A·sqrt(2/ρ)·Δp/(Δp² + p_t²)^¼: the square-root law far from zero, linear and smooth
     /// through it, so that a solver never meets an infinite derivative.
     pub fn orifice(&self, area: f64, dp: f64) -> f64 {

@@ -1,6 +1,6 @@
-//! The dynamic mode: the pump nodes' and every chamber's pressure as states (seed Eq. 2,
+//! The dynamic mode: the pump nodes' and every chamber's pressure as states (proposal Eq. 2,
 //! ṗ = β/V·(Q_in − Q_out − V̇)), coupled to the linkage's rigid-body dynamics at every sub-step
-//! through the cylinder forces (seed Eq. 3–5).
+//! through the cylinder forces (proposal Eq. 3–5).
 //!
 //! The oil volumes are stiff: a chamber of a litre behind an orifice near zero pressure drop
 //! relaxes in tens of microseconds, while the machine moves over seconds. Each pressure is

@@ -1,6 +1,6 @@
-//! `hydraulic`: the analytic hydraulic model (seed Sec 6.1, Fig. 6–8, Eq. 1–3): an engine
+//! `hydraulic`: the analytic hydraulic model (proposal Sec 6.1, Fig. 6–8, Eq. 1–3): an engine
 //! driving two power-limited pumps, open-centre valve sections, cylinders and the swing motor.
-//! It runs in steady-state mode (the quantities the seed's learned tables map, solved
+//! It runs in steady-state mode (the quantities the proposal's learned tables map, solved
 //! analytically at every step) or in dynamic mode (every pressure a state, sub-stepped with the
 //! linkage dynamics).
 
@@ -23,7 +23,7 @@ register_plugin!(
     "hydraulic",
     "Analytic hydraulics: engine, two power-limited pumps, open-centre valves, cylinders, swing motor",
     r#"type = "hydraulic"
-mode = "steady_state"      # "steady_state" (the seed's learned tables' quantities) or "dynamic" (pressures as states)
+mode = "steady_state"      # "steady_state" (the proposal's learned tables' quantities) or "dynamic" (pressures as states)
 swing_gear_ratio = 106.0   # swing motor turns per swing turn (as the linkage's)
 
 [machine.actuator.power]
@@ -157,7 +157,7 @@ fn area(diameter: f64) -> f64 {
     std::f64::consts::PI / 4.0 * diameter * diameter
 }
 
-/// The 25 t machine's circuits from `shared/data/excavator-25t.md`: pump 1 feeds the boom (two
+/// The 25 t machine's circuits from `book/src/reference/machine_data.md`: pump 1 feeds the boom (two
 /// cylinders, bore 135 mm, rod 50 mm) and the bucket (95/50 mm); pump 2 the stick (145/50 mm) and
 /// the swing motor. The motor's displacement gives the CAT 320's 74 kN·m swing torque at the
 /// 29.4 MPa swing relief through the assumed 106:1 gear. Valve areas are assumptions sized so

@@ -1,9 +1,9 @@
-//! The hydraulic actuator model at run time, in steady-state mode: the seed's serial scheme
+//! The hydraulic actuator model at run time, in steady-state mode: the proposal's serial scheme
 //! (Sec 6.2.2) with the analytic steady state in place of the learned tables. Each step takes
 //! the actuator loads from the linkage (Step #1), solves both circuits for the spool commands and
 //! those loads (Step #2), and integrates (Step #3): the cylinders' steady velocities directly, the
 //! swing through the motor's torque and the swing's own inertia, since the swing is dominated by
-//! its acceleration (seed Sec 6.2.1).
+//! its acceleration (proposal Sec 6.2.1).
 
 use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind};

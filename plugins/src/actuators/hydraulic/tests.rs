@@ -1,4 +1,4 @@
-//! The steady-state circuits against the seed's coupling tests and the conservation laws.
+//! The steady-state circuits against the proposal's coupling tests and the conservation laws.
 
 use proptest::prelude::*;
 
@@ -14,7 +14,7 @@ fn inputs(boom: (f64, f64), bucket: (f64, f64), stick: (f64, f64), swing: (f64, 
 
 #[test]
 fn test_1_the_heavier_boom_gets_little_flow_while_the_bucket_moves() {
-    // Boom and bucket commanded fully together (seed Fig. 10–11), with the loads of a full
+    // Boom and bucket commanded fully together (proposal Fig. 10–11), with the loads of a full
     // bucket at the dig end (`hexopt dynamics`: boom pair 249 kN, bucket 39 kN).
     let c = excavator_circuits();
     let together = c.steady_state(&inputs((FULL, 249e3), (FULL, 39e3), (0.0, 0.0), (0.0, 0.0)));
@@ -29,7 +29,7 @@ fn test_1_the_heavier_boom_gets_little_flow_while_the_bucket_moves() {
 
 #[test]
 fn test_2_the_swing_is_slower_while_the_stick_moves() {
-    // Swing and stick together (seed Fig. 12–13): the stick's lower load pressure caps the pump
+    // Swing and stick together (proposal Fig. 12–13): the stick's lower load pressure caps the pump
     // pressure, so the swing motor's torque, and its acceleration, drop until the stick stops.
     let c = excavator_circuits();
     let swing_speed = 0.3 * 125.0; // motor rad/s, part way up to speed

@@ -1,6 +1,6 @@
-//! Rigid-body dynamics of the four joints (seed Eq. 4): M(q)q̈ + V(q, q̇) + G(q) = τ, by
+//! Rigid-body dynamics of the four joints (proposal Eq. 4): M(q)q̈ + V(q, q̇) + G(q) = τ, by
 //! Newton–Euler in the world frame. The swing turns the whole upper structure about the vertical
-//! axis, so its inertia grows with the arm's reach: the coupling the seed's toy model imitates.
+//! axis, so its inertia grows with the arm's reach: the coupling the proposal's toy model imitates.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 

@@ -1,4 +1,4 @@
-//! The cylinder map x = C(θ) and ∂C/∂θ (seed Eq. 5) of the boom, stick and bucket cylinders,
+//! The cylinder map x = C(θ) and ∂C/∂θ (proposal Eq. 5) of the boom, stick and bucket cylinders,
 //! from their pin positions, in the plane of the arm; the bucket through its four-bar linkage.
 
 /// A 2-D vector in the arm's plane (forward, up).

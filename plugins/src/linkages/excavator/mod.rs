@@ -1,7 +1,7 @@
-//! `excavator`: the linkage of a 25 t excavator (seed Sec 6, Eq. 4–5): swing about the vertical
+//! `excavator`: the linkage of a 25 t excavator (proposal Sec 6, Eq. 4–5): swing about the vertical
 //! axis, boom, stick and bucket in the swinging plane; forward and inverse kinematics, the
 //! cylinder map with the bucket's four-bar, joint limits derived from the cylinder strokes, and
-//! rigid-body dynamics with a payload. Parameters: `shared/data/excavator-25t.md` (the
+//! rigid-body dynamics with a payload. Parameters: `book/src/reference/machine_data.md` (the
 //! OpenHydraulics excavator, BSD-3, and Caterpillar 320/325 sheets); see `parameters.rs`.
 
 mod dynamics;

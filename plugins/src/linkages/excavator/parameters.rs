@@ -1,4 +1,4 @@
-//! The 25 t machine's numbers, from `shared/data/excavator-25t.md`: the OpenHydraulics
+//! The 25 t machine's numbers, from `book/src/reference/machine_data.md`: the OpenHydraulics
 //! excavator's linkage, bodies and cylinder pins (`Examples/Excavator`, BSD-3, a 20–25 t class
 //! machine), with the assumptions the data sheet names (bucket mass and inertia, tip length,
 //! payload) marked as such. Lengths in m, masses in kg, inertias in kg·m² about the centre of

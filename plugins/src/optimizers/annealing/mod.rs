@@ -1,9 +1,9 @@
-//! `annealing`: simulated annealing as the seed runs it (Sec 7.4): the move set changes one
+//! `annealing`: simulated annealing as the proposal runs it (Sec 7.4): the move set changes one
 //! coordinate at a time, the start temperature is White's, the cooling schedule is HRSV's, and
 //! each temperature lasts until quasi-equilibrium (Kirkpatrick's rule: enough accepted moves, or
 //! enough tries). It stops at steady state (the current and best costs unchanged beyond a
 //! tolerance over a number of temperatures), when frozen, or at the budget; an optional downhill-simplex polish
-//! starts from the best point (the seed's suggestion). The best point ever seen is the result.
+//! starts from the best point (the proposal's suggestion). The best point ever seen is the result.
 
 mod moves;
 mod schedule;
@@ -362,7 +362,7 @@ mod tests {
     }
 
     #[test]
-    fn the_seeds_uniform_move_set_gets_into_the_global_basin() {
+    fn the_proposals_uniform_move_set_gets_into_the_global_basin() {
         // Uniform moves alone cannot resolve a minimum finely; the polish does.
         let config = AnnealingConfig { polish: true, ..Default::default() };
         let found = (0..20)

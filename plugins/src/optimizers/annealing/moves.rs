@@ -1,4 +1,4 @@
-//! The move set (seed Sec 7.4): change one coordinate of the search vector.
+//! The move set (proposal Sec 7.4): change one coordinate of the search vector.
 
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -9,7 +9,7 @@ use hexopt_core::Rng;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MoveSet {
-    /// The seed's: one coordinate set to a uniform random value in [0, 1] (its joint range).
+    /// The proposal's: one coordinate set to a uniform random value in [0, 1] (its joint range).
     Uniform,
     /// One coordinate moved by a uniform step in ±r, r shrinking with the temperature.
     Local,

@@ -1,14 +1,14 @@
 //! The cooling schedule of Huang, Romeo and Sangiovanni-Vincentelli (HRSV, ICCAD 1986), as the
-//! seed uses it (Sec 7.4, Eq. 14–15), with White's start temperature.
+//! proposal uses it (Sec 7.4, Eq. 14–15), with White's start temperature.
 
-/// White's start temperature (seed Eq. 14): T0 = −3σ∞ / ln(accept), where σ∞ is the standard
+/// White's start temperature (proposal Eq. 14): T0 = −3σ∞ / ln(accept), where σ∞ is the standard
 /// deviation of the cost over moves at infinite temperature and `accept` the acceptance ratio
 /// wanted there.
 pub fn white_start_temperature(sigma_infinity: f64, accept: f64) -> f64 {
     -3.0 * sigma_infinity / accept.ln()
 }
 
-/// The HRSV update (seed Eq. 15): T(i+1) = T(i)·exp(−λ·T(i)/σ(i)), σ(i) the standard deviation
+/// The HRSV update (proposal Eq. 15): T(i+1) = T(i)·exp(−λ·T(i)/σ(i)), σ(i) the standard deviation
 /// of the costs accepted at T(i). The exponent is a first-order step (the mean cost should fall
 /// by about λσ per temperature); far above σ it would quench in one step, so the factor is kept
 /// at or above `min_factor`. With σ(i) = 0 (nothing moved) the factor is `min_factor`.
