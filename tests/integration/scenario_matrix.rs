@@ -119,3 +119,29 @@ fn the_energy_term_does_not_apply_to_a_model_without_forces_and_says_so() {
         assert!(e.contains("costs[1].type") && e.contains("first_order_two_joint") && e.contains("forces"), "{e}");
     }
 }
+
+#[test]
+fn a_reached_goal_means_the_machine_is_at_rest_there_for_the_settle_time() {
+    for path in shipped_scenarios() {
+        let scenario = hexopt::load_scenario(&path).unwrap();
+        let output =
+            optimize(&scenario, RunOptions { seed: Some(1), budget: Some(60) }, &mut History::default()).unwrap();
+        let task = &scenario.task;
+        for (name, rollout) in &output.rollouts {
+            let r = rollout.as_ref().unwrap();
+            let label = format!("{} {name}", path.display());
+            let Some(t0) = r.time_to_goal else { continue };
+            assert!(r.reached && t0 <= task.horizon, "{label}");
+            // From the time to goal to the end of the record (at least the settle time), every
+            // joint is within its tolerances of the goal.
+            assert!(r.t[r.len() - 1] - t0 >= task.settle_time - 1e-9, "{label}: the hold is in the record");
+            for k in (0..r.len()).filter(|&k| r.t[k] >= t0) {
+                for j in 0..r.joints {
+                    let (q, v) = (r.q[k * r.joints + j], r.qd[k * r.joints + j]);
+                    assert!((q - task.goal[j]).abs() <= task.goal_tolerance[j] + 1e-12, "{label}: joint {j} at {q}");
+                    assert!(v.abs() <= task.velocity_tolerance[j] + 1e-12, "{label}: joint {j} moving at {v}");
+                }
+            }
+        }
+    }
+}
