@@ -4,7 +4,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use hexopt_core::optimize::Observer;
-use hexopt_core::results::{RunOptions, RunResult, optimize, trajectory_csv, write_text};
+use hexopt_core::results::{LimitBracket, RunOptions, RunResult, optimize, trajectory_csv, write_text};
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
 use crate::plot::{Motion, Style, plot_history, plot_joint_paths};
@@ -42,7 +42,12 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
     };
     let mut result = output.result;
     if let Some(resolution) = command.bound {
-        result.time_optimal_s = Some(super::bound(scenario, resolution)?.time_s);
+        let limit = super::bound(scenario, resolution)?;
+        result.time_optimal = Some(LimitBracket {
+            lower_bound_s: limit.lower_bound_s,
+            achieved_s: limit.achieved_s,
+            estimate_s: limit.estimate_s,
+        });
     }
     write_outputs(scenario, &result, &output.rollouts, &dir)?;
     if !command.quiet {
@@ -104,11 +109,19 @@ fn print_summary(result: &RunResult, dir: &Path) {
         let (amount, word) = if gain >= 0.0 { (gain, "sooner") } else { (-gain, "later") };
         println!("  best reaches the goal {amount:.1}% {word} than commanding it at once");
     }
-    if let Some(limit) = result.time_optimal_s {
+    if let Some(limit) = &result.time_optimal {
         println!(
-            "  time-optimal limit {limit:.3} s: the best time is {:.3} times the limit",
-            result.best.time_s / limit
+            "  least possible time between {:.3} s (proven lower bound) and {:.3} s (a shot command program); \
+             estimate {:.3} s",
+            limit.lower_bound_s, limit.achieved_s, limit.estimate_s
         );
+        if result.best.reached {
+            println!(
+                "  the best time is at most {:.1}% above the least possible (best / lower bound = {:.3})",
+                100.0 * (result.best.time_s / limit.lower_bound_s - 1.0),
+                result.best.time_s / limit.lower_bound_s
+            );
+        }
     }
     println!(
         "  {} evaluations in {:.2} s ({:?}); {} failed",

@@ -6,16 +6,18 @@ use hexopt::core::optimize::History;
 use hexopt::core::results::{RunOptions, RunResult, optimize};
 use nalgebra::Point3;
 
-use super::support::shipped;
+use hexopt::core::scenario::Override;
+
+use super::support::{scenarios_dir, shipped};
 
 fn run(name: &str) -> RunResult {
     optimize(&shipped(name), RunOptions::default(), &mut History::default()).unwrap().result
 }
 
 #[test]
-fn every_search_space_beats_the_direct_command_and_the_best_is_within_10_percent_of_the_limit() {
+fn every_search_space_beats_the_direct_command_and_none_beats_the_proven_lower_bound() {
     let limit = hexopt::commands::bound(&shipped("two_joint_swing"), 1.0).unwrap();
-    assert!((limit.policy_time_s - limit.time_s).abs() < 0.02 * limit.time_s, "{limit:?}");
+    assert!(limit.lower_bound_s < limit.estimate_s && limit.estimate_s < limit.achieved_s + 0.02, "{limit:?}");
     let mut best = f64::INFINITY;
     for name in ["two_joint_swing", "two_joint_swing_spatial", "two_joint_swing_temporal"] {
         let r = run(name);
@@ -25,11 +27,51 @@ fn every_search_space_beats_the_direct_command_and_the_best_is_within_10_percent
             r.best.time_s,
             r.direct.time_s
         );
-        // Nothing beats the limit (the simulator's 10 ms step may round a little below it).
-        assert!(r.best.time_s >= 0.98 * limit.time_s, "{name}: {} s below the limit {} s", r.best.time_s, limit.time_s);
+        // Nothing beats the proven bound.
+        assert!(
+            r.best.time_s >= limit.lower_bound_s,
+            "{name}: {} s below the bound {} s",
+            r.best.time_s,
+            limit.lower_bound_s
+        );
         best = best.min(r.best.time_s);
     }
-    assert!(best <= 1.10 * limit.time_s, "best {best} s vs limit {} s", limit.time_s);
+    assert!(best <= 1.10 * limit.achieved_s, "best {best} s vs the shot program's {} s", limit.achieved_s);
+}
+
+#[test]
+fn the_shot_program_replayed_through_the_simulator_takes_the_time_the_bound_reports() {
+    // The second method's commands as a fixed-step `temporal` stream: the simulator, with the
+    // bound's goal condition (position only, no hold), reaches the goal when the bound says.
+    let limit = hexopt::commands::bound(&shipped("two_joint_swing"), 1.0).unwrap();
+    let steps = limit.achieved_commands.len();
+    let overrides: Vec<Override> = [
+        format!(
+            "search={{ type = \"temporal\", steps = {steps}, step_length = {}, search_step_length = false }}",
+            limit.achieved_interval_s
+        ),
+        "task.velocity_tolerance=1e9".into(),
+        "task.settle_time=0.0".into(),
+    ]
+    .iter()
+    .map(|s| Override::parse(s).unwrap())
+    .collect();
+    let scenario = hexopt::load_scenario_with(&scenarios_dir().join("two_joint_swing.toml"), &overrides).unwrap();
+    let joints = scenario.joints().to_vec();
+    let vector: Vec<f64> = limit
+        .achieved_commands
+        .iter()
+        .flat_map(|row| row.iter().zip(&joints).map(|(v, j)| j.to_unit(j.from_display(*v))).collect::<Vec<_>>())
+        .collect();
+    let e = scenario.evaluator().unwrap().evaluate(&vector);
+    assert!(e.reached, "{e:?}");
+    assert!(
+        (e.time_s - limit.achieved_s).abs() <= 0.011,
+        "simulator {} s vs the bound's replay {} s",
+        e.time_s,
+        limit.achieved_s
+    );
+    assert!(e.time_s >= limit.lower_bound_s);
 }
 
 /// The deepest any link reaches into an obstacle along the rollout, by sampling each link

@@ -3,5 +3,5 @@
 mod run;
 mod trajectory_csv;
 
-pub use run::{RunOptions, RunOutput, RunResult, optimize};
+pub use run::{LimitBracket, RunOptions, RunOutput, RunResult, optimize};
 pub use trajectory_csv::{trajectory_csv, write_text};

@@ -52,9 +52,21 @@ pub struct RunResult {
     pub direct: Evaluation,
     /// One record per optimizer step.
     pub history: Vec<StepRecord>,
-    /// The task's time-optimal limit (s), where it was computed (`hexopt run --bound`).
+    /// The task's time-optimal limit, where it was computed (`hexopt run --bound`): a proven
+    /// lower bound and a time a command program achieves.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub time_optimal_s: Option<f64>,
+    pub time_optimal: Option<LimitBracket>,
+}
+
+/// Where the least possible time to goal lies (`result.json`'s `time_optimal`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LimitBracket {
+    /// No command program reaches the goal sooner, s (proven).
+    pub lower_bound_s: f64,
+    /// A command program found independently of the search reaches it in this time, s.
+    pub achieved_s: f64,
+    /// The dynamic program's estimate, s (neither bound).
+    pub estimate_s: f64,
 }
 
 /// A finished optimization: the record, the optimizer's outcome and the rollouts of the best,
@@ -112,7 +124,7 @@ pub fn optimize(
         best,
         direct,
         history: history.records,
-        time_optimal_s: None,
+        time_optimal: None,
     };
     let rollouts = vec![("best", best_rollout), ("initial", initial_rollout), ("direct", direct_rollout)];
     Ok(RunOutput { result, outcome, rollouts })

@@ -68,7 +68,7 @@ impl Scenario {
             return Err(BuildError::new("costs", "needs at least one [[costs]] table"));
         }
         let dir = scenario_dir(path);
-        let ctx = BuildContext::new(linkage.as_ref(), &task, &dir);
+        let ctx = BuildContext::new(linkage.as_ref(), &task, file.machine.time_step, &dir);
         let actuator = file.machine.actuator.build(&ctx).map_err(|e| e.within("machine.actuator"))?;
         let info = ActuatorInfo {
             name: actuator.name().to_string(),
@@ -110,7 +110,7 @@ impl Scenario {
     /// A fresh machine model (actuator and controller keep per-rollout state).
     pub fn machine(&self) -> Result<Machine, HexoptError> {
         let dir = self.dir();
-        let ctx = BuildContext::new(self.linkage.as_ref(), &self.task, &dir).with_actuator(&self.actuator);
+        let ctx = self.context(&dir);
         let actuator = self.file.machine.actuator.build(&ctx).map_err(|e| self.error(e.within("machine.actuator")))?;
         let controller =
             self.file.machine.controller.build(&ctx).map_err(|e| self.error(e.within("machine.controller")))?;
@@ -120,7 +120,7 @@ impl Scenario {
     /// The weighted cost terms.
     pub fn cost_function(&self) -> Result<CostFunction, HexoptError> {
         let dir = self.dir();
-        let ctx = BuildContext::new(self.linkage.as_ref(), &self.task, &dir).with_actuator(&self.actuator);
+        let ctx = self.context(&dir);
         build_costs(&self.file, &ctx).map_err(|e| self.error(e))
     }
 
@@ -148,6 +148,12 @@ impl Scenario {
         ))
     }
 
+    /// The build context of the scenario's plugins, once the actuator is known.
+    fn context<'a>(&'a self, dir: &'a Path) -> BuildContext<'a> {
+        BuildContext::new(self.linkage.as_ref(), &self.task, self.file.machine.time_step, dir)
+            .with_actuator(&self.actuator)
+    }
+
     fn error(&self, e: BuildError) -> HexoptError {
         HexoptError::Scenario { file: self.path.clone(), key: e.key, message: e.message }
     }
@@ -156,7 +162,7 @@ impl Scenario {
     /// actuator model can compute one.
     pub fn time_optimal_limit(&self, resolution: f64) -> Result<Option<TimeOptimalLimit>, HexoptError> {
         let dir = self.dir();
-        let ctx = BuildContext::new(self.linkage.as_ref(), &self.task, &dir).with_actuator(&self.actuator);
+        let ctx = self.context(&dir);
         match self.file.machine.actuator.time_optimal_limit(&ctx, resolution) {
             None => Ok(None),
             Some(Ok(limit)) => Ok(Some(limit)),

@@ -18,16 +18,18 @@ pub struct BuildContext<'a> {
     pub linkage: &'a dyn LinkageModel,
     /// The actuator model's name and channels; `None` while the actuator itself is built.
     pub actuator: Option<&'a ActuatorInfo>,
+    /// The simulation step, s.
+    pub time_step: f64,
     /// The directory of the scenario file: data files a plugin reads (learned tables, command
     /// files) are found relative to it.
     pub scenario_dir: &'a Path,
 }
 
 impl<'a> BuildContext<'a> {
-    /// The context for `linkage` and `task` of a scenario in `scenario_dir`, before the actuator
-    /// model is built.
-    pub fn new(linkage: &'a dyn LinkageModel, task: &'a Task, scenario_dir: &'a Path) -> Self {
-        BuildContext { joints: linkage.joints(), task, linkage, actuator: None, scenario_dir }
+    /// The context for `linkage` and `task` of a scenario simulated at `time_step` (s) in
+    /// `scenario_dir`, before the actuator model is built.
+    pub fn new(linkage: &'a dyn LinkageModel, task: &'a Task, time_step: f64, scenario_dir: &'a Path) -> Self {
+        BuildContext { joints: linkage.joints(), task, linkage, actuator: None, time_step, scenario_dir }
     }
 
     /// The same context once the actuator model is known.

@@ -194,7 +194,7 @@ mod tests {
             horizon: 20.0,
             obstacles: Vec::new(),
         };
-        let ctx = BuildContext::new(linkage.as_ref(), &task, std::path::Path::new("."));
+        let ctx = BuildContext::new(linkage.as_ref(), &task, 0.01, std::path::Path::new("."));
         let space = JointKnotsConfig { knots, knot_tolerance: 2.0, tolerance_range: None }.build(&ctx).unwrap();
         (linkage, space)
     }

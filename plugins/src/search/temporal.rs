@@ -171,7 +171,7 @@ mod tests {
             horizon: 20.0,
             obstacles: Vec::new(),
         };
-        let ctx = BuildContext::new(linkage.as_ref(), &task, std::path::Path::new("."));
+        let ctx = BuildContext::new(linkage.as_ref(), &task, 0.01, std::path::Path::new("."));
         let space =
             TemporalConfig { steps: 2, step_length: 1.0, search_step_length: true, step_length_range: [0.5, 2.5] }
                 .build(&ctx)

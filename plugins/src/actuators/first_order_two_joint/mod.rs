@@ -16,6 +16,8 @@ use hexopt_core::traits::{ActuatorConfig, ActuatorModel, ActuatorStep, BuildCont
 use hexopt_core::{BuildError, Joint, MachineState};
 use serde::{Deserialize, Serialize};
 
+mod lower_bound;
+mod shooting;
 mod time_optimal;
 
 register_plugin!(
@@ -95,7 +97,7 @@ impl ActuatorConfig for FirstOrderTwoJointConfig {
     ) -> Option<Result<TimeOptimalLimit, BuildError>> {
         Some(self.build(ctx).and_then(|_| {
             BuildError::check_range("resolution", resolution, 0.05, 10.0)?;
-            Ok(self.model(ctx.joints).time_optimal(ctx.task, resolution))
+            Ok(self.model(ctx.joints).time_optimal(ctx.task, resolution, ctx.time_step))
         }))
     }
 }
@@ -191,7 +193,7 @@ mod tests {
             horizon: 10.0,
             obstacles: Vec::new(),
         };
-        let ctx = BuildContext::new(linkage.as_ref(), &task, std::path::Path::new("."));
+        let ctx = BuildContext::new(linkage.as_ref(), &task, 0.01, std::path::Path::new("."));
         let actuator = config.build(&ctx).unwrap();
         (linkage, actuator)
     }

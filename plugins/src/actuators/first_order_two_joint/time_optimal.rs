@@ -83,8 +83,8 @@ impl FirstOrderTwoJoint {
         best
     }
 
-    /// Solves for the least time from the task's start to its goal on a grid of `grid_deg`.
-    pub fn time_optimal(&self, task: &Task, grid_deg: f64) -> TimeOptimalLimit {
+    /// The value grid of the dynamic program, and the sweeps it took.
+    fn value_grid(&self, task: &Task, grid_deg: f64) -> (Grid, usize) {
         let step = grid_deg.to_radians();
         let joints = [&self.swing, &self.stick];
         let n = joints.map(|j| (j.range() / step).ceil() as usize + 1);
@@ -127,13 +127,47 @@ impl FirstOrderTwoJoint {
                 break;
             }
         }
+        (grid, sweeps)
+    }
+
+    /// The least time from the task's start to its goal, bracketed: the proven lower bound, a
+    /// command program found by direct shooting and replayed at the simulator's step `dt`, and
+    /// the dynamic program's estimate on a grid of `grid_deg`.
+    pub fn time_optimal(&self, task: &Task, grid_deg: f64, dt: f64) -> TimeOptimalLimit {
+        let (grid, sweeps) = self.value_grid(task, grid_deg);
+        let n = grid.n;
         let x0 = [task.start[0], task.start[1]];
-        let time_s = grid.value(x0);
+        let estimate_s = grid.value(x0);
         let (policy_time_s, path) = self.follow_policy(&grid, x0, task);
+        let goal = [task.goal[0], task.goal[1]];
+        let tolerance = [task.goal_tolerance[0], task.goal_tolerance[1]];
+        let lower_bound_s = self.lower_bound(x0, goal, tolerance, dt);
+        let continuous_lower_bound_s = self.lower_bound(x0, goal, tolerance, 0.0);
+        let shot = self.shoot(x0, goal, tolerance, continuous_lower_bound_s, 2.0 * policy_time_s.max(1.0), dt);
+        let joints = [&self.swing, &self.stick];
         TimeOptimalLimit {
-            time_s,
+            lower_bound_s,
+            continuous_lower_bound_s,
+            lower_bound_method: format!(
+                "relaxation: the swing at its fastest for the least reach the stick can have at each moment \
+                 (its fastest lag in, and out again to the goal by the end), within one {dt} s step's stick motion, \
+                 less one step for the time-to-goal interpolation"
+            ),
+            achieved_s: shot.replayed_s,
+            achieved_method: format!(
+                "direct shooting: {} commands held for equal intervals, on the smoothed model (projected Gauss-Newton, \
+                 duration bisected), replayed through the exact model at {dt} s steps",
+                shot.commands.len()
+            ),
+            achieved_commands: shot
+                .commands
+                .iter()
+                .map(|u| (0..2).map(|d| joints[d].to_display(u[d])).collect())
+                .collect(),
+            achieved_interval_s: shot.interval_s,
+            estimate_s,
             policy_time_s,
-            method: format!(
+            estimate_method: format!(
                 "dynamic programming (semi-Lagrangian, minimum-time HJB) on a {}x{} grid of {grid_deg} deg, {sweeps} sweeps",
                 n[0], n[1]
             ),
@@ -205,25 +239,37 @@ mod tests {
         let linkage = TwoJointArmConfig::default().build().unwrap();
         let m = config.model(linkage.joints());
         let exact = 1.5 * (210.0f64 / 32.0).ln();
-        let r = m.time_optimal(&task, 1.0);
-        assert!((r.time_s - exact).abs() < 0.02 * exact, "{} vs {exact}", r.time_s);
+        let r = m.time_optimal(&task, 1.0, 0.01);
+        assert!((r.estimate_s - exact).abs() < 0.02 * exact, "{} vs {exact}", r.estimate_s);
         assert!((r.policy_time_s - exact).abs() < 0.01 * exact, "{} vs {exact}", r.policy_time_s);
+        // The bracket: the proven bound below the optimum, the shot program's replay above it.
+        assert!(r.lower_bound_s <= exact && r.lower_bound_s > 0.98 * exact, "{} vs {exact}", r.lower_bound_s);
+        assert!(r.achieved_s >= exact - 0.01 && r.achieved_s < 1.01 * exact, "{} vs {exact}", r.achieved_s);
     }
 
     #[test]
     fn the_limit_converges_as_the_grid_is_refined_and_the_policy_achieves_it() {
         let task = toy_task();
         let m = model();
-        let coarse = m.time_optimal(&task, 2.0);
-        let fine = m.time_optimal(&task, 1.0);
-        assert!((coarse.time_s - fine.time_s).abs() < 0.03 * fine.time_s, "{} vs {}", coarse.time_s, fine.time_s);
+        let coarse = m.time_optimal(&task, 2.0, 0.01);
+        let fine = m.time_optimal(&task, 1.0, 0.01);
         assert!(
-            (fine.policy_time_s - fine.time_s).abs() < 0.03 * fine.time_s,
+            (coarse.estimate_s - fine.estimate_s).abs() < 0.03 * fine.estimate_s,
+            "{} vs {}",
+            coarse.estimate_s,
+            fine.estimate_s
+        );
+        assert!(
+            (fine.policy_time_s - fine.estimate_s).abs() < 0.03 * fine.estimate_s,
             "{} vs {}",
             fine.policy_time_s,
-            fine.time_s
+            fine.estimate_s
         );
         // Pulling the stick in beats swinging with it at −90° and a full command (τ_sw = 1.5 s).
-        assert!(fine.time_s < 1.5 * (210.0f64 / 32.0).ln());
+        assert!(fine.estimate_s < 1.5 * (210.0f64 / 32.0).ln());
+        // The proven bound is below the estimate and the program the shooting found; that
+        // program is within 2% of the estimate.
+        assert!(fine.lower_bound_s < fine.continuous_lower_bound_s && fine.continuous_lower_bound_s < fine.estimate_s);
+        assert!(fine.lower_bound_s < fine.achieved_s && fine.achieved_s < 1.02 * fine.estimate_s, "{fine:?}");
     }
 }
