@@ -26,8 +26,12 @@ pub struct DynamicsReport {
     pub tip: [f64; 3],
 }
 
+/// Rates (display units per second, or per second squared) beyond any machine's: refused.
+const MAX_RATE: f64 = 1.0e4;
+
 /// Parses a comma-separated list of one number per joint, in display units, into SI; `flag`
-/// names the option in errors.
+/// names the option in errors. Positions (`--q`, `--pose`) must lie within the joint limits;
+/// rates must be finite and below 10⁴ display units per second (or per second squared).
 pub fn parse_joint_values(scenario: &Scenario, flag: &str, text: &str) -> Result<Vec<f64>, HexoptError> {
     let joints = scenario.joints();
     let values: Vec<f64> = text
@@ -44,6 +48,24 @@ pub fn parse_joint_values(scenario: &Scenario, flag: &str, text: &str) -> Result
             names.join(", "),
             values.len()
         )));
+    }
+    let positions = flag == "--q" || flag == "--pose";
+    for (v, j) in values.iter().zip(joints) {
+        let unit = j.display_unit();
+        if positions {
+            let (lo, hi) = (j.to_display(j.min), j.to_display(j.max));
+            if !(v.is_finite() && *v >= lo - 1e-9 && *v <= hi + 1e-9) {
+                return Err(HexoptError::Input(format!(
+                    "{flag}: {v} {unit} for joint `{}` is outside its limits [{lo:.3}, {hi:.3}] {unit}",
+                    j.name
+                )));
+            }
+        } else if !(v.is_finite() && v.abs() <= MAX_RATE) {
+            return Err(HexoptError::Input(format!(
+                "{flag}: {v} for joint `{}` must be a finite number of at most {MAX_RATE} in magnitude ({unit} per second, or per second squared)",
+                j.name
+            )));
+        }
     }
     Ok(values.iter().zip(joints).map(|(v, j)| j.from_display(*v)).collect())
 }

@@ -23,9 +23,13 @@ use std::path::{Path, PathBuf};
 use hexopt_core::{HexoptError, Scenario};
 
 /// `results/<scenario name>` unless `out` says otherwise; created if missing.
+/// The output directory, created and checked writable before any work is done.
 fn output_dir(out: Option<&Path>, scenario: &Scenario) -> Result<PathBuf, HexoptError> {
     let dir = out.map(Path::to_path_buf).unwrap_or_else(|| Path::new("results").join(scenario.name()));
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
+    let probe = dir.join(format!(".hexopt-write-check-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(|e| HexoptError::io(&dir, e))?;
+    std::fs::remove_file(&probe).map_err(|e| HexoptError::io(&probe, e))?;
     Ok(dir)
 }
 

@@ -65,7 +65,7 @@ fn write_outputs(
     let json = serde_json::to_string_pretty(result)
         .map_err(|e| HexoptError::Output { what: "result.json".into(), message: e.to_string() })?;
     write_text(&dir.join("result.json"), &json)?;
-    write_text(&dir.join("scenario.resolved.toml"), &scenario.resolved_toml()?)?;
+    write_text(&dir.join("scenario.resolved.toml"), &scenario.resolved_toml_for_run(result.seed, result.budget)?)?;
 
     let kind = scenario.actuator.command_kind;
     let joints = scenario.joints();

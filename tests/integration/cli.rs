@@ -259,3 +259,94 @@ fn the_budget_is_a_hard_limit_even_below_the_initial_simplex() {
         assert_eq!(result["budget"], budget);
     }
 }
+
+/// result.json without its wall-clock field.
+fn result_without_wall_clock(dir: &std::path::Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
+    v.as_object_mut().unwrap().remove("wall_s");
+    v
+}
+
+#[test]
+fn rerunning_the_resolved_scenario_repeats_the_run_with_its_command_line_overrides() {
+    let first = temp_dir("resolved-first");
+    let out = hexopt()
+        .args(["run", default_scenario().to_str().unwrap(), "--seed", "3", "--budget", "700", "--quiet", "--out"])
+        .arg(&first)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let resolved: toml::Table = std::fs::read_to_string(first.join("scenario.resolved.toml")).unwrap().parse().unwrap();
+    assert_eq!(resolved["seed"].as_integer(), Some(3));
+    assert_eq!(resolved["budget"].as_integer(), Some(700));
+    let again = temp_dir("resolved-again");
+    let out = hexopt()
+        .arg("run")
+        .arg(first.join("scenario.resolved.toml"))
+        .args(["--quiet", "--out"])
+        .arg(&again)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(result_without_wall_clock(&first), result_without_wall_clock(&again));
+}
+
+#[test]
+fn a_scenario_name_is_an_identifier_never_a_path() {
+    let text = std::fs::read_to_string(default_scenario()).unwrap();
+    for name in ["../../escaped", "/tmp/absolute", "a/b", ".hidden", ""] {
+        let broken = text.replacen("name = \"two_joint_swing\"", &format!("name = \"{name}\""), 1);
+        let dir = temp_dir("bad-name");
+        let path = dir.join("scenario.toml");
+        std::fs::write(&path, broken).unwrap();
+        let out = hexopt()
+            .args(["run", path.to_str().unwrap(), "--quiet", "--budget", "5"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        if name.is_empty() {
+            // An empty name falls back to the file stem.
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            continue;
+        }
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && stderr.contains("at `name`"), "{name}: {stderr}");
+        assert!(!dir.join("escaped").exists() && !std::path::Path::new("/tmp/absolute").exists());
+    }
+}
+
+#[test]
+fn an_unwritable_output_folder_is_refused_before_any_work() {
+    // A folder that exists and that no one, root included, may write into.
+    let out = hexopt()
+        .args(["run", default_scenario().to_str().unwrap(), "--quiet", "--out", "/proc/self"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && stderr.contains("/proc/self"), "{stderr}");
+    assert!(!stderr.contains("result.json"), "refused before the run, not when writing its results: {stderr}");
+}
+
+#[test]
+fn dynamics_and_draw_refuse_non_finite_values_and_poses_outside_the_joint_limits() {
+    let excavator = scenarios_dir().join("excavator_swing_dump.toml");
+    let cases: [(&str, &[&str], &str); 5] = [
+        ("dynamics", &["--q", "NaN,0,-90,30"], "--q"),
+        ("dynamics", &["--q", "0,80,-90,30"], "boom"),
+        ("dynamics", &["--q", "0,0,-90,30", "--qd", "inf,0,0,0"], "--qd"),
+        ("draw", &["--pose", "0,0,-300,30"], "stick"),
+        ("draw", &["--pose", "0,0,-90,1e400"], "bucket"),
+    ];
+    for (command, args, names) in cases {
+        let mut run = hexopt();
+        run.arg(command).arg(&excavator).args(args);
+        if command == "draw" {
+            run.arg("--out").arg(temp_dir("refuse-pose").join("arm.svg"));
+        }
+        let out = run.output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{command} {args:?} was accepted: {}", String::from_utf8_lossy(&out.stdout));
+        assert!(stderr.contains(names), "{command} {args:?}: {stderr}");
+    }
+}

@@ -48,7 +48,9 @@ impl Scenario {
     pub fn from_toml(text: &str, path: &Path) -> Result<Scenario, HexoptError> {
         let mut file = load::parse(text, path)?;
         if file.name.is_empty() {
-            file.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            // The file stem, with anything but letters, digits, `-` and `_` replaced.
+            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            file.name = stem.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' }).collect();
         }
         Scenario::from_file(file, path).map_err(|e| HexoptError::Scenario {
             file: path.to_path_buf(),
@@ -58,6 +60,7 @@ impl Scenario {
     }
 
     fn from_file(file: ScenarioFile, path: &Path) -> Result<Scenario, BuildError> {
+        check_name(&file.name)?;
         BuildError::check_positive("machine.time_step", file.machine.time_step)?;
         BuildError::check_count("budget", file.budget, 0)?;
         BuildError::check_non_negative("failure_cost", file.failure_cost)?;
@@ -174,6 +177,35 @@ impl Scenario {
     pub fn resolved_toml(&self) -> Result<String, HexoptError> {
         toml::to_string(&self.file)
             .map_err(|e| HexoptError::Output { what: "the resolved scenario".into(), message: e.to_string() })
+    }
+
+    /// The resolved scenario of a run with `seed` and `budget` (which may come from the command
+    /// line): rerunning it repeats the run.
+    pub fn resolved_toml_for_run(&self, seed: u64, budget: usize) -> Result<String, HexoptError> {
+        let fail = |message: String| HexoptError::Output { what: "the resolved scenario".into(), message };
+        let mut table: toml::Table = self.resolved_toml()?.parse().map_err(|e: toml::de::Error| fail(e.to_string()))?;
+        table.insert("seed".into(), toml::Value::Integer(i64::try_from(seed).map_err(|e| fail(e.to_string()))?));
+        table.insert("budget".into(), toml::Value::Integer(i64::try_from(budget).map_err(|e| fail(e.to_string()))?));
+        toml::to_string(&table).map_err(|e| fail(e.to_string()))
+    }
+}
+
+/// A scenario name names its results folder: an identifier, never a path.
+fn check_name(name: &str) -> Result<(), BuildError> {
+    let valid = !name.is_empty()
+        && name.len() <= 100
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+        && !name.starts_with('.');
+    if valid {
+        Ok(())
+    } else {
+        Err(BuildError::new(
+            "name",
+            format!(
+                "`{name}` is not a scenario name: use 1 to 100 letters, digits, `-`, `_` and `.` \
+                 (not first); it names the results folder"
+            ),
+        ))
     }
 }
 
