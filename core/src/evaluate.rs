@@ -8,7 +8,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimulationError;
-use crate::model::Task;
+use crate::model::{Collision, Task};
 use crate::simulate::{GoalProgram, Machine, Rollout, Simulator};
 use crate::traits::{CommandProgram, CostContext, CostTerm, SearchSpace};
 
@@ -59,6 +59,8 @@ pub struct Evaluation {
     pub terms: BTreeMap<String, f64>,
     /// Why the simulation failed, when it did.
     pub failure: Option<String>,
+    /// The first contact with an obstacle of the task, when a link entered one.
+    pub collision: Option<Collision>,
 }
 
 /// Evaluates search vectors of one scenario, reusing its buffers.
@@ -182,6 +184,7 @@ impl Evaluator {
                     vector,
                     terms: self.costs.terms(rollout, &ctx),
                     failure: None,
+                    collision: rollout.collision.clone(),
                 }
             }
             Err(e) => {
@@ -194,6 +197,7 @@ impl Evaluator {
                     vector,
                     terms: BTreeMap::new(),
                     failure: Some(reason),
+                    collision: None,
                 }
             }
         }

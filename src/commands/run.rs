@@ -98,7 +98,12 @@ fn write_outputs(
 fn print_summary(result: &RunResult, dir: &Path) {
     let line = |name: &str, e: &hexopt_core::Evaluation| {
         let time = if e.reached { format!("{:8.3} s", e.time_s) } else { "not reached".to_string() };
-        println!("  {name:<14} cost {:10.4}   time to goal {time}", e.cost);
+        let collision = e
+            .collision
+            .as_ref()
+            .map(|c| format!("   hits `{}` at {:.2} s ({:.2} m deep)", c.obstacle, c.t, c.depth))
+            .unwrap_or_default();
+        println!("  {name:<14} cost {:10.4}   time to goal {time}{collision}", e.cost);
     };
     println!("{}: {} with seed {}", result.scenario, result.optimizer, result.seed);
     line("goal at once", &result.direct);

@@ -106,3 +106,35 @@ fn the_optimized_motion_avoids_the_obstacle_the_direct_motion_hits_and_reaches_t
     assert_eq!(r.best.terms["obstacle"], 0.0);
     assert!(r.best.time_s < r.direct.time_s);
 }
+
+const TRUCK: &str =
+    r#"task.obstacles=[{ shape = "box", name = "truck", min = [-1.2, 0.0, -9.0], max = [1.2, 4.5, -3.0] }]"#;
+
+#[test]
+fn an_obstacle_of_the_task_counts_without_an_obstacle_term() {
+    // The default scenario has no obstacle term; a truck across its swing is still avoided,
+    // and the motions that hit it say so instead of claiming the goal.
+    let scenario =
+        hexopt::load_scenario_with(&scenarios_dir().join("two_joint_swing.toml"), &[Override::parse(TRUCK).unwrap()])
+            .unwrap();
+    let r = optimize(&scenario, RunOptions::default(), &mut History::default()).unwrap().result;
+    assert!(!r.best.terms.contains_key("obstacle"), "no obstacle term: {:?}", r.best.terms);
+    let hit = r.direct.collision.as_ref().expect("the direct swing hits the truck");
+    assert!(!r.direct.reached && hit.obstacle == "truck" && hit.depth > 0.5, "{:?}", r.direct);
+    assert!(r.best.reached && r.best.collision.is_none(), "{:?}", r.best);
+    assert_eq!(deepest_penetration(&scenario, Some(&r.best.vector)), 0.0);
+}
+
+#[test]
+fn a_task_that_starts_or_ends_inside_an_obstacle_is_refused() {
+    let path = scenarios_dir().join("two_joint_swing.toml");
+    for (obstacle, key) in [
+        // Around the start pose's tip (the swing at 0° points along +x).
+        (r#"task.obstacles=[{ shape = "sphere", center = [7.0, 3.0, 0.0], radius = 2.0 }]"#, "task.start"),
+        (r#"task.obstacles=[{ shape = "sphere", center = [-7.0, 3.0, 0.0], radius = 2.0 }]"#, "task.goal"),
+        (r#"task.obstacles=[{ shape = "sphere", center = [0.0, 0.0, 0.0], radius = 1e300 }]"#, "task.obstacles[0]"),
+    ] {
+        let e = hexopt::load_scenario_with(&path, &[Override::parse(obstacle).unwrap()]).err().unwrap().to_string();
+        assert!(e.contains(&format!("at `{key}`")), "{obstacle}: {e}");
+    }
+}

@@ -30,24 +30,32 @@ pub enum Obstacle {
     },
 }
 
+/// Obstacles lie within this distance of the machine's base, m: a work site, not a planet.
+pub const WORKSITE: f64 = 1000.0;
+
 impl Obstacle {
     /// Checks the shape; the message says what is allowed.
     pub fn check(&self) -> Result<(), String> {
+        let on_site = |v: &f64| v.is_finite() && v.abs() <= WORKSITE;
         match self {
             Obstacle::Box { min, max, .. } => {
-                if min.iter().chain(max).all(|v| v.is_finite()) && min.iter().zip(max).all(|(a, b)| a < b) {
+                if min.iter().chain(max).all(on_site) && min.iter().zip(max).all(|(a, b)| a < b) {
                     Ok(())
                 } else {
                     Err(format!(
-                        "a box needs finite corners with min < max on every axis, got min {min:?}, max {max:?}"
+                        "a box needs corners within {WORKSITE} m of the machine with min < max on every axis, \
+                         got min {min:?}, max {max:?}"
                     ))
                 }
             }
             Obstacle::Sphere { center, radius, .. } => {
-                if center.iter().all(|v| v.is_finite()) && radius.is_finite() && *radius > 0.0 {
+                if center.iter().all(on_site) && on_site(radius) && *radius > 0.0 {
                     Ok(())
                 } else {
-                    Err(format!("a sphere needs a finite centre and a radius > 0, got {center:?}, {radius}"))
+                    Err(format!(
+                        "a sphere needs a centre within {WORKSITE} m of the machine and a radius in (0, {WORKSITE}] m, \
+                         got {center:?}, {radius}"
+                    ))
                 }
             }
         }
@@ -84,6 +92,15 @@ impl Obstacle {
         }
     }
 
+    /// How deep the segment a–b reaches into the obstacle, m (0 when it stays outside): the
+    /// collision check's question, cheaper than the distance when the segment is clear.
+    pub fn segment_penetration(&self, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+        match self {
+            Obstacle::Sphere { .. } => (-self.segment_distance(a, b)).max(0.0),
+            Obstacle::Box { min, max, .. } => box_penetration(min, max, a, b).unwrap_or(0.0),
+        }
+    }
+
     /// The obstacle's name, or its shape when it has none.
     pub fn label(&self) -> &str {
         match self {
@@ -101,12 +118,21 @@ impl Obstacle {
 /// crosses a face plane, so the minimum is a piece's vertex or one of its ends.
 fn box_distance(min: &[f64; 3], max: &[f64; 3], a: &Point3<f64>, b: &Point3<f64>) -> f64 {
     let d = b - a;
-    let mut cuts = vec![0.0, 1.0];
+    // The ends and at most 6 face-plane crossings: no allocation.
+    let mut cuts = [0.0f64; 8];
+    cuts[1] = 1.0;
+    let mut count = 2;
     for i in 0..3 {
         if d[i].abs() > 1e-15 {
-            cuts.extend([(min[i] - a[i]) / d[i], (max[i] - a[i]) / d[i]].into_iter().filter(|t| *t > 0.0 && *t < 1.0));
+            for t in [(min[i] - a[i]) / d[i], (max[i] - a[i]) / d[i]] {
+                if t > 0.0 && t < 1.0 {
+                    cuts[count] = t;
+                    count += 1;
+                }
+            }
         }
     }
+    let cuts = &mut cuts[..count];
     cuts.sort_by(f64::total_cmp);
     let squared = |t: f64| {
         (0..3)
@@ -166,10 +192,17 @@ fn box_penetration(min: &[f64; 3], max: &[f64; 3], a: &Point3<f64>, b: &Point3<f
     let centre = [0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1]), 0.5 * (min[2] + max[2])];
     let half = [0.5 * (max[0] - min[0]), 0.5 * (max[1] - min[1]), 0.5 * (max[2] - min[2])];
     let depth = |t: f64| (0..3).map(|i| half[i] - (a[i] + t * d[i] - centre[i]).abs()).fold(f64::INFINITY, f64::min);
-    let mut candidates = vec![t0, t1];
+    // At most 2 ends, 3 centre crossings and 12 face-depth crossings: no allocation.
+    let mut candidates = [t0; 17];
+    let mut count = 2;
+    candidates[1] = t1;
+    let mut push = |t: f64| {
+        candidates[count] = t;
+        count += 1;
+    };
     for i in 0..3 {
         if d[i].abs() > 1e-15 {
-            candidates.push((centre[i] - a[i]) / d[i]);
+            push((centre[i] - a[i]) / d[i]);
         }
         for j in (i + 1)..3 {
             // half_i − s_i·(a_i + t·d_i − c_i) = half_j − s_j·(a_j + t·d_j − c_j), signs s = ±1.
@@ -177,12 +210,12 @@ fn box_penetration(min: &[f64; 3], max: &[f64; 3], a: &Point3<f64>, b: &Point3<f
                 let slope = si * d[i] - sj * d[j];
                 if slope.abs() > 1e-15 {
                     let rhs = half[i] - half[j] - si * (a[i] - centre[i]) + sj * (a[j] - centre[j]);
-                    candidates.push(rhs / slope);
+                    push(rhs / slope);
                 }
             }
         }
     }
-    Some(candidates.into_iter().filter(|t| (t0..=t1).contains(t)).map(depth).fold(0.0, f64::max))
+    Some(candidates[..count].iter().copied().filter(|t| (t0..=t1).contains(t)).map(depth).fold(0.0, f64::max))
 }
 
 #[cfg(test)]

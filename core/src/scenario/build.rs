@@ -8,7 +8,7 @@ use super::overrides::{self, Override};
 use super::{ScenarioFile, load};
 use crate::error::{BuildError, HexoptError};
 use crate::evaluate::{CostFunction, Evaluator};
-use crate::model::{Joint, Task};
+use crate::model::{Joint, Task, deepest_contact};
 use crate::simulate::Machine;
 use crate::traits::{ActuatorInfo, BuildContext, LinkageModel, Optimizer, SearchSpace, TimeOptimalLimit};
 
@@ -66,7 +66,7 @@ impl Scenario {
         BuildError::check_non_negative("failure_cost", file.failure_cost)?;
         let linkage: Arc<dyn LinkageModel> =
             Arc::from(file.machine.linkage.build().map_err(|e| e.within("machine.linkage"))?);
-        let task = task_in_si(&file, linkage.joints(), linkage.name())?;
+        let task = task_in_si(&file, linkage.as_ref())?;
         if file.costs.is_empty() {
             return Err(BuildError::new("costs", "needs at least one [[costs]] table"));
         }
@@ -225,7 +225,8 @@ fn build_costs(file: &ScenarioFile, ctx: &BuildContext<'_>) -> Result<CostFuncti
     Ok(CostFunction::new(terms))
 }
 
-fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Task, BuildError> {
+fn task_in_si(file: &ScenarioFile, linkage: &dyn LinkageModel) -> Result<Task, BuildError> {
+    let (joints, linkage_name) = (linkage.joints(), linkage.name());
     let t = &file.task;
     BuildError::check_positive("task.goal_tolerance", t.goal_tolerance)?;
     BuildError::check_positive("task.velocity_tolerance", t.velocity_tolerance)?;
@@ -243,7 +244,7 @@ fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Ta
             return Err(BuildError::new(
                 key,
                 format!(
-                    "has {} values but linkage `{linkage}` has {} joints ({})",
+                    "has {} values but linkage `{linkage_name}` has {} joints ({})",
                     values.len(),
                     joints.len(),
                     names.join(", ")
@@ -278,6 +279,20 @@ fn task_in_si(file: &ScenarioFile, joints: &[Joint], linkage: &str) -> Result<Ta
     let goal_tolerance = joints.iter().map(|j| j.from_display(t.goal_tolerance)).collect();
     for (i, obstacle) in t.obstacles.iter().enumerate() {
         obstacle.check().map_err(|m| BuildError::new(format!("task.obstacles[{i}]"), m))?;
+    }
+    let mut points = Vec::new();
+    for (key, q) in [("task.start", &start), ("task.goal", &goal)] {
+        linkage.link_points(q, &mut points);
+        if let Some((depth, o, link)) = deepest_contact(&points, &t.obstacles) {
+            return Err(BuildError::new(
+                key,
+                format!(
+                    "the machine there is inside obstacle `{}` (link {link}, {depth:.3} m deep): \
+                     a task must start and end clear of its obstacles",
+                    t.obstacles[o].label()
+                ),
+            ));
+        }
     }
     let velocity_tolerance = joints.iter().map(|j| j.from_display(t.velocity_tolerance)).collect();
     Ok(Task {

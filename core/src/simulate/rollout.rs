@@ -2,7 +2,7 @@
 
 use nalgebra::Point3;
 
-use crate::model::Joint;
+use crate::model::{Collision, Joint};
 use crate::traits::ActuatorChannels;
 
 /// Everything a rollout recorded, sample by sample. Per-joint series are flat, sample-major:
@@ -34,10 +34,17 @@ pub struct Rollout {
     pub extras: Vec<f64>,
     /// Tip positions, m.
     pub tip: Vec<Point3<f64>>,
+    /// The linkage's link points at every sample, `link_count` per sample, where the task has
+    /// obstacles (the collision check computes them; cost terms may reuse them).
+    pub links: Vec<Point3<f64>>,
+    /// Link points per sample in `links`.
+    pub link_count: usize,
     /// Which actuator series were recorded.
     pub channels: ActuatorChannels,
-    /// Whether the goal was reached within the horizon.
+    /// Whether the goal was reached within the horizon, at rest and without a collision.
     pub reached: bool,
+    /// The first contact with one of the task's obstacles, if any link entered one.
+    pub collision: Option<Collision>,
     /// Time to goal, interpolated inside the step in which it was reached, s.
     pub time_to_goal: Option<f64>,
     /// How far the worst joint ended outside its goal tolerance, display units.
@@ -61,6 +68,11 @@ impl Rollout {
     /// True before the first sample.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
+    }
+
+    /// The link points at sample `k`, where they were recorded.
+    pub fn links_at(&self, k: usize) -> &[Point3<f64>] {
+        &self.links[k * self.link_count..(k + 1) * self.link_count]
     }
 
     /// Joint positions at sample `k`.
@@ -90,9 +102,12 @@ impl Rollout {
             v.clear();
         }
         self.tip.clear();
+        self.links.clear();
+        self.link_count = 0;
         self.power.clear();
         self.extras.clear();
         self.reached = false;
+        self.collision = None;
         self.time_to_goal = None;
         self.final_goal_excess = 0.0;
         self.final_remaining = 0.0;

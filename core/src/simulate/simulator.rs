@@ -3,7 +3,7 @@
 //! into motion (Step #2) and advances the state (Step #3).
 
 use crate::error::SimulationError;
-use crate::model::{MachineState, Task};
+use crate::model::{Collision, MachineState, Task, deepest_contact};
 use crate::simulate::{Machine, Rollout};
 use crate::traits::{ActuatorStep, CommandProgram};
 
@@ -19,6 +19,7 @@ pub struct Simulator {
     force: Vec<f64>,
     displacement: Vec<f64>,
     extras: Vec<f64>,
+    points: Vec<nalgebra::Point3<f64>>,
     rollout: Rollout,
 }
 
@@ -34,6 +35,7 @@ impl Simulator {
             force: vec![0.0; joints],
             displacement: vec![0.0; joints],
             extras: Vec::new(),
+            points: Vec::new(),
             rollout: Rollout::default(),
         }
     }
@@ -121,6 +123,9 @@ impl Simulator {
             self.state.t = (k + 1) as f64 * self.dt;
             check_finite(&self.state, joints)?;
         }
+        if !task.obstacles.is_empty() {
+            self.check_collisions(machine, task);
+        }
         self.rollout.final_goal_excess = task.goal_excess_display(joints, &self.state.q);
         self.rollout.infeasibility = program.infeasibility();
         self.rollout.final_remaining = if self.rollout.reached { 0.0 } else { program.remaining(&self.state, joints) };
@@ -146,6 +151,29 @@ impl Simulator {
         }
         if r.channels.displacement {
             r.displacement.extend_from_slice(&self.displacement);
+        }
+    }
+
+    /// Checks every sample of the rollout against the task's obstacles: a rollout in which any
+    /// link enters one has not done the task, whatever it reached.
+    fn check_collisions(&mut self, machine: &Machine, task: &Task) {
+        let r = &mut self.rollout;
+        let mut first: Option<(f64, usize, usize)> = None;
+        let mut deepest: f64 = 0.0;
+        for k in 0..r.t.len() {
+            machine.linkage.link_points(&r.q[k * r.joints..(k + 1) * r.joints], &mut self.points);
+            r.link_count = self.points.len();
+            r.links.extend_from_slice(&self.points);
+            if let Some((depth, obstacle, link)) = deepest_contact(&self.points, &task.obstacles) {
+                deepest = deepest.max(depth);
+                first.get_or_insert((r.t[k], obstacle, link));
+            }
+        }
+        if let Some((t, obstacle, link)) = first {
+            r.collision =
+                Some(Collision { t, obstacle: task.obstacles[obstacle].label().to_string(), link, depth: deepest });
+            r.reached = false;
+            r.time_to_goal = None;
         }
     }
 

@@ -91,10 +91,16 @@ impl ObstacleTerm {
     /// the path goes inside), where it is below the margin; otherwise some value at or above
     /// the margin (segments that cannot come that close are not measured).
     pub fn clearance(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
-        let mut points = Vec::new();
+        let mut computed = Vec::new();
         let mut least = self.margin;
         for k in 0..rollout.len() {
-            ctx.linkage.link_points(rollout.q_at(k), &mut points);
+            // The simulator records the link points where the task has obstacles.
+            let points = if rollout.link_count > 0 {
+                rollout.links_at(k)
+            } else {
+                ctx.linkage.link_points(rollout.q_at(k), &mut computed);
+                &computed
+            };
             for segment in points.windows(2) {
                 let (a, b) = (&segment[0], &segment[1]);
                 for obstacle in &ctx.task.obstacles {
