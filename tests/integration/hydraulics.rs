@@ -116,3 +116,24 @@ fn the_swing_starts_at_its_relief_and_runs_at_top_speed_with_a_steady_pump_press
         assert!((mean_speed - ideal).abs() < band * ideal, "{mode}: top speed {mean_speed} rad/s vs {ideal}");
     }
 }
+
+/// The first time joint `j` passes `angle` (deg) upward.
+fn passes(t: &[f64], q: &[Vec<f64>], j: usize, angle: f64) -> f64 {
+    t[(0..q.len()).find(|&k| q[k][j] >= angle.to_radians()).expect("it gets there")]
+}
+
+#[test]
+fn an_overrunning_bucket_speeds_up_as_its_inertia_allows_in_both_modes_alike() {
+    // Test #1's start: the loaded bucket curls with gravity, the meter-out holding it back.
+    let (ts, qs, qds) = direct("coupling_boom_bucket", "steady_state");
+    let (td, qd, _) = direct("coupling_boom_bucket", "dynamic");
+    // The curl's end agrees within 5%; its first half within 30% (the dynamic mode's oil springs
+    // the bucket off faster at first).
+    for (angle, margin) in [(50.0, 0.3), (80.0, 0.05), (90.0, 0.05)] {
+        let (a, b) = (passes(&ts, &qs, 3, angle), passes(&td, &qd, 3, angle));
+        assert!((a - b).abs() <= margin * b, "bucket past {angle}°: steady state at {a} s, dynamic at {b} s");
+    }
+    // No jump to the meter-out's steady speed on the first step.
+    let first_step = qds[1][3].to_degrees();
+    assert!(first_step < 30.0, "{first_step} °/s after one step");
+}

@@ -72,6 +72,11 @@ pub struct FunctionOutput {
     pub flow: f64,
     /// Pressure in the supplied chamber or port, Pa.
     pub supply_pressure: f64,
+    /// A moving cylinder: the force that drives it along its velocity, N, against the
+    /// orifices' resistance ...
+    pub push: f64,
+    /// ... `resistance`·v², N·s²/m²: at steady state `push` = `resistance`·v².
+    pub resistance: f64,
 }
 
 /// The whole machine's steady state.
@@ -107,6 +112,8 @@ impl SteadyState {
             torque: mix(x.torque, y.torque),
             flow: mix(x.flow, y.flow),
             supply_pressure: mix(x.supply_pressure, y.supply_pressure),
+            push: mix(x.push, y.push),
+            resistance: mix(x.resistance, y.resistance),
         }));
         self.engine_power = mix(a.engine_power, b.engine_power);
     }
@@ -159,14 +166,29 @@ impl Function {
                 let flow = a_sup * speed;
                 let supply_pressure = p - k(a_in) * flow * flow;
                 if supply_pressure >= 0.0 {
-                    return FunctionOutput { velocity: direction * speed, torque: 0.0, flow, supply_pressure };
+                    return FunctionOutput {
+                        velocity: direction * speed,
+                        flow,
+                        supply_pressure,
+                        push,
+                        resistance,
+                        torque: 0.0,
+                    };
                 }
                 // An overrunning load outruns the pump: the supply chamber falls to tank pressure
                 // and refills through its make-up valve; the meter-out alone sets the speed, and
                 // the pump supplies what the meter-in passes.
-                let speed = (drive_force / (a_ret.powi(3) * k(a_out))).sqrt();
+                let resistance = a_ret.powi(3) * k(a_out);
+                let speed = (drive_force / resistance).sqrt();
                 let flow = (p.max(0.0) / k(a_in)).sqrt().min(a_sup * speed);
-                FunctionOutput { velocity: direction * speed, torque: 0.0, flow, supply_pressure: 0.0 }
+                FunctionOutput {
+                    velocity: direction * speed,
+                    flow,
+                    supply_pressure: 0.0,
+                    push: drive_force,
+                    resistance,
+                    torque: 0.0,
+                }
             }
             Drive::Motor { displacement, relief } => {
                 motor_at(p, k(a_in), k(a_out), direction, displacement, relief, input.speed)
@@ -195,10 +217,10 @@ fn motor_at(
 ) -> FunctionOutput {
     let turning_our_way = speed * direction;
     let output = |torque_dp: f64, flow: f64, supply_pressure: f64| FunctionOutput {
-        velocity: 0.0,
         torque: direction * displacement * torque_dp,
         flow,
         supply_pressure,
+        ..Default::default()
     };
     if turning_our_way >= 0.0 {
         let swallowed = displacement * turning_our_way;

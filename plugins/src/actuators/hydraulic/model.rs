@@ -194,7 +194,9 @@ impl ActuatorModel for Hydraulic {
                 // The motor's own torque, paired with the motor angle.
                 force[0] = out.torque;
             } else {
-                state.qd[j] = out.velocity / self.dlength[j];
+                let mass = dynamics.mass[(j, j)] / (self.dlength[j] * self.dlength[j]);
+                let velocity = with_inertia(out, self.dlength[j] * state.qd[j], mass, input.dt);
+                state.qd[j] = velocity / self.dlength[j];
                 force[j] = loads[j];
             }
             state.q[j] = self.joints[j].clamp(state.q[j] + state.qd[j] * input.dt);
@@ -206,6 +208,28 @@ impl ActuatorModel for Hydraulic {
         self.actuator_power = (0..4).map(|j| force[j] * self.dlength[j] * state.qd[j]).sum();
         Ok(())
     }
+}
+
+/// A cylinder's velocity at the end of a step of `dt` from `velocity` (m/s), with its link's
+/// inertia `mass` (kg, in cylinder terms): backward Euler on m·v̇ = push − resistance·v|v| along
+/// the steady state's direction, so that a load released by the valve (an overrunning load on
+/// the meter-out, refilled by the make-up valve) speeds up as its inertia allows rather than
+/// jumping to its steady speed, and reaches that speed when it is steady. A cylinder the circuit
+/// holds (check valve, closed spool, end stop) stops: the trapped oil is stiff.
+fn with_inertia(out: &super::FunctionOutput, velocity: f64, mass: f64, dt: f64) -> f64 {
+    if out.velocity == 0.0 || out.resistance <= 0.0 || !(mass > 0.0) {
+        return out.velocity;
+    }
+    let direction = out.velocity.signum();
+    let (c, r) = (mass / dt, out.resistance);
+    // c·v + r·v|v| = b in the steady state's direction: one root, by the sign of b.
+    let b = c * velocity * direction + out.push;
+    let v = if b >= 0.0 {
+        2.0 * b / (c + (c * c + 4.0 * r * b).sqrt())
+    } else {
+        2.0 * b / (c + (c * c - 4.0 * r * b).sqrt())
+    };
+    direction * v
 }
 
 /// The extra channels both modes report.
