@@ -217,7 +217,7 @@ impl ActuatorModel for Hydraulic {
 /// jumping to its steady speed, and reaches that speed when it is steady. A cylinder the circuit
 /// holds (check valve, closed spool, end stop) stops: the trapped oil is stiff.
 fn with_inertia(out: &super::FunctionOutput, velocity: f64, mass: f64, dt: f64) -> f64 {
-    if out.velocity == 0.0 || out.resistance <= 0.0 || !(mass > 0.0) {
+    if out.velocity == 0.0 || out.resistance <= 0.0 || mass.is_nan() || mass <= 0.0 {
         return out.velocity;
     }
     let direction = out.velocity.signum();
