@@ -24,8 +24,13 @@ struct Cli {
 enum Command {
     /// Optimize a scenario; writes result.json, best.csv, initial.csv, direct.csv and SVG plots.
     Run {
-        /// The scenario file.
-        scenario: PathBuf,
+        /// The scenario file (not with --resume).
+        #[arg(required_unless_present = "resume", conflicts_with = "resume")]
+        scenario: Option<PathBuf>,
+        /// Continue the interrupted run in this result directory from its checkpoint; it ends
+        /// with the result the uninterrupted run would have had.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "seed", "budget"])]
+        resume: Option<PathBuf>,
         /// Output directory [default: results/<scenario name>].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -147,6 +152,19 @@ enum Study {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // The first Ctrl-C ends a run with its best point so far, written as a complete result; a
+    // second one stops at once (results are written atomically, so a folder holds a whole
+    // result or none).
+    let installed = ctrlc::set_handler(|| {
+        use std::sync::atomic::Ordering;
+        if !commands::GRACEFUL.load(Ordering::Relaxed) || commands::INTERRUPT.swap(true, Ordering::Relaxed) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupted: writing the best results so far (Ctrl-C again to stop at once)");
+    });
+    if let Err(e) = installed {
+        eprintln!("warning: no Ctrl-C handler ({e}); an interrupt will lose the run in progress");
+    }
     let overrides = match cli.set.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>() {
         Ok(o) => o,
         Err(e) => {
@@ -155,6 +173,8 @@ fn main() -> ExitCode {
         }
     };
     match execute(cli.command, &overrides) {
+        // An interrupted run wrote its best results so far; say so to scripts too.
+        Ok(()) if commands::INTERRUPT.load(std::sync::atomic::Ordering::Relaxed) => ExitCode::from(130),
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("error: {message}");
@@ -171,9 +191,18 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
     let text = |e: HexoptError| e.to_string();
     let load = |path: &std::path::Path| hexopt::load_scenario_with(path, overrides).map_err(text);
     match command {
-        Command::Run { scenario, out, seed, budget, quiet, bound } => {
-            let scenario = load(&scenario)?;
-            commands::run(&scenario, &RunCommand { out, seed, budget, quiet, bound }).map_err(text)?;
+        Command::Run { scenario, resume, out, seed, budget, quiet, bound } => {
+            let (scenario, out, resume) = match (scenario, resume) {
+                (_, Some(dir)) => {
+                    if !overrides.is_empty() {
+                        return Err("--resume continues a run as it was: --set is not allowed with it".into());
+                    }
+                    (load(&dir.join("scenario.resolved.toml"))?, Some(dir), true)
+                }
+                (Some(path), None) => (load(&path)?, out, false),
+                (None, None) => return Err("give a scenario file, or --resume DIR".into()),
+            };
+            commands::run(&scenario, &RunCommand { out, seed, budget, quiet, bound, resume }).map_err(text)?;
         }
         Command::Eval { scenario, json } => {
             let scenario = load(&scenario)?;

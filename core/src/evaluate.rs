@@ -203,6 +203,11 @@ impl Evaluator {
         }
     }
 
+    /// Counts a failed evaluation that was not simulated here (a resumed run's log replays it).
+    pub fn note_failure(&mut self, reason: String) {
+        self.fail(reason);
+    }
+
     fn fail(&mut self, reason: String) -> f64 {
         self.failures += 1;
         self.last_failure = Some(reason);

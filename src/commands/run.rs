@@ -4,7 +4,12 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use hexopt_core::optimize::Observer;
-use hexopt_core::results::{LimitBracket, RunOptions, RunResult, optimize, trajectory_csv, write_text};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use hexopt_core::results::{
+    EvaluationLog, LimitBracket, RunControl, RunOptions, RunResult, optimize_with, trajectory_csv, write_text,
+};
+use hexopt_core::traits::Termination;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
 use crate::plot::{Motion, Style, plot_history, plot_joint_paths};
@@ -22,9 +27,36 @@ pub struct RunCommand {
     /// No progress bar and no summary.
     pub quiet: bool,
     /// Also compute the task's time-optimal limit (at this grid spacing, display units) and
-    /// report the result as a ratio to it.
+    /// report the result against it.
     pub bound: Option<f64>,
+    /// Continue the interrupted run in `out` from its checkpoint.
+    pub resume: bool,
 }
+
+/// Set by the Ctrl-C handler: the run ends with the best point so far.
+pub static INTERRUPT: AtomicBool = AtomicBool::new(false);
+
+/// Set by the commands that end gracefully on Ctrl-C (`run`, `study`); any other command is
+/// stopped at once.
+pub static GRACEFUL: AtomicBool = AtomicBool::new(false);
+
+/// The checkpoint of a run in progress (or interrupted), in its directory.
+pub const CHECKPOINT: &str = "checkpoint.log";
+
+/// Every file a run writes, `result.json` first: a directory with `result.json` holds a
+/// complete run, and a new run removes the files of an earlier one before it starts.
+const OUTPUT_FILES: &[&str] = &[
+    "result.json",
+    "best.csv",
+    "initial.csv",
+    "direct.csv",
+    "scenario.resolved.toml",
+    "joint_paths.svg",
+    "cost_per_step.svg",
+    "cooling_curve.svg",
+    "evaluations_per_step.svg",
+    CHECKPOINT,
+];
 
 struct Silent;
 impl Observer for Silent {}
@@ -33,12 +65,30 @@ impl Observer for Silent {}
 /// resolved scenario and the plots; returns the result and the output directory.
 pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, PathBuf), HexoptError> {
     let dir = super::output_dir(command.out.as_deref(), scenario)?;
+    GRACEFUL.store(true, Ordering::Relaxed);
+    let checkpoint = dir.join(CHECKPOINT);
+    let mut log = if command.resume {
+        EvaluationLog::resume(&checkpoint)?
+    } else {
+        for file in OUTPUT_FILES {
+            let path = dir.join(file);
+            if path.exists() {
+                std::fs::remove_file(&path).map_err(|e| HexoptError::io(&path, e))?;
+            }
+        }
+        // The scenario as this run will use it, first: a resumed run reads it back.
+        let seed = command.seed.unwrap_or(scenario.file.seed);
+        let budget = command.budget.unwrap_or(scenario.file.budget);
+        write_text(&dir.join("scenario.resolved.toml"), &scenario.resolved_toml_for_run(seed, budget)?)?;
+        EvaluationLog::create(&checkpoint)?
+    };
     let options = RunOptions { seed: command.seed, budget: command.budget };
     let show_progress = !command.quiet && std::io::stderr().is_terminal();
+    let control = RunControl { stop: Some(&INTERRUPT), log: Some(&mut log) };
     let output = if show_progress {
-        optimize(scenario, options, &mut ProgressObserver::new(scenario.name()))?
+        optimize_with(scenario, options, &mut ProgressObserver::new(scenario.name()), control)?
     } else {
-        optimize(scenario, options, &mut Silent)?
+        optimize_with(scenario, options, &mut Silent, control)?
     };
     let mut result = output.result;
     if let Some(resolution) = command.bound {
@@ -50,6 +100,11 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
         });
     }
     write_outputs(scenario, &result, &output.rollouts, &dir)?;
+    // Complete: the checkpoint is kept only for an interrupted run, to resume it.
+    if result.termination != Termination::Interrupted {
+        drop(log);
+        std::fs::remove_file(&checkpoint).map_err(|e| HexoptError::io(&checkpoint, e))?;
+    }
     if !command.quiet {
         print_summary(&result, &dir);
     }
@@ -62,11 +117,6 @@ fn write_outputs(
     rollouts: &[(&str, Result<Rollout, String>)],
     dir: &Path,
 ) -> Result<(), HexoptError> {
-    let json = serde_json::to_string_pretty(result)
-        .map_err(|e| HexoptError::Output { what: "result.json".into(), message: e.to_string() })?;
-    write_text(&dir.join("result.json"), &json)?;
-    write_text(&dir.join("scenario.resolved.toml"), &scenario.resolved_toml_for_run(result.seed, result.budget)?)?;
-
     let kind = scenario.actuator.command_kind;
     let joints = scenario.joints();
     let mut simulated: Vec<(&str, &Rollout)> = Vec::new();
@@ -92,7 +142,10 @@ fn write_outputs(
         .collect();
     plot_joint_paths(&dir.join("joint_paths.svg"), joints, &motions)?;
     plot_history(&result.history, dir)?;
-    Ok(())
+    // Last: result.json marks the directory complete.
+    let json = serde_json::to_string_pretty(result)
+        .map_err(|e| HexoptError::Output { what: "result.json".into(), message: e.to_string() })?;
+    write_text(&dir.join("result.json"), &json)
 }
 
 fn print_summary(result: &RunResult, dir: &Path) {
@@ -132,5 +185,8 @@ fn print_summary(result: &RunResult, dir: &Path) {
         "  {} evaluations in {:.2} s ({:?}); {} failed",
         result.evaluations, result.wall_s, result.termination, result.failed_evaluations
     );
+    if result.termination == Termination::Interrupted {
+        println!("  interrupted: these are the best results so far; `hexopt run --resume {}` continues", dir.display());
+    }
     println!("  results in {}", dir.display());
 }

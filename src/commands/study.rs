@@ -3,11 +3,13 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use hexopt_core::optimize::History;
-use hexopt_core::results::{RunOptions, optimize, write_text};
+use hexopt_core::results::{RunControl, RunOptions, optimize_with, write_text};
 use hexopt_core::scenario::Override;
+use hexopt_core::traits::Termination;
 use hexopt_core::{HexoptError, Scenario};
 use serde::Serialize;
 
@@ -115,15 +117,23 @@ pub fn knot_study(
     let key = count_key(&base)?;
     let dir = study.out.clone().unwrap_or_else(|| Path::new("results").join(base.name()).join("knot_study"));
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
+    super::GRACEFUL.store(true, Ordering::Relaxed);
     let mut rows = Vec::new();
+    let mut interrupted = false;
     for knots in study.from..=study.to {
         let mut overrides = study.overrides.clone();
         overrides.push(Override { key: format!("search.{key}"), value: toml::Value::Integer(knots as i64) });
         let scenario = crate::load_scenario_with(&study.scenario, &overrides)?;
         let clock = Instant::now();
-        let output =
-            optimize(&scenario, RunOptions { seed: study.seed, budget: study.budget }, &mut History::default())?;
+        let options = RunOptions { seed: study.seed, budget: study.budget };
+        let control = RunControl { stop: Some(&super::INTERRUPT), log: None };
+        let output = optimize_with(&scenario, options, &mut History::default(), control)?;
         let r = output.result;
+        if r.termination == Termination::Interrupted {
+            // Ctrl-C: the rows finished so far make a complete, smaller study.
+            interrupted = true;
+            break;
+        }
         let row = StudyRow {
             knots,
             dimension: r.coordinates.len(),
@@ -155,6 +165,7 @@ pub fn knot_study(
         "rows": rows,
         "time_power_law": law,
         "evaluations_power_law": evaluations_law,
+        "interrupted": interrupted,
     });
     write_text(&dir.join("knot_study.json"), &serde_json::to_string_pretty(&json).unwrap_or_default())?;
     plot_knot_study(&rows, law, &dir)?;

@@ -6,14 +6,20 @@ use std::path::Path;
 use hexopt_core::{HexoptError, Joint, Rollout};
 use plotters::prelude::*;
 
-use super::chart::{Panel, Series, Style, draw_panel, plot_error, register_font};
+use super::chart::{Panel, Series, Style, draw_panel, write_svg};
 
 /// Writes `path` for a rollout whose commands are spools and whose model reports actuator
 /// displacements; the swing's displacement (a motor angle) is left out of the length panel.
 pub fn plot_actuators(path: &Path, joints: &[Joint], rollout: &Rollout) -> Result<(), HexoptError> {
-    register_font();
-    let root = SVGBackend::new(path, (1440, 420)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    write_svg(path, (1440, 420), |root| draw_actuators(root, path, joints, rollout))
+}
+
+fn draw_actuators(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    path: &Path,
+    joints: &[Joint],
+    rollout: &Rollout,
+) -> Result<(), HexoptError> {
     let areas = root.split_evenly((1, 3));
     let series = |flat: &[f64], scale: &dyn Fn(&Joint, f64) -> f64, skip_motor: bool| -> Vec<Series> {
         joints
@@ -49,5 +55,5 @@ pub fn plot_actuators(path: &Path, joints: &[Joint], rollout: &Rollout) -> Resul
             path,
         )?;
     }
-    root.present().map_err(|e| plot_error(path, e))
+    Ok(())
 }

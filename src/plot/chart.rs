@@ -156,11 +156,25 @@ pub fn draw_panel(
     Ok(())
 }
 
+/// Draws an SVG of `size` with `draw` and writes it to `path` atomically (the whole file or
+/// none of it).
+pub fn write_svg(
+    path: &std::path::Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, plotters::coord::Shift>) -> Result<(), HexoptError>,
+) -> Result<(), HexoptError> {
+    register_font();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+        draw(&root)?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    hexopt_core::results::write_text(path, &svg)
+}
+
 /// Writes a single-panel chart to `path`.
 pub fn single_chart(path: &std::path::Path, panel: &Panel<'_>, series: &[Series]) -> Result<(), HexoptError> {
-    register_font();
-    let root = SVGBackend::new(path, (720, 480)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-    draw_panel(&root, panel, series, path)?;
-    root.present().map_err(|e| plot_error(path, e))
+    write_svg(path, (720, 480), |root| draw_panel(root, panel, series, path))
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 use hexopt_core::{HexoptError, Joint, Rollout};
 use plotters::prelude::*;
 
-use super::chart::{Panel, Series, Style, draw_panel, plot_error, register_font};
+use super::chart::{Panel, Series, Style, draw_panel, write_svg};
 
 /// A motion to draw, with its legend label.
 pub struct Motion<'a> {
@@ -20,10 +20,17 @@ pub struct Motion<'a> {
 /// Writes `path`: one panel per joint (position against time) and, for two or more joints, a
 /// panel of the second joint against the first.
 pub fn plot_joint_paths(path: &Path, joints: &[Joint], motions: &[Motion<'_>]) -> Result<(), HexoptError> {
-    register_font();
     let panels = joints.len() + usize::from(joints.len() >= 2);
-    let root = SVGBackend::new(path, (480 * panels as u32, 420)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
+    write_svg(path, (480 * panels as u32, 420), |root| draw_joint_paths(root, path, joints, motions, panels))
+}
+
+fn draw_joint_paths(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    path: &Path,
+    joints: &[Joint],
+    motions: &[Motion<'_>],
+    panels: usize,
+) -> Result<(), HexoptError> {
     let areas = root.split_evenly((1, panels));
     let display = |j: usize, r: &Rollout| -> Vec<f64> { r.series(&r.q, j).map(|v| joints[j].to_display(v)).collect() };
     for (j, joint) in joints.iter().enumerate() {
@@ -63,5 +70,5 @@ pub fn plot_joint_paths(path: &Path, joints: &[Joint], motions: &[Motion<'_>]) -
             Panel { title: "joint space", x_label: &x_label, y_label: &y_label, log_y: false, legend_lower: true };
         draw_panel(&areas[joints.len()], &panel, &series, path)?;
     }
-    root.present().map_err(|e| plot_error(path, e))
+    Ok(())
 }

@@ -350,3 +350,56 @@ fn dynamics_and_draw_refuse_non_finite_values_and_poses_outside_the_joint_limits
         assert!(stderr.contains(names), "{command} {args:?}: {stderr}");
     }
 }
+
+#[test]
+fn an_interrupted_run_leaves_a_complete_result_and_resumes_to_the_uninterrupted_one() {
+    let scenario = scenarios_dir().join("two_joint_swing_spatial.toml");
+    let args = ["--seed", "2", "--budget", "8000", "--quiet"];
+    let whole = temp_dir("interrupt-whole");
+    assert!(hexopt().arg("run").arg(&scenario).args(args).arg("--out").arg(&whole).status().unwrap().success());
+    let expected = result_without_wall_clock(&whole);
+    for (i, delay_ms) in [30u64, 150, 400].into_iter().enumerate() {
+        let dir = temp_dir(&format!("interrupt-{i}"));
+        let mut child = hexopt()
+            .arg("run")
+            .arg(&scenario)
+            .args(args)
+            .arg("--out")
+            .arg(&dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+        let status = child.wait().unwrap();
+        // A complete, valid result directory, or none.
+        if dir.join("result.json").exists() {
+            let result = result_without_wall_clock(&dir);
+            for file in ["best.csv", "initial.csv", "direct.csv", "scenario.resolved.toml", "joint_paths.svg"] {
+                assert!(dir.join(file).metadata().unwrap().len() > 0, "after {delay_ms} ms: {file} missing");
+            }
+            if result["termination"] != "interrupted" {
+                assert!(status.success(), "it finished before the interrupt");
+                assert_eq!(result, expected);
+                continue;
+            }
+            assert_eq!(status.code(), Some(130), "after {delay_ms} ms");
+        }
+        let started = dir.join("scenario.resolved.toml").exists() && dir.join(hexopt::commands::CHECKPOINT).exists();
+        let out = hexopt().args(["run", "--quiet", "--resume"]).arg(&dir).output().unwrap();
+        if !started {
+            // Interrupted before the run had started: nothing to resume, and the error says which
+            // file is missing.
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                !out.status.success() && (stderr.contains("checkpoint") || stderr.contains("resolved")),
+                "{stderr}"
+            );
+            continue;
+        }
+        assert!(out.status.success(), "after {delay_ms} ms: {}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(result_without_wall_clock(&dir), expected, "after {delay_ms} ms");
+        assert!(!dir.join(hexopt::commands::CHECKPOINT).exists(), "a finished run keeps no checkpoint");
+    }
+}

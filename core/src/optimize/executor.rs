@@ -34,6 +34,9 @@ pub fn minimize(
     optimizer.start(problem, x0, rng);
     let mut steps = 0;
     let termination = loop {
+        if problem.interrupted() {
+            break Termination::Interrupted;
+        }
         if let Some(t) = optimizer.termination() {
             break t;
         }

@@ -1,9 +1,12 @@
 //! The problem wrapper: every evaluation goes through it, so it counts them, enforces the
 //! budget and remembers the best point ever seen (optimizers need not).
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 /// A cost function over the unit box with an evaluation budget.
 pub struct Problem<'a> {
     objective: &'a mut dyn FnMut(&[f64]) -> f64,
+    stop: Option<&'a AtomicBool>,
     dimension: usize,
     budget: usize,
     local_limit: Option<usize>,
@@ -17,6 +20,7 @@ impl<'a> Problem<'a> {
     pub fn new(objective: &'a mut dyn FnMut(&[f64]) -> f64, dimension: usize, budget: usize) -> Self {
         Problem {
             objective,
+            stop: None,
             dimension,
             budget,
             local_limit: None,
@@ -24,6 +28,18 @@ impl<'a> Problem<'a> {
             best_x: vec![0.5; dimension],
             best_f: f64::INFINITY,
         }
+    }
+
+    /// Stops the problem when `stop` is set (by a signal handler): from then on it evaluates
+    /// nothing more, as if the budget were spent, and the executor ends the run as interrupted.
+    pub fn with_stop(mut self, stop: &'a AtomicBool) -> Self {
+        self.stop = Some(stop);
+        self
+    }
+
+    /// True once the stop flag is set.
+    pub fn interrupted(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::Relaxed))
     }
 
     /// The number of coordinates.
@@ -37,7 +53,7 @@ impl<'a> Problem<'a> {
     /// whatever the optimizer asks for in the middle of its step.
     pub fn evaluate(&mut self, x: &[f64]) -> f64 {
         debug_assert_eq!(x.len(), self.dimension);
-        if self.budget_spent() {
+        if self.budget_spent() || self.interrupted() {
             return f64::INFINITY;
         }
         self.evaluations += 1;
@@ -69,7 +85,7 @@ impl<'a> Problem<'a> {
     /// True once the budget, or the local limit a wrapping optimizer set, is spent: an
     /// optimizer stops its step when it sees this.
     pub fn exhausted(&self) -> bool {
-        self.budget_spent() || self.local_limit.is_some_and(|limit| self.evaluations >= limit)
+        self.budget_spent() || self.interrupted() || self.local_limit.is_some_and(|limit| self.evaluations >= limit)
     }
 
     /// True once the whole budget is spent.

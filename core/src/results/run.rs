@@ -1,9 +1,11 @@
 //! One optimization of a scenario, from its initial point, and its `result.json` record.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::checkpoint::{EvaluationLog, Logged};
 use crate::error::HexoptError;
 use crate::evaluate::Evaluation;
 use crate::optimize::{History, Observer, Observers, Outcome, Problem, StepRecord, minimize};
@@ -80,11 +82,31 @@ pub struct RunOutput {
     pub rollouts: Vec<(&'static str, Result<Rollout, String>)>,
 }
 
+/// How a run is steered from outside it.
+#[derive(Default)]
+pub struct RunControl<'a> {
+    /// Set (by a Ctrl-C handler) to end the run early with the best point so far.
+    pub stop: Option<&'a AtomicBool>,
+    /// The checkpoint: replayed first where it has entries, then appended to.
+    pub log: Option<&'a mut EvaluationLog>,
+}
+
 /// Optimizes `scenario` from its initial point. `observer` sees every step (a progress bar).
 pub fn optimize(
     scenario: &Scenario,
     options: RunOptions,
     observer: &mut dyn Observer,
+) -> Result<RunOutput, HexoptError> {
+    optimize_with(scenario, options, observer, RunControl::default())
+}
+
+/// `optimize`, stoppable from outside and checkpointed to (and resumed from) an evaluation log.
+/// A resumed run ends with the result the uninterrupted run would have had.
+pub fn optimize_with(
+    scenario: &Scenario,
+    options: RunOptions,
+    observer: &mut dyn Observer,
+    control: RunControl<'_>,
 ) -> Result<RunOutput, HexoptError> {
     let seed = options.seed.unwrap_or(scenario.file.seed);
     let budget = options.budget.unwrap_or(scenario.file.budget);
@@ -94,13 +116,53 @@ pub fn optimize(
     let dimension = x0.len();
     let mut history = History::default();
     let clock = Instant::now();
+    let halt = AtomicBool::new(false);
+    let mut log = control.log;
+    let mut log_trouble: Option<HexoptError> = None;
     let outcome = {
-        let mut objective = |x: &[f64]| evaluator.cost(x);
-        let mut problem = Problem::new(&mut objective, dimension, budget);
+        let mut objective = |x: &[f64]| {
+            if control.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                halt.store(true, Ordering::Relaxed);
+            }
+            let Some(log) = log.as_deref_mut() else { return evaluator.cost(x) };
+            match log.next(x) {
+                Logged::Known(cost, failure) => {
+                    if let Some(reason) = failure {
+                        evaluator.note_failure(reason);
+                    }
+                    return cost;
+                }
+                Logged::Mismatch => {
+                    log_trouble.get_or_insert(HexoptError::Input(format!(
+                        "the checkpoint in {} belongs to another run: its evaluations differ from this scenario's",
+                        scenario.path.display()
+                    )));
+                    halt.store(true, Ordering::Relaxed);
+                    return f64::INFINITY;
+                }
+                Logged::New => {}
+            }
+            let failed_before = evaluator.failures().0;
+            let cost = evaluator.cost(x);
+            let failure =
+                (evaluator.failures().0 > failed_before).then(|| evaluator.failures().1.unwrap_or("").to_string());
+            if let Err(e) = log.record(x, cost, failure.as_deref()) {
+                log_trouble.get_or_insert(e);
+                halt.store(true, Ordering::Relaxed);
+            }
+            cost
+        };
+        let mut problem = Problem::new(&mut objective, dimension, budget).with_stop(&halt);
         let mut rng = rng::seeded(seed);
         let mut observers = Observers(vec![&mut history, observer]);
         minimize(optimizer.as_mut(), &mut problem, &x0, &mut rng, &mut observers)
     };
+    if let Some(log) = log {
+        log.flush()?;
+    }
+    if let Some(e) = log_trouble {
+        return Err(e);
+    }
     let wall_s = clock.elapsed().as_secs_f64();
     let (failed_evaluations, last_failure) = {
         let (n, last) = evaluator.failures();

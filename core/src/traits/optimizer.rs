@@ -20,6 +20,8 @@ pub enum Termination {
     Frozen,
     /// The evaluation budget is spent.
     BudgetExhausted,
+    /// The run was interrupted (Ctrl-C); the result is the best point so far.
+    Interrupted,
 }
 
 /// What one optimizer step did (one simplex iteration, one annealing temperature).
