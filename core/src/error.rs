@@ -51,6 +51,15 @@ impl BuildError {
         }
     }
 
+    /// Checks that a count lies in `[min, max]`.
+    pub fn check_count_range(key: &str, value: usize, min: usize, max: usize) -> Result<(), BuildError> {
+        if (min..=max).contains(&value) {
+            Ok(())
+        } else {
+            Err(BuildError::new(key, format!("must be an integer in [{min}, {max}], got {value}")))
+        }
+    }
+
     /// Checks that a count is at least `min`.
     pub fn check_count(key: &str, value: usize, min: usize) -> Result<(), BuildError> {
         if value >= min {

@@ -73,19 +73,22 @@ fn a_value_of_the_wrong_type_names_its_key() {
 #[test]
 fn out_of_range_values_name_the_key_and_the_allowed_range() {
     assert_mentions(&error_for("knots = 1", "knots = 0"), &["at `search.knots`", ">= 1", "got 0"]);
-    assert_mentions(&error_for("time_step = 0.01", "time_step = -0.01"), &["at `machine.time_step`", "> 0"]);
+    assert_mentions(
+        &error_for("time_step = 0.01", "time_step = -0.01"),
+        &["at `machine.time_step`", "[0.00001, 0.1]", "-0.01"],
+    );
     assert_mentions(
         &error_for(
             "[machine.actuator]\ntype = \"first_order_two_joint\"",
             "[machine.actuator]\ntype = \"first_order_two_joint\"\nstick_tau = -1.0",
         ),
-        &["at `machine.actuator.stick_tau`", "> 0", "-1"],
+        &["at `machine.actuator.stick_tau`", "[0.001, 100]", "-1"],
     );
     assert_mentions(
         &error_for("type = \"annealing\"", "type = \"annealing\"\naccept = 1.5"),
         &["at `optimizer.inner.accept`", "[0.000001, 0.999999]"],
     );
-    assert_mentions(&error_for("weight = 10.0", "weight = -10.0"), &["at `costs[1].weight`", ">= 0"]);
+    assert_mentions(&error_for("weight = 10.0", "weight = -10.0"), &["at `costs[1].weight`", "[0, 1000000]", "-10"]);
     assert_mentions(
         &error_for("horizon = 20.0", "horizon = 20.0\nvelocity_tolerance = 0.0"),
         &["at `task.velocity_tolerance`", "> 0"],
@@ -123,4 +126,38 @@ fn missing_sections_and_broken_syntax_are_reported() {
 fn a_missing_file_names_the_file() {
     let e = hexopt::load_scenario(Path::new("scenarios/does_not_exist.toml")).err().unwrap().to_string();
     assert!(e.contains("scenarios/does_not_exist.toml"), "{e}");
+    // Values that passed the old checks but make no sense.
+    assert_mentions(
+        &error_for("time_step = 0.01 ", "time_step = 100.0 "),
+        &["at `machine.time_step`", "[0.00001, 0.1]"],
+    );
+    assert_mentions(&error_for("weight = 10.0", "weight = 1e308"), &["at `costs[1].weight`"]);
+    assert_mentions(&error_for("runs = 4", "runs = 1000000000"), &["at `optimizer.runs`", "10000"]);
+}
+
+#[test]
+fn physically_meaningless_values_are_refused_naming_the_key() {
+    let scenarios = super::support::scenarios_dir();
+    let cases = [
+        ("excavator_swing_dump", "machine.linkage.payload_mass=1e9", "machine.linkage.payload_mass"),
+        (
+            "excavator_swing_dump",
+            "costs=[{ type = \"time\" }, { type = \"kinematic_limit\", ground_height = 1.8e19 }]",
+            "costs[1].ground_height",
+        ),
+        (
+            "two_joint_obstacle",
+            "costs=[{ type = \"time\" }, { type = \"obstacle\", margin = 1.8e19 }]",
+            "costs[1].margin",
+        ),
+        ("coupling_swing_stick", "machine.actuator.power.engine_power=1e30", "machine.actuator.power.engine_power"),
+    ];
+    for (name, set, key) in cases {
+        let overrides = [hexopt::core::scenario::Override::parse(set).unwrap()];
+        let e = hexopt::load_scenario_with(&scenarios.join(format!("{name}.toml")), &overrides)
+            .err()
+            .map(|e| e.to_string());
+        let e = e.unwrap_or_else(|| panic!("{name} with {set} was accepted"));
+        assert!(e.contains(&format!("at `{key}`")), "{set}: {e}");
+    }
 }

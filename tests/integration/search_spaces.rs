@@ -50,7 +50,7 @@ fn the_shot_program_replayed_through_the_simulator_takes_the_time_the_bound_repo
             "search={{ type = \"temporal\", steps = {steps}, step_length = {}, search_step_length = false }}",
             limit.achieved_interval_s
         ),
-        "task.velocity_tolerance=1e9".into(),
+        "task.velocity_tolerance=1000.0".into(),
         "task.settle_time=0.0".into(),
     ]
     .iter()

@@ -61,9 +61,11 @@ impl Scenario {
 
     fn from_file(file: ScenarioFile, path: &Path) -> Result<Scenario, BuildError> {
         check_name(&file.name)?;
-        BuildError::check_positive("machine.time_step", file.machine.time_step)?;
-        BuildError::check_count("budget", file.budget, 0)?;
-        BuildError::check_non_negative("failure_cost", file.failure_cost)?;
+        // The fastest dynamics of the shipped models (the toy's 0.2 s lag, hydraulic transients
+        // of milliseconds) need steps of at most 0.1 s; below 10 µs a rollout is all overhead.
+        BuildError::check_range("machine.time_step", file.machine.time_step, 1e-5, 0.1)?;
+        BuildError::check_count_range("budget", file.budget, 0, 100_000_000)?;
+        BuildError::check_range("failure_cost", file.failure_cost, 0.0, 1e9)?;
         let linkage: Arc<dyn LinkageModel> =
             Arc::from(file.machine.linkage.build().map_err(|e| e.within("machine.linkage"))?);
         let task = task_in_si(&file, linkage.as_ref())?;
@@ -219,7 +221,8 @@ fn build_costs(file: &ScenarioFile, ctx: &BuildContext<'_>) -> Result<CostFuncti
     let mut terms = Vec::with_capacity(file.costs.len());
     for (i, config) in file.costs.iter().enumerate() {
         let key = format!("costs[{i}]");
-        BuildError::check_non_negative(&format!("{key}.weight"), config.weight())?;
+        // A weight turns a term into cost units: beyond 10⁶ per unit it only overflows the sum.
+        BuildError::check_range(&format!("{key}.weight"), config.weight(), 0.0, 1e6)?;
         terms.push((config.weight(), config.build(ctx).map_err(|e| e.within(&key))?));
     }
     Ok(CostFunction::new(terms))
@@ -229,9 +232,12 @@ fn task_in_si(file: &ScenarioFile, linkage: &dyn LinkageModel) -> Result<Task, B
     let (joints, linkage_name) = (linkage.joints(), linkage.name());
     let t = &file.task;
     BuildError::check_positive("task.goal_tolerance", t.goal_tolerance)?;
+    BuildError::check_range("task.goal_tolerance", t.goal_tolerance, 0.0, 90.0)?;
     BuildError::check_positive("task.velocity_tolerance", t.velocity_tolerance)?;
-    BuildError::check_non_negative("task.settle_time", t.settle_time)?;
-    BuildError::check_positive("task.horizon", t.horizon)?;
+    BuildError::check_range("task.velocity_tolerance", t.velocity_tolerance, 0.0, 1000.0)?;
+    BuildError::check_range("task.settle_time", t.settle_time, 0.0, 60.0)?;
+    // A task is minutes at most, and spans at least ten simulation steps.
+    BuildError::check_range("task.horizon", t.horizon, 10.0 * file.machine.time_step, 3600.0)?;
     if t.horizon / file.machine.time_step > 1e7 {
         return Err(BuildError::new(
             "task.horizon",

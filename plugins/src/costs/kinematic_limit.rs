@@ -58,9 +58,8 @@ impl CostTermConfig for KinematicLimitConfig {
 
     fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
         if let Some(h) = self.ground_height {
-            if !h.is_finite() {
-                return Err(BuildError::new("ground_height", format!("must be a finite height in m, got {h}")));
-            }
+            // The ground is near the machine's base: within 100 m of it.
+            BuildError::check_range("ground_height", h, -100.0, 100.0)?;
         }
         Ok(Box::new(KinematicLimit { mode: self.mode, ground_height: self.ground_height }))
     }

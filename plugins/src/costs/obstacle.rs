@@ -58,7 +58,7 @@ impl CostTermConfig for ObstacleConfig {
     }
 
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
-        BuildError::check_non_negative("margin", self.margin)?;
+        BuildError::check_range("margin", self.margin, 0.0, 10.0)?;
         if ctx.task.obstacles.is_empty() {
             return Err(BuildError::new(
                 "type",

@@ -43,7 +43,7 @@ fn default_runs() -> usize {
 #[typetag::serde(name = "restarts")]
 impl OptimizerConfig for RestartsConfig {
     fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
-        BuildError::check_count("runs", self.runs, 1)?;
+        BuildError::check_count_range("runs", self.runs, 1, 10_000)?;
         let first = self.inner.build(dimension).map_err(|e| e.within("inner"))?;
         let mut inners = vec![first];
         for _ in 1..self.runs {

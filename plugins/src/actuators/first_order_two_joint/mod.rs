@@ -64,10 +64,11 @@ impl Default for FirstOrderTwoJointConfig {
 #[typetag::serde(name = "first_order_two_joint")]
 impl ActuatorConfig for FirstOrderTwoJointConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
-        BuildError::check_positive("swing_tau_stick_in", self.swing_tau_stick_in)?;
-        BuildError::check_positive("swing_tau_stick_out", self.swing_tau_stick_out)?;
-        BuildError::check_positive("stick_tau", self.stick_tau)?;
-        BuildError::check_positive("swing_speed_max", self.swing_speed_max)?;
+        // Time constants of 1 ms to 100 s, and a full-coupling swing speed up to 3600°/s.
+        BuildError::check_range("swing_tau_stick_in", self.swing_tau_stick_in, 1e-3, 100.0)?;
+        BuildError::check_range("swing_tau_stick_out", self.swing_tau_stick_out, 1e-3, 100.0)?;
+        BuildError::check_range("stick_tau", self.stick_tau, 1e-3, 100.0)?;
+        BuildError::check_range("swing_speed_max", self.swing_speed_max, 1e-3, 3600.0)?;
         if !(self.stick_tau_coupling.is_finite() && self.stick_tau_coupling.abs() < self.stick_tau) {
             return Err(BuildError::new(
                 "stick_tau_coupling",

@@ -301,6 +301,25 @@ impl Circuits {
         if fa.abs() < fb.abs() { a } else { b }
     }
 
+    /// The fastest each function can move, in circuit order (cylinders m/s, motors rad/s): its
+    /// return oil through the meter-out at full stroke with 1.5 times the main relief behind
+    /// it, in its faster direction. Beyond it the model has left its physical envelope.
+    pub fn speed_envelope(&self) -> Vec<f64> {
+        let p = 1.5 * self.power.relief;
+        self.pumps
+            .iter()
+            .flatten()
+            .map(|f| {
+                let k = self.oil.density / 2.0 / (self.oil.discharge * f.valve.meter_out).powi(2);
+                let flow = (p / k).sqrt();
+                match f.drive {
+                    Drive::Cylinder { cap, annulus } => flow / cap.min(annulus),
+                    Drive::Motor { displacement, .. } => flow / displacement,
+                }
+            })
+            .collect()
+    }
+
     /// The steady state for `inputs`, one per function, pump 1's first.
     pub fn steady_state(&self, inputs: &[FunctionInput]) -> SteadyState {
         let n1 = self.pumps[0].len();

@@ -100,6 +100,8 @@ pub struct DynamicHydraulic {
     dlength: Vec<f64>,
     last: SteadyState,
     actuator_power: f64,
+    /// The fastest each function can move (`Circuits::speed_envelope`).
+    envelope: Vec<f64>,
 }
 
 impl DynamicHydraulic {
@@ -109,6 +111,7 @@ impl DynamicHydraulic {
         let [stick, swing] = [circuits.pumps[1][0], circuits.pumps[1][1]];
         DynamicHydraulic {
             functions: [boom, bucket, stick, swing],
+            envelope: circuits.speed_envelope(),
             circuits,
             params,
             gear_ratio,
@@ -381,6 +384,7 @@ impl ActuatorModel for DynamicHydraulic {
             }
         }
         let (_, _, rates) = self.kinematics(input.linkage, input.commands, state);
+        super::model::check_envelope(&self.envelope, &self.dlength, &state.qd, state.t)?;
         let tau = self.torques(&[0.0; 4], &rates);
         self.actuator_power = (0..4).map(|j| tau[j] * state.qd[j]).sum();
         // Each actuator's own pair: cylinder force with cylinder length, motor torque with

@@ -101,23 +101,26 @@ impl ActuatorConfig for HydraulicConfig {
                 ),
             ));
         }
-        BuildError::check_positive("swing_gear_ratio", self.swing_gear_ratio)?;
+        // Ranges a real machine of any size can have: engines of 1 kW to 10 MW, pumps up to
+        // 6000 L/min, reliefs from 1 to 100 MPa, valves of up to a spool of 0.1 m and 0.01 m²
+        // openings, mineral oils and water glycols (500–2000 kg/m³).
+        BuildError::check_range("swing_gear_ratio", self.swing_gear_ratio, 10.0, 1000.0)?;
         let p = &self.power;
-        BuildError::check_positive("power.engine_power", p.engine_power)?;
+        BuildError::check_range("power.engine_power", p.engine_power, 1e3, 1e7)?;
         BuildError::check_range("power.efficiency", p.efficiency, 0.1, 1.0)?;
-        BuildError::check_positive("power.max_flow", p.max_flow)?;
+        BuildError::check_range("power.max_flow", p.max_flow, 1e-5, 0.1)?;
         BuildError::check_range("power.idle_fraction", p.idle_fraction, 0.0, 1.0)?;
-        BuildError::check_positive("power.relief", p.relief)?;
-        BuildError::check_positive("power.relief_override", p.relief_override)?;
+        BuildError::check_range("power.relief", p.relief, 1e6, 1e8)?;
+        BuildError::check_range("power.relief_override", p.relief_override, 1e4, 1e7)?;
         let v = &self.valve;
-        BuildError::check_positive("valve.stroke", v.stroke)?;
+        BuildError::check_range("valve.stroke", v.stroke, 1e-4, 0.1)?;
         BuildError::check_range("valve.dead_band", v.dead_band, 0.0, 0.9 * v.stroke)?;
-        BuildError::check_positive("valve.meter_in", v.meter_in)?;
-        BuildError::check_positive("valve.meter_out", v.meter_out)?;
-        BuildError::check_non_negative("valve.bypass", v.bypass)?;
-        BuildError::check_positive("oil.density", self.oil.density)?;
+        BuildError::check_range("valve.meter_in", v.meter_in, 1e-7, 0.01)?;
+        BuildError::check_range("valve.meter_out", v.meter_out, 1e-7, 0.01)?;
+        BuildError::check_range("valve.bypass", v.bypass, 0.0, 0.01)?;
+        BuildError::check_range("oil.density", self.oil.density, 500.0, 2000.0)?;
         BuildError::check_range("oil.discharge", self.oil.discharge, 0.1, 1.0)?;
-        BuildError::check_positive("oil.transition", self.oil.transition)?;
+        BuildError::check_range("oil.transition", self.oil.transition, 1.0, 1e6)?;
         let mut circuits = excavator_circuits();
         circuits.power = self.power;
         circuits.oil = self.oil;

@@ -24,6 +24,8 @@ pub struct Hydraulic {
     last: SteadyState,
     /// The steady states on either side of the swing speed's bracket (see `swing_speed`).
     bracket: [SteadyState; 2],
+    /// The fastest each function can move (`Circuits::speed_envelope`).
+    envelope: Vec<f64>,
     /// Mechanical power the actuators deliver to the linkage in the last step, W.
     actuator_power: f64,
 }
@@ -32,6 +34,7 @@ impl Hydraulic {
     /// A model of `circuits` for an excavator's four joints.
     pub fn new(circuits: Circuits, gear_ratio: f64, joints: &[Joint]) -> Self {
         Hydraulic {
+            envelope: circuits.speed_envelope(),
             circuits,
             gear_ratio,
             joints: joints.to_vec(),
@@ -201,6 +204,7 @@ impl ActuatorModel for Hydraulic {
             }
             state.q[j] = self.joints[j].clamp(state.q[j] + state.qd[j] * input.dt);
         }
+        check_envelope(&self.envelope, &self.dlength, &state.qd, state.t)?;
         // Displacements at the new state, so that each sample's force and displacement pair up
         // with its joint positions; the power is Σ F·ẋ = Σ τ·q̇ there.
         input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength);
@@ -230,6 +234,27 @@ fn with_inertia(out: &super::FunctionOutput, velocity: f64, mass: f64, dt: f64) 
         2.0 * b / (c + (c * c - 4.0 * r * b).sqrt())
     };
     direction * v
+}
+
+/// Fails when an actuator moves faster than its oil can pass (`envelope`, in circuit order),
+/// given each joint's ∂C/∂θ.
+pub(super) fn check_envelope(envelope: &[f64], dlength: &[f64], qd: &[f64], t: f64) -> Result<(), SimulationError> {
+    for (j, name) in ["swing motor", "boom cylinders", "stick cylinder", "bucket cylinder"].into_iter().enumerate() {
+        let speed = (dlength[j] * qd[j]).abs();
+        let limit = envelope[FUNCTION_OF_JOINT[j]];
+        if speed.is_nan() || speed > limit {
+            return Err(SimulationError::Diverged {
+                model: "hydraulic".into(),
+                t,
+                reason: format!(
+                    "the {name} moved at {speed:.3e} {}, beyond the {limit:.3} its meter-out can pass at 1.5 times the \
+                     main relief: the model has left its physical envelope",
+                    if j == 0 { "rad/s" } else { "m/s" }
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The extra channels both modes report.

@@ -267,3 +267,19 @@ fn the_swing_relief_takes_the_surplus_of_a_swing_starting_alone() {
         assert!(swing.flow > displacement * motor_speed, "more than the motor swallows");
     }
 }
+
+#[test]
+fn an_actuator_faster_than_its_oil_can_pass_is_a_failed_step_with_the_reason() {
+    let c = excavator_circuits();
+    let envelope = c.speed_envelope();
+    // The boom cylinders' ∂C/∂θ is about 0.84 m/rad; the swing's is the gear ratio.
+    let dlength = [106.0, 0.84, -0.94, 0.5];
+    let fine = [0.5, 0.3, -0.5, 1.0];
+    assert!(super::model::check_envelope(&envelope, &dlength, &fine, 1.0).is_ok(), "{envelope:?}");
+    let mut absurd = fine;
+    absurd[1] = 1.45e9f64.to_radians();
+    let e = super::model::check_envelope(&envelope, &dlength, &absurd, 2.5).unwrap_err().to_string();
+    assert!(e.contains("boom cylinders") && e.contains("physical envelope") && e.contains("2.5"), "{e}");
+    absurd[1] = f64::NAN;
+    assert!(super::model::check_envelope(&envelope, &dlength, &absurd, 2.5).is_err());
+}

@@ -78,16 +78,19 @@ impl ExcavatorConfig {
                 format!("must be [min, max] with min < max within 720 deg, got {:?}", self.swing_limits),
             ));
         }
+        // A 20–25 t machine's bucket is 0.5–1.5 t and its rated lift a few tonnes: 10 t is past
+        // anything the class carries.
         BuildError::check_positive("bucket_mass", self.bucket_mass)?;
+        BuildError::check_range("bucket_mass", self.bucket_mass, 0.0, 5000.0)?;
         BuildError::check_range("bucket_tip", self.bucket_tip, 0.3, 3.0)?;
-        BuildError::check_non_negative("payload_mass", self.payload_mass)?;
+        BuildError::check_range("payload_mass", self.payload_mass, 0.0, 10_000.0)?;
         if !self.payload_position.iter().all(|v| v.is_finite() && v.abs() < 3.0) {
             return Err(BuildError::new(
                 "payload_position",
                 format!("must be two numbers within 3 m of the pivot, got {:?}", self.payload_position),
             ));
         }
-        BuildError::check_positive("swing_gear_ratio", self.swing_gear_ratio)?;
+        BuildError::check_range("swing_gear_ratio", self.swing_gear_ratio, 10.0, 1000.0)?;
         let arm = parameters::arm(self);
         let (boom, stick, bucket) =
             (parameters::boom_cylinder(), parameters::stick_cylinder(), parameters::bucket_linkage());
