@@ -13,6 +13,8 @@ pub struct EvalOptions {
 }
 
 /// Reads vectors from `input` and writes one answer per line to `output`, flushed after each.
+/// Blank lines (and lines of only spaces) are skipped; a reader that stops listening (`head`)
+/// ends the loop quietly.
 pub fn eval(
     scenario: &Scenario,
     options: EvalOptions,
@@ -22,20 +24,27 @@ pub fn eval(
     let mut evaluator = scenario.evaluator()?;
     let dimension = evaluator.search().dimension();
     let stdout_error = |e: std::io::Error| HexoptError::io("(standard output)", e);
+    let closed = |e: &std::io::Error| e.kind() == std::io::ErrorKind::BrokenPipe;
     let mut count = 0;
     for (n, line) in input.lines().enumerate() {
         let line = line.map_err(|e| HexoptError::io("(standard input)", e))?;
+        if line.trim().is_empty() {
+            continue;
+        }
         let vector = super::parse_vector(&line, dimension)
             .map_err(|m| HexoptError::Input(format!("standard input, line {}: {m}", n + 1)))?;
-        if options.json {
+        let answer = if options.json {
             let evaluation = evaluator.evaluate(&vector);
             let text = serde_json::to_string(&evaluation)
                 .map_err(|e| HexoptError::Output { what: "an evaluation".into(), message: e.to_string() })?;
-            writeln!(output, "{text}").map_err(stdout_error)?;
+            text
         } else {
-            writeln!(output, "{}", evaluator.cost(&vector)).map_err(stdout_error)?;
+            evaluator.cost(&vector).to_string()
+        };
+        match writeln!(output, "{answer}").and_then(|()| output.flush()) {
+            Err(e) if closed(&e) => break,
+            result => result.map_err(stdout_error)?,
         }
-        output.flush().map_err(stdout_error)?;
         count += 1;
     }
     Ok(count)

@@ -35,11 +35,18 @@ fn output_dir(out: Option<&Path>, scenario: &Scenario) -> Result<PathBuf, Hexopt
 
 /// Parses one search vector: numbers separated by spaces or commas, each in [0, 1].
 pub fn parse_vector(text: &str, dimension: usize) -> Result<Vec<f64>, String> {
-    let values: Vec<f64> = text
-        .split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|s| !s.is_empty())
-        .map(|s| s.parse::<f64>().map_err(|_| format!("`{s}` is not a number")))
-        .collect::<Result<_, _>>()?;
+    // Commas separate values (spaces around them allowed); so do runs of spaces. An empty
+    // value between two commas is an error, not a value skipped.
+    let mut values = Vec::new();
+    for field in text.split(',') {
+        let parts: Vec<&str> = field.split_whitespace().collect();
+        if parts.is_empty() {
+            return Err(format!("`{}`: an empty value between commas", text.trim()));
+        }
+        for s in parts {
+            values.push(s.parse::<f64>().map_err(|_| format!("`{s}` is not a number"))?);
+        }
+    }
     if values.len() != dimension {
         return Err(format!("expected {dimension} numbers (the search space's dimension), got {}", values.len()));
     }

@@ -403,3 +403,75 @@ fn an_interrupted_run_leaves_a_complete_result_and_resumes_to_the_uninterrupted_
         assert!(!dir.join(hexopt::commands::CHECKPOINT).exists(), "a finished run keeps no checkpoint");
     }
 }
+
+#[test]
+fn messages_blame_the_right_place_in_a_user_s_words() {
+    let scenario = default_scenario();
+    let stderr = |args: &[&str]| {
+        let out = hexopt().args(args).output().unwrap();
+        assert!(!out.status.success(), "{args:?} was accepted");
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let path = scenario.to_str().unwrap();
+    let e = stderr(&["bound", path, "--resolution", "0"]);
+    assert!(e.contains("--resolution") && !e.contains("machine.actuator"), "{e}");
+    // An override's error shows no snippet of a file the user never wrote.
+    let e = stderr(&["validate", path, "--set", "nosuch.key=1"]);
+    assert!(e.contains("at `nosuch`") && !e.contains(" | "), "{e}");
+    // Serde's Rust type names are not the user's words.
+    for (set, key) in [("machine=3", "machine"), ("budget=-3", "budget")] {
+        let e = stderr(&["validate", path, "--set", set]);
+        assert!(e.contains(&format!("at `{key}`")), "{e}");
+        assert!(!e.contains("struct") && !e.contains("usize") && !e.contains("MachineSection"), "{e}");
+    }
+    // A misspelt key inside a plugin's table is not shown at the table's header.
+    let dir = temp_dir("inner-key");
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, std::fs::read_to_string(&scenario).unwrap().replacen("polish = true", "polsh = true", 1))
+        .unwrap();
+    let e = stderr(&["validate", file.to_str().unwrap()]);
+    assert!(e.contains("at `optimizer.inner.polsh`") && !e.contains("[optimizer]"), "{e}");
+}
+
+#[test]
+fn eval_skips_blank_lines_refuses_empty_values_and_stops_quietly_when_its_reader_does() {
+    let run = |input: &str| {
+        let mut child = hexopt()
+            .args(["eval", default_scenario().to_str().unwrap()])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+        child.wait_with_output().unwrap()
+    };
+    let out = run("0.13 0.0\n\n   \n0.13,0.0\n");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2);
+    let out = run(",,0.5,0.5\n");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("empty value"));
+    // A reader that closes early (`| head -1`): no error, no "Broken pipe".
+    let mut child = hexopt()
+        .args(["eval", default_scenario().to_str().unwrap()])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let mut first = [0u8; 4];
+    stdin.write_all(b"0.13 0.0\n").unwrap();
+    std::io::Read::read_exact(&mut stdout, &mut first).unwrap();
+    drop(stdout);
+    for _ in 0..200 {
+        if stdin.write_all(b"0.13 0.0\n").is_err() {
+            break;
+        }
+    }
+    drop(stdin);
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !stderr.contains("Broken pipe"), "{stderr}");
+}

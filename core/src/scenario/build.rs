@@ -41,12 +41,19 @@ impl Scenario {
     /// checks it.
     pub fn load_with(path: &Path, overrides: &[Override]) -> Result<Scenario, HexoptError> {
         let text = std::fs::read_to_string(path).map_err(|e| HexoptError::io(path, e))?;
-        Scenario::from_toml(&overrides::apply_all(&text, overrides, path)?, path)
+        if overrides.is_empty() {
+            return Scenario::from_toml(&text, path);
+        }
+        Scenario::parse_and_check(&overrides::apply_all(&text, overrides, path)?, path, true)
     }
 
     /// Parses and checks scenario `text`, reporting errors against `path`.
     pub fn from_toml(text: &str, path: &Path) -> Result<Scenario, HexoptError> {
-        let mut file = load::parse(text, path)?;
+        Scenario::parse_and_check(text, path, false)
+    }
+
+    fn parse_and_check(text: &str, path: &Path, overridden: bool) -> Result<Scenario, HexoptError> {
+        let mut file = load::parse(text, path, overridden)?;
         if file.name.is_empty() {
             // The file stem, with anything but letters, digits, `-` and `_` replaced.
             let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();

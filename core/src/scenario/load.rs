@@ -7,20 +7,25 @@ use super::ScenarioFile;
 use crate::error::HexoptError;
 use crate::registry::{self, PluginKind};
 
-/// Parses `text` (the contents of `file`).
-pub fn parse(text: &str, file: &Path) -> Result<ScenarioFile, HexoptError> {
+/// Parses `text` (the contents of `file`, with `--set` overrides applied when `overridden`).
+pub fn parse(text: &str, file: &Path, overridden: bool) -> Result<ScenarioFile, HexoptError> {
     let deserializer = toml::de::Deserializer::parse(text).map_err(|e| HexoptError::Scenario {
         file: file.to_path_buf(),
         key: "(file)".into(),
         message: format!("not valid TOML: {}", e.to_string().trim_end()),
     })?;
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
-        let key = e.path().to_string();
+        let path = e.path().to_string();
         let message = e.inner().to_string();
         // Inside a plugin's table typetag hides the path; find the key the message is about.
-        let key = text.parse::<toml::Table>().ok().and_then(|root| locate(&root, &key, &message)).unwrap_or(key);
+        let key =
+            text.parse::<toml::Table>().ok().and_then(|root| locate(&root, &path, &message)).unwrap_or(path.clone());
+        // The toml crate's snippet shows the text it parsed: not the user's file when overrides
+        // were applied, and the table's header rather than the key inside a plugin's table. The
+        // key path says where; keep serde's own words.
+        let message = if overridden || key != path { last_line(&message) } else { message };
         let key = if key == "." { "(top level)".to_string() } else { key };
-        let message = explain(&key, message);
+        let message = explain(&key, plain_types(&message));
         HexoptError::Scenario { file: file.to_path_buf(), key, message }
     })
 }
@@ -86,6 +91,33 @@ fn describe(value: &toml::Value) -> Option<String> {
         toml::Value::Boolean(b) => Some(format!("boolean `{b}`")),
         _ => None,
     }
+}
+
+/// The last line of a message (serde's words after the toml crate's snippet).
+fn last_line(message: &str) -> String {
+    message.trim_end().lines().last().unwrap_or_default().to_string()
+}
+
+/// Serde's Rust type names in a message, in the words of a scenario file.
+fn plain_types(message: &str) -> String {
+    let mut out = message.to_string();
+    for (rust, plain) in [
+        ("expected usize", "expected a whole number, 0 or more"),
+        ("expected u64", "expected a whole number, 0 or more"),
+        ("expected u32", "expected a whole number, 0 or more"),
+        ("expected i64", "expected a whole number"),
+        ("expected f64", "expected a number"),
+        ("expected a sequence", "expected an array"),
+        ("expected a map", "expected a table"),
+    ] {
+        out = out.replace(rust, plain);
+    }
+    // "expected struct MachineSection": a table.
+    while let Some(at) = out.find("expected struct ") {
+        let end = out[at + 16..].find(|c: char| !c.is_alphanumeric() && c != '_').map_or(out.len(), |e| at + 16 + e);
+        out.replace_range(at..end, "expected a table");
+    }
+    out
 }
 
 /// Adds what is allowed to a serde message where serde does not say it: the registered plugin
