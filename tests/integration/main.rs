@@ -4,6 +4,7 @@ mod book;
 mod cli;
 mod determinism;
 mod energy;
+mod fuzz;
 mod hydraulics;
 mod registry;
 mod scenario_errors;
