@@ -35,9 +35,8 @@ pub fn eval(
             .map_err(|m| HexoptError::Input(format!("standard input, line {}: {m}", n + 1)))?;
         let answer = if options.json {
             let evaluation = evaluator.evaluate(&vector);
-            let text = serde_json::to_string(&evaluation)
-                .map_err(|e| HexoptError::Output { what: "an evaluation".into(), message: e.to_string() })?;
-            text
+            serde_json::to_string(&evaluation)
+                .map_err(|e| HexoptError::Output { what: "an evaluation".into(), message: e.to_string() })?
         } else {
             evaluator.cost(&vector).to_string()
         };
