@@ -67,7 +67,10 @@ fn a_value_of_the_wrong_type_names_its_key() {
     assert_mentions(&e, &["at `optimizer.inner.polish`", "expected a boolean"]);
     assert_mentions(&error_for("seed = 1", "seed = -1"), &["at `seed`"]);
     assert_mentions(&error_for("knots = 1", "knots = 1.5"), &["at `search.knots`"]);
-    assert_mentions(&error_for("knots = 1", "knots = -1"), &["at `search.knots`", "expected usize"]);
+    assert_mentions(
+        &error_for("knots = 1", "knots = -1"),
+        &["at `search.knots`", "expected a whole number, 0 or more"],
+    );
 }
 
 #[test]

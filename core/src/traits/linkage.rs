@@ -101,6 +101,13 @@ pub trait LinkageModel: Send + Sync {
         false
     }
 
+    /// Each joint's actuator travel, where the actuator has ends: its displacement x = C(θ) fully
+    /// closed (a cylinder's pin-to-pin length, m) and its stroke, m; `None` for a motor that turns
+    /// without end. Empty for a linkage without actuator geometry.
+    fn actuator_travel(&self) -> Vec<Option<[f64; 2]>> {
+        Vec::new()
+    }
+
     /// Step #1 of the proposal's serial scheme: the actuator loads (cylinder forces, motor torques)
     /// for the current state, written into `out`. Returns `false` when the linkage has no
     /// dynamics, and then `out` is untouched.

@@ -16,13 +16,9 @@ use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, Command
 use nalgebra::DVector;
 
 use super::{Circuits, Drive, Function, JOINT_OF_FUNCTION, Oil, SteadyState};
-use crate::linkages::excavator::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
 
 /// Each function's pump, in circuit order (boom, bucket, stick, swing).
 const PUMP_OF_FUNCTION: [usize; 4] = [0, 0, 1, 1];
-
-/// Cylinder closed lengths and strokes in circuit order (boom, bucket, stick), m: the linkage's.
-const CYLINDERS: [[f64; 2]; 3] = [BOOM_STROKE, BUCKET_STROKE, STICK_STROKE];
 
 /// Constants of the dynamic mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,16 +98,22 @@ pub struct DynamicHydraulic {
     actuator_power: f64,
     /// The fastest each function can move (`Circuits::speed_envelope`).
     envelope: Vec<f64>,
+    /// Each cylinder's closed length and stroke in circuit order (boom, bucket, stick), m: the
+    /// linkage's actuator travel.
+    cylinders: [[f64; 2]; 3],
 }
 
 impl DynamicHydraulic {
-    /// A dynamic model of `circuits` for an excavator's four joints (two functions per pump).
-    pub fn new(circuits: Circuits, params: DynamicParameters, gear_ratio: f64) -> Self {
+    /// A dynamic model of `circuits` for an excavator's four joints (two functions per pump),
+    /// with the swing's gear ratio and each cylinder's closed length and stroke in circuit order
+    /// (boom, bucket, stick), m.
+    pub fn new(circuits: Circuits, params: DynamicParameters, gear_ratio: f64, cylinders: [[f64; 2]; 3]) -> Self {
         let [boom, bucket] = [circuits.pumps[0][0], circuits.pumps[0][1]];
         let [stick, swing] = [circuits.pumps[1][0], circuits.pumps[1][1]];
         DynamicHydraulic {
             functions: [boom, bucket, stick, swing],
             envelope: circuits.speed_envelope(),
+            cylinders,
             circuits,
             params,
             gear_ratio,
@@ -150,7 +152,7 @@ impl DynamicHydraulic {
         for (f, function) in self.functions.iter().enumerate() {
             let (a, b) = match function.drive {
                 Drive::Cylinder { cap, annulus } => {
-                    let stroke = CYLINDERS[f.min(2)][1];
+                    let stroke = self.cylinders[f.min(2)][1];
                     let x = x[f].clamp(0.0, stroke);
                     (cap * x, annulus * (stroke - x))
                 }
@@ -273,7 +275,7 @@ impl DynamicHydraulic {
             let [pa, pb] = self.chambers[f];
             tau[j] = match function.drive {
                 Drive::Cylinder { cap, annulus } => {
-                    let stroke = CYLINDERS[f.min(2)][1];
+                    let stroke = self.cylinders[f.min(2)][1];
                     let seal = self.params.coulomb
                         * (pa.abs() * cap + pb.abs() * annulus)
                         * (rates[f] / self.params.coulomb_speed).tanh();
@@ -304,7 +306,7 @@ impl DynamicHydraulic {
             let j = JOINT_OF_FUNCTION[f];
             spools[f] = commands[j] * self.dlength[j].signum();
             rates[f] = self.dlength[j] * state.qd[j];
-            x[f] = if f < 3 { self.length[j] - CYLINDERS[f][0] } else { 0.0 };
+            x[f] = if f < 3 { self.length[j] - self.cylinders[f][0] } else { 0.0 };
         }
         (spools, x, rates)
     }

@@ -24,7 +24,6 @@ register_plugin!(
     "Analytic hydraulics: engine, two power-limited pumps, open-centre valves, cylinders, swing motor",
     r#"type = "hydraulic"
 mode = "steady_state"      # "steady_state" (the proposal's learned tables' quantities) or "dynamic" (pressures as states)
-swing_gear_ratio = 106.0   # swing motor turns per swing turn (as the linkage's)
 
 [machine.actuator.power]
 engine_power = 125000.0    # W (CAT 325)
@@ -65,8 +64,6 @@ pub enum HydraulicMode {
 pub struct HydraulicConfig {
     /// Steady-state or dynamic.
     pub mode: HydraulicMode,
-    /// Swing motor turns per swing turn.
-    pub swing_gear_ratio: f64,
     /// Engine and pumps.
     pub power: PowerUnit,
     /// Every valve section.
@@ -79,7 +76,6 @@ impl Default for HydraulicConfig {
     fn default() -> Self {
         HydraulicConfig {
             mode: HydraulicMode::SteadyState,
-            swing_gear_ratio: 106.0,
             power: PowerUnit::default(),
             valve: ValveSection::default(),
             oil: Oil::default(),
@@ -104,7 +100,6 @@ impl ActuatorConfig for HydraulicConfig {
         // Ranges a real machine of any size can have: engines of 1 kW to 10 MW, pumps up to
         // 6000 L/min, reliefs from 1 to 100 MPa, valves of up to a spool of 0.1 m and 0.01 m²
         // openings, mineral oils and water glycols (500–2000 kg/m³).
-        BuildError::check_range("swing_gear_ratio", self.swing_gear_ratio, 10.0, 1000.0)?;
         let p = &self.power;
         BuildError::check_range("power.engine_power", p.engine_power, 1e3, 1e7)?;
         BuildError::check_range("power.efficiency", p.efficiency, 0.1, 1.0)?;
@@ -121,6 +116,24 @@ impl ActuatorConfig for HydraulicConfig {
         BuildError::check_range("oil.density", self.oil.density, 500.0, 2000.0)?;
         BuildError::check_range("oil.discharge", self.oil.discharge, 0.1, 1.0)?;
         BuildError::check_range("oil.transition", self.oil.transition, 1.0, 1e6)?;
+        // What the actuators need of the linkage comes through its actuator map: the swing's gear
+        // ratio is its ∂C/∂θ, the cylinders' strokes its actuator travel.
+        let (mut length, mut dlength) = (vec![0.0; 4], vec![0.0; 4]);
+        let travel = ctx.linkage.actuator_travel();
+        if !ctx.linkage.actuator_geometry(ctx.task.start.as_slice(), &mut length, &mut dlength) || travel.len() != 4 {
+            return Err(BuildError::new(
+                "type",
+                format!("the hydraulic model needs the actuator map and travel of linkage `{}`", ctx.linkage.name()),
+            ));
+        }
+        let gear_ratio = dlength[0];
+        let cylinder = |j: usize| -> Result<[f64; 2], BuildError> {
+            travel[j].ok_or_else(|| {
+                BuildError::new("type", format!("joint `{}` of the linkage has no cylinder travel", ctx.joints[j].name))
+            })
+        };
+        // Circuit order: boom, bucket, stick.
+        let cylinders = [cylinder(1)?, cylinder(3)?, cylinder(2)?];
         let mut circuits = excavator_circuits();
         circuits.power = self.power;
         circuits.oil = self.oil;
@@ -128,12 +141,12 @@ impl ActuatorConfig for HydraulicConfig {
             f.valve = self.valve;
         }
         if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
-            *displacement = 74.0e3 / self.swing_gear_ratio / 29.4e6;
+            *displacement = 74.0e3 / gear_ratio / 29.4e6;
         }
         Ok(match self.mode {
-            HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, self.swing_gear_ratio, ctx.joints)),
+            HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, gear_ratio, ctx.joints)),
             HydraulicMode::Dynamic => {
-                Box::new(DynamicHydraulic::new(circuits, DynamicParameters::default(), self.swing_gear_ratio))
+                Box::new(DynamicHydraulic::new(circuits, DynamicParameters::default(), gear_ratio, cylinders))
             }
         })
     }

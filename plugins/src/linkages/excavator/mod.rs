@@ -206,6 +206,11 @@ impl LinkageModel for Excavator {
         true
     }
 
+    /// The swing motor turns without end; the cylinders run from closed to fully out.
+    fn actuator_travel(&self) -> Vec<Option<[f64; 2]>> {
+        vec![None, Some(BOOM_STROKE), Some(STICK_STROKE), Some(BUCKET_STROKE)]
+    }
+
     /// Cylinder forces (N) and swing motor torque (N·m) that hold the current state with no
     /// joint acceleration: τ = V(q, q̇) + G(q), mapped through τ = f·∂C/∂θ.
     fn actuator_loads(&self, state: &MachineState, out: &mut [f64]) -> bool {
