@@ -141,7 +141,7 @@ fn a_blocked_boom_stalls_at_the_main_relief() {
 
 mod dynamic_mode {
     use super::super::{DynamicHydraulic, DynamicParameters, excavator_circuits};
-    use crate::linkages::excavator::ExcavatorConfig;
+    use crate::linkages::excavator::{BOOM_STROKE, BUCKET_STROKE, ExcavatorConfig, STICK_STROKE};
     use hexopt_core::MachineState;
     use hexopt_core::traits::{ActuatorModel, ActuatorStep, LinkageModel};
     use proptest::prelude::*;
@@ -159,7 +159,12 @@ mod dynamic_mode {
         mut check: impl FnMut(&DynamicHydraulic, &MachineState),
     ) -> MachineState {
         let linkage = ExcavatorConfig { payload_mass: payload, ..Default::default() }.excavator().unwrap();
-        let mut model = DynamicHydraulic::new(excavator_circuits(), DynamicParameters::default(), 106.0);
+        let mut model = DynamicHydraulic::new(
+            excavator_circuits(),
+            DynamicParameters::default(),
+            106.0,
+            [BOOM_STROKE, BUCKET_STROKE, STICK_STROKE],
+        );
         let q0 = [0.0, (-5f64).to_radians(), (-110f64).to_radians(), 10f64.to_radians()];
         let mut state = MachineState::at_rest(&q0);
         model.reset(&state);
@@ -203,7 +208,12 @@ mod dynamic_mode {
         let ((pumped, to_tank), taken) = last.unwrap();
         let kept: f64 = taken.iter().sum();
         let linkage = ExcavatorConfig::default().excavator().unwrap();
-        let model = DynamicHydraulic::new(excavator_circuits(), DynamicParameters::default(), 106.0);
+        let model = DynamicHydraulic::new(
+            excavator_circuits(),
+            DynamicParameters::default(),
+            106.0,
+            [BOOM_STROKE, BUCKET_STROKE, STICK_STROKE],
+        );
         let extension = |s: &MachineState| {
             let (mut l, mut d) = ([0.0; 4], [0.0; 4]);
             linkage.actuator_geometry(&s.q, &mut l, &mut d);
