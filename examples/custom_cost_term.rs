@@ -27,7 +27,7 @@ impl CostTermConfig for JointTravelConfig {
     }
 
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
-        let names: Vec<&str> = ctx.joints.iter().map(|j| j.name.as_str()).collect();
+        let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
         let index = names.iter().position(|n| *n == self.joint).ok_or_else(|| {
             BuildError::new("joint", format!("no joint `{}`; the linkage has {}", self.joint, names.join(", ")))
         })?;
@@ -47,7 +47,7 @@ impl CostTerm for JointTravel {
 
     /// Σ |Δq| along the rollout, in display units (degrees).
     fn evaluate(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
-        let joint = &ctx.joints[self.index];
+        let joint = &ctx.linkage.joints()[self.index];
         let q: Vec<f64> = rollout.series(&rollout.q, self.index).collect();
         q.windows(2).map(|w| joint.to_display((w[1] - w[0]).abs())).sum()
     }

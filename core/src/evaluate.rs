@@ -100,7 +100,7 @@ impl Evaluator {
     }
 
     fn cost_context(&self) -> CostContext<'_> {
-        CostContext { linkage: self.machine.linkage.as_ref(), joints: self.machine.linkage.joints(), task: &self.task }
+        CostContext { linkage: self.machine.linkage.as_ref(), task: &self.task }
     }
 
     /// The cost of search vector `v`: the fast path the optimizers call.

@@ -5,7 +5,7 @@
 use crate::error::SimulationError;
 use crate::model::{Collision, MachineState, Task, deepest_contact};
 use crate::simulate::{Machine, Rollout};
-use crate::traits::{ActuatorStep, CommandProgram};
+use crate::traits::{ActuatorOutput, ActuatorStep, CommandProgram};
 
 /// Runs rollouts, reusing its buffers: nothing is allocated per step once the buffers have
 /// grown to the longest rollout.
@@ -119,7 +119,8 @@ impl Simulator {
                 linkage: linkage.as_ref(),
                 dt: self.dt,
             };
-            machine.actuator.step(&input, &mut self.state, &mut self.force, &mut self.displacement)?;
+            let mut out = ActuatorOutput { force: &mut self.force, displacement: &mut self.displacement };
+            machine.actuator.step(&input, &mut self.state, &mut out)?;
             self.state.t = (k + 1) as f64 * self.dt;
             check_finite(&self.state, joints)?;
         }

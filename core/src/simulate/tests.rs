@@ -9,8 +9,8 @@ use crate::evaluate::{CostFunction, Evaluator};
 use crate::model::{Joint, JointKind, MachineState, Task};
 use crate::simulate::{GoalProgram, Machine, Simulator};
 use crate::traits::{
-    ActuatorModel, ActuatorStep, CommandKind, CommandProgram, Controller, CostContext, CostTerm, LinkageModel,
-    SearchSpace,
+    ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, CommandProgram, Controller, CostContext, CostTerm,
+    LinkageModel, SearchSpace,
 };
 
 struct Slider(Vec<Joint>);
@@ -47,8 +47,7 @@ impl ActuatorModel for ConstantSpeed {
         &mut self,
         input: &ActuatorStep<'_>,
         state: &mut MachineState,
-        _f: &mut [f64],
-        _d: &mut [f64],
+        _out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
         if self.speed.is_nan() {
             state.q[0] = f64::NAN;
@@ -137,8 +136,7 @@ impl ActuatorModel for Spring {
         &mut self,
         input: &ActuatorStep<'_>,
         state: &mut MachineState,
-        _f: &mut [f64],
-        _d: &mut [f64],
+        _out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
         let accel = self.omega.powi(2) * (input.commands[0] - state.q[0]) - 2.0 * self.zeta * self.omega * state.qd[0];
         state.qd[0] += accel * input.dt;

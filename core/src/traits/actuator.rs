@@ -41,6 +41,16 @@ pub struct ActuatorStep<'a> {
     pub dt: f64,
 }
 
+/// What one actuator step writes, per joint, where the model's `channels` say it reports them:
+/// each actuator's own force and displacement, paired (cylinder N with length m, motor N·m
+/// with angle rad).
+pub struct ActuatorOutput<'a> {
+    /// Actuator forces (N) or motor torques (N·m).
+    pub force: &'a mut [f64],
+    /// Actuator displacements (cylinder lengths, m, or motor angles, rad).
+    pub displacement: &'a mut [f64],
+}
+
 /// An actuator model. It may keep internal state (pressures) and may sub-step; `step` advances
 /// the machine state by `input.dt`.
 pub trait ActuatorModel: Send {
@@ -72,13 +82,13 @@ pub trait ActuatorModel: Send {
     /// Resets internal state for a new rollout starting at `state`.
     fn reset(&mut self, state: &MachineState);
 
-    /// Advances `state` by `input.dt`, writing forces and displacements where `channels` says so.
+    /// Advances `state` by `input.dt`, writing forces and displacements into `out` where
+    /// `channels` says so.
     fn step(
         &mut self,
         input: &ActuatorStep<'_>,
         state: &mut MachineState,
-        force: &mut [f64],
-        displacement: &mut [f64],
+        out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError>;
 }
 

@@ -2,16 +2,14 @@
 
 use super::BuildContext;
 use crate::error::BuildError;
-use crate::model::{Joint, Task};
+use crate::model::Task;
 use crate::simulate::Rollout;
 use crate::traits::LinkageModel;
 
 /// What a cost term may look at besides the rollout.
 pub struct CostContext<'a> {
-    /// The linkage (for link segments and kinematics).
+    /// The linkage (for its joint table, link segments and kinematics).
     pub linkage: &'a dyn LinkageModel,
-    /// The joint table.
-    pub joints: &'a [Joint],
     /// The task.
     pub task: &'a Task,
 }

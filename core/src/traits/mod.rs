@@ -11,7 +11,9 @@ mod linkage;
 mod optimizer;
 mod search;
 
-pub use actuator::{ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorStep, CommandKind, TimeOptimalLimit};
+pub use actuator::{
+    ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, TimeOptimalLimit,
+};
 pub use controller::{Controller, ControllerConfig};
 pub use cost::{CostContext, CostTerm, CostTermConfig};
 pub use linkage::{IkSolution, KinematicsError, LinkageConfig, LinkageDynamics, LinkageModel, TipAxis};

@@ -10,11 +10,9 @@ use crate::traits::{ActuatorChannels, CommandKind, LinkageModel};
 /// [`BuildContext::new`].
 #[non_exhaustive]
 pub struct BuildContext<'a> {
-    /// The linkage's joint table.
-    pub joints: &'a [Joint],
     /// The task, in SI units.
     pub task: &'a Task,
-    /// The linkage itself.
+    /// The linkage (and through it the joint table).
     pub linkage: &'a dyn LinkageModel,
     /// The actuator model's name and channels; `None` while the actuator itself is built.
     pub actuator: Option<&'a ActuatorInfo>,
@@ -29,7 +27,7 @@ impl<'a> BuildContext<'a> {
     /// The context for `linkage` and `task` of a scenario simulated at `time_step` (s) in
     /// `scenario_dir`, before the actuator model is built.
     pub fn new(linkage: &'a dyn LinkageModel, task: &'a Task, time_step: f64, scenario_dir: &'a Path) -> Self {
-        BuildContext { joints: linkage.joints(), task, linkage, actuator: None, time_step, scenario_dir }
+        BuildContext { task, linkage, actuator: None, time_step, scenario_dir }
     }
 
     /// The same context once the actuator model is known.

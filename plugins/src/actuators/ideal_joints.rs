@@ -6,7 +6,9 @@
 //! the `energy` term applies.
 
 use hexopt_core::error::SimulationError;
-use hexopt_core::traits::{ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorStep, BuildContext, CommandKind};
+use hexopt_core::traits::{
+    ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind,
+};
 use hexopt_core::{BuildError, Joint, MachineState};
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
@@ -41,27 +43,27 @@ impl Default for IdealJointsConfig {
 impl ActuatorConfig for IdealJointsConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
         BuildError::check_positive("gain", self.gain)?;
-        if self.max_speed.len() != ctx.joints.len() {
+        if self.max_speed.len() != ctx.linkage.joints().len() {
             return Err(BuildError::new(
                 "max_speed",
                 format!(
                     "has {} values but linkage `{}` has {} joints",
                     self.max_speed.len(),
                     ctx.linkage.name(),
-                    ctx.joints.len()
+                    ctx.linkage.joints().len()
                 ),
             ));
         }
         for (i, v) in self.max_speed.iter().enumerate() {
             BuildError::check_positive(&format!("max_speed[{i}]"), *v)?;
         }
-        let n = ctx.joints.len();
+        let n = ctx.linkage.joints().len();
         let (mut l, mut d) = (vec![0.0; n], vec![0.0; n]);
         let has_forces = ctx.linkage.actuator_geometry(&ctx.task.start, &mut l, &mut d)
             && ctx.linkage.dynamics(&ctx.task.start, &vec![0.0; n]).is_some();
         Ok(Box::new(IdealJoints {
-            joints: ctx.joints.to_vec(),
-            max_speed: self.max_speed.iter().zip(ctx.joints).map(|(v, j)| j.from_display(*v)).collect(),
+            joints: ctx.linkage.joints().to_vec(),
+            max_speed: self.max_speed.iter().zip(ctx.linkage.joints()).map(|(v, j)| j.from_display(*v)).collect(),
             gain: self.gain,
             has_forces,
             length: l,
@@ -104,8 +106,7 @@ impl ActuatorModel for IdealJoints {
         &mut self,
         input: &ActuatorStep<'_>,
         state: &mut MachineState,
-        force: &mut [f64],
-        displacement: &mut [f64],
+        out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
         for (j, joint) in self.joints.iter().enumerate() {
             let target = joint.clamp(input.commands[j]);
@@ -129,8 +130,8 @@ impl ActuatorModel for IdealJoints {
             let tau = dynamics.mass * qdd + dynamics.bias;
             input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength);
             for j in 0..tau.len() {
-                force[j] = tau[j] / self.dlength[j];
-                displacement[j] = self.length[j];
+                out.force[j] = tau[j] / self.dlength[j];
+                out.displacement[j] = self.length[j];
             }
         }
         self.previous_qd.copy_from_slice(&state.qd);

@@ -37,10 +37,10 @@ impl Default for SpoolPConfig {
 #[typetag::serde(name = "spool_p")]
 impl ControllerConfig for SpoolPConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
-        if self.gain.len() != ctx.joints.len() {
+        if self.gain.len() != ctx.linkage.joints().len() {
             return Err(BuildError::new(
                 "gain",
-                format!("has {} values but the linkage has {} joints", self.gain.len(), ctx.joints.len()),
+                format!("has {} values but the linkage has {} joints", self.gain.len(), ctx.linkage.joints().len()),
             ));
         }
         for (i, g) in self.gain.iter().enumerate() {
@@ -48,7 +48,7 @@ impl ControllerConfig for SpoolPConfig {
         }
         BuildError::check_positive("stroke", self.stroke)?;
         // mm per display unit → m per SI unit.
-        let gain = self.gain.iter().zip(ctx.joints).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect();
+        let gain = self.gain.iter().zip(ctx.linkage.joints()).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect();
         Ok(Box::new(SpoolP { gain, stroke: self.stroke * 1e-3 }))
     }
 }

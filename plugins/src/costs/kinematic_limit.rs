@@ -74,11 +74,11 @@ pub struct KinematicLimit {
 impl KinematicLimit {
     /// The deepest violation along the rollout (0 when none).
     pub fn deepest_violation(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
-        let n = ctx.joints.len();
+        let n = ctx.linkage.joints().len();
         let mut worst: f64 = 0.0;
         for series in [&rollout.q, &rollout.target] {
             for (i, &v) in series.iter().enumerate() {
-                let joint = &ctx.joints[i % n];
+                let joint = &ctx.linkage.joints()[i % n];
                 let outside = (joint.min - v).max(v - joint.max).max(0.0);
                 worst = worst.max(joint.to_display(outside));
             }

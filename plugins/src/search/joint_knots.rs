@@ -53,7 +53,7 @@ impl SearchSpaceConfig for JointKnotsConfig {
         }
         Ok(Box::new(JointKnots {
             knots: self.knots,
-            joints: ctx.joints.to_vec(),
+            joints: ctx.linkage.joints().to_vec(),
             tolerance: self.knot_tolerance,
             tolerance_range: self.tolerance_range,
             start: ctx.task.start.clone(),
@@ -138,13 +138,6 @@ pub struct KnotProgram {
     /// `knots` rows of per-joint tolerances (SI).
     tolerance: Vec<f64>,
     next: Vec<usize>,
-}
-
-impl KnotProgram {
-    /// The index of the active knot of each joint (`knots` = the goal).
-    pub fn active_knots(&self) -> &[usize] {
-        &self.next
-    }
 }
 
 impl CommandProgram for KnotProgram {

@@ -66,7 +66,7 @@ impl SearchSpaceConfig for SpatialKnotsConfig {
         let mut space = SpatialKnots {
             config: self.clone(),
             axes,
-            joints: ctx.joints.to_vec(),
+            joints: ctx.linkage.joints().to_vec(),
             start: ctx.task.start.clone(),
             goal: ctx.task.goal.clone(),
             initial: Vec::new(),

@@ -66,7 +66,7 @@ impl SearchSpaceConfig for TemporalConfig {
         }
         Ok(Box::new(Temporal {
             config: self.clone(),
-            joints: ctx.joints.to_vec(),
+            joints: ctx.linkage.joints().to_vec(),
             start: ctx.task.start.clone(),
             goal: ctx.task.goal.clone(),
         }))

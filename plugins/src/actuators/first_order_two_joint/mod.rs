@@ -12,7 +12,9 @@
 //! time constants.
 
 use hexopt_core::error::SimulationError;
-use hexopt_core::traits::{ActuatorConfig, ActuatorModel, ActuatorStep, BuildContext, CommandKind, TimeOptimalLimit};
+use hexopt_core::traits::{
+    ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind, TimeOptimalLimit,
+};
 use hexopt_core::{BuildError, Joint, MachineState};
 use serde::{Deserialize, Serialize};
 
@@ -78,17 +80,17 @@ impl ActuatorConfig for FirstOrderTwoJointConfig {
                 ),
             ));
         }
-        if ctx.joints.len() != 2 {
+        if ctx.linkage.joints().len() != 2 {
             return Err(BuildError::new(
                 "type",
                 format!(
                     "the two-joint model needs a linkage with two joints (swing, stick); `{}` has {}",
                     ctx.linkage.name(),
-                    ctx.joints.len()
+                    ctx.linkage.joints().len()
                 ),
             ));
         }
-        Ok(Box::new(self.model(ctx.joints)))
+        Ok(Box::new(self.model(ctx.linkage.joints())))
     }
 
     fn time_optimal_limit(
@@ -98,7 +100,7 @@ impl ActuatorConfig for FirstOrderTwoJointConfig {
     ) -> Option<Result<TimeOptimalLimit, BuildError>> {
         Some(self.build(ctx).and_then(|_| {
             BuildError::check_range("resolution", resolution, 0.05, 10.0)?;
-            Ok(self.model(ctx.joints).time_optimal(ctx.task, resolution, ctx.time_step))
+            Ok(self.model(ctx.linkage.joints()).time_optimal(ctx.task, resolution, ctx.time_step))
         }))
     }
 }
@@ -161,8 +163,7 @@ impl ActuatorModel for FirstOrderTwoJoint {
         &mut self,
         input: &ActuatorStep<'_>,
         state: &mut MachineState,
-        _force: &mut [f64],
-        _displacement: &mut [f64],
+        _out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
         let swing_cmd = self.swing.clamp(input.commands[0]);
         let stick_cmd = self.stick.clamp(input.commands[1]);
@@ -210,7 +211,7 @@ mod tests {
         let (mut f, mut d) = ([0.0; 2], [0.0; 2]);
         for _ in 0..steps {
             let input = ActuatorStep { commands: &cmd, loads: None, linkage, dt };
-            actuator.step(&input, state, &mut f, &mut d).unwrap();
+            actuator.step(&input, state, &mut ActuatorOutput { force: &mut f, displacement: &mut d }).unwrap();
         }
     }
 

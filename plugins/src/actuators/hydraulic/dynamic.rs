@@ -12,7 +12,7 @@
 
 use hexopt_core::MachineState;
 use hexopt_core::error::SimulationError;
-use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind, LinkageModel};
+use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, LinkageModel};
 use nalgebra::DVector;
 
 use super::{Circuits, Drive, Function, JOINT_OF_FUNCTION, Oil, SteadyState};
@@ -313,29 +313,7 @@ impl DynamicHydraulic {
 }
 
 impl ActuatorModel for DynamicHydraulic {
-    fn name(&self) -> &str {
-        "hydraulic"
-    }
-
-    fn command_kind(&self) -> CommandKind {
-        CommandKind::Spool
-    }
-
-    fn channels(&self) -> ActuatorChannels {
-        ActuatorChannels { force: true, displacement: true, power: true }
-    }
-
-    fn extra_channels(&self) -> Vec<String> {
-        super::model::extra_channel_names()
-    }
-
-    fn extras(&self, out: &mut [f64]) {
-        super::model::write_extras(&self.last, self.actuator_power, out);
-    }
-
-    fn power(&self) -> f64 {
-        self.last.engine_power
-    }
+    hydraulic_reports!();
 
     /// Starts with the pump nodes at rest; the chambers are set at the first step to the
     /// pressures that hold the loads there (the oil trapped behind closed spools).
@@ -354,8 +332,7 @@ impl ActuatorModel for DynamicHydraulic {
         &mut self,
         input: &ActuatorStep<'_>,
         state: &mut MachineState,
-        force: &mut [f64],
-        displacement: &mut [f64],
+        out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
         let fail = |t: f64, reason: String| SimulationError::Diverged { model: "hydraulic".into(), t, reason };
         if !self.initialized {
@@ -391,10 +368,10 @@ impl ActuatorModel for DynamicHydraulic {
         self.actuator_power = (0..4).map(|j| tau[j] * state.qd[j]).sum();
         // Each actuator's own pair: cylinder force with cylinder length, motor torque with
         // motor angle.
-        for j in 0..4 {
-            force[j] = tau[j] / self.dlength[j];
-            displacement[j] = self.length[j];
+        for (j, torque) in tau.iter().enumerate() {
+            out.force[j] = torque / self.dlength[j];
         }
+        out.displacement.copy_from_slice(&self.length);
         Ok(())
     }
 }

@@ -4,6 +4,36 @@
 //! analytically at every step) or in dynamic mode (every pressure a state, sub-stepped with the
 //! linkage dynamics).
 
+/// The `ActuatorModel` methods both modes share: the same name, command and channels, reported
+/// from a `last: SteadyState` and an `actuator_power: f64` (W) field.
+macro_rules! hydraulic_reports {
+    () => {
+        fn name(&self) -> &str {
+            "hydraulic"
+        }
+
+        fn command_kind(&self) -> CommandKind {
+            CommandKind::Spool
+        }
+
+        fn channels(&self) -> ActuatorChannels {
+            ActuatorChannels { force: true, displacement: true, power: true }
+        }
+
+        fn extra_channels(&self) -> Vec<String> {
+            super::model::extra_channel_names()
+        }
+
+        fn extras(&self, out: &mut [f64]) {
+            super::model::write_extras(&self.last, self.actuator_power, out);
+        }
+
+        fn power(&self) -> f64 {
+            self.last.engine_power
+        }
+    };
+}
+
 pub mod circuit;
 pub mod components;
 pub mod dynamic;
@@ -86,7 +116,7 @@ impl Default for HydraulicConfig {
 #[typetag::serde(name = "hydraulic")]
 impl ActuatorConfig for HydraulicConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
-        let names: Vec<&str> = ctx.joints.iter().map(|j| j.name.as_str()).collect();
+        let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
         if names != ["swing", "boom", "stick", "bucket"] {
             return Err(BuildError::new(
                 "type",
@@ -129,7 +159,10 @@ impl ActuatorConfig for HydraulicConfig {
         let gear_ratio = dlength[0];
         let cylinder = |j: usize| -> Result<[f64; 2], BuildError> {
             travel[j].ok_or_else(|| {
-                BuildError::new("type", format!("joint `{}` of the linkage has no cylinder travel", ctx.joints[j].name))
+                BuildError::new(
+                    "type",
+                    format!("joint `{}` of the linkage has no cylinder travel", ctx.linkage.joints()[j].name),
+                )
             })
         };
         // Circuit order: boom, bucket, stick.
@@ -144,7 +177,7 @@ impl ActuatorConfig for HydraulicConfig {
             *displacement = 74.0e3 / gear_ratio / 29.4e6;
         }
         Ok(match self.mode {
-            HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, gear_ratio, ctx.joints)),
+            HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, gear_ratio, ctx.linkage.joints())),
             HydraulicMode::Dynamic => {
                 Box::new(DynamicHydraulic::new(circuits, DynamicParameters::default(), gear_ratio, cylinders))
             }

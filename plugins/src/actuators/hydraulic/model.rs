@@ -6,7 +6,7 @@
 //! its acceleration (proposal Sec 6.2.1).
 
 use hexopt_core::error::SimulationError;
-use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorStep, CommandKind};
+use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind};
 use hexopt_core::{Joint, MachineState};
 
 use super::{Circuits, FUNCTION_OF_JOINT, FunctionInput, SteadyState};
@@ -125,29 +125,7 @@ impl Hydraulic {
 }
 
 impl ActuatorModel for Hydraulic {
-    fn name(&self) -> &str {
-        "hydraulic"
-    }
-
-    fn command_kind(&self) -> CommandKind {
-        CommandKind::Spool
-    }
-
-    fn channels(&self) -> ActuatorChannels {
-        ActuatorChannels { force: true, displacement: true, power: true }
-    }
-
-    fn extra_channels(&self) -> Vec<String> {
-        extra_channel_names()
-    }
-
-    fn extras(&self, out: &mut [f64]) {
-        write_extras(&self.last, self.actuator_power, out);
-    }
-
-    fn power(&self) -> f64 {
-        self.last.engine_power
-    }
+    hydraulic_reports!();
 
     fn reset(&mut self, _state: &MachineState) {
         self.last = SteadyState::default();
@@ -160,8 +138,7 @@ impl ActuatorModel for Hydraulic {
         &mut self,
         input: &ActuatorStep<'_>,
         state: &mut MachineState,
-        force: &mut [f64],
-        displacement: &mut [f64],
+        out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
         let fail = |reason: String| SimulationError::Diverged { model: "hydraulic".into(), t: state.t, reason };
         if !input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength) {
@@ -187,7 +164,7 @@ impl ActuatorModel for Hydraulic {
         // which also gives every other function its flow at that speed.
         state.qd[0] = self.swing_speed(state.qd[0], dynamics.mass[(0, 0)], dynamics.bias[0], input.dt);
         for j in 0..4 {
-            let out = &self.last.functions[FUNCTION_OF_JOINT[j]];
+            let function = &self.last.functions[FUNCTION_OF_JOINT[j]];
             if j == 0 {
                 if (state.q[0] >= self.joints[0].max && state.qd[0] > 0.0)
                     || (state.q[0] <= self.joints[0].min && state.qd[0] < 0.0)
@@ -195,12 +172,12 @@ impl ActuatorModel for Hydraulic {
                     state.qd[0] = 0.0;
                 }
                 // The motor's own torque, paired with the motor angle.
-                force[0] = out.torque;
+                out.force[0] = function.torque;
             } else {
                 let mass = dynamics.mass[(j, j)] / (self.dlength[j] * self.dlength[j]);
-                let velocity = with_inertia(out, self.dlength[j] * state.qd[j], mass, input.dt);
+                let velocity = with_inertia(function, self.dlength[j] * state.qd[j], mass, input.dt);
                 state.qd[j] = velocity / self.dlength[j];
-                force[j] = loads[j];
+                out.force[j] = loads[j];
             }
             state.q[j] = self.joints[j].clamp(state.q[j] + state.qd[j] * input.dt);
         }
@@ -208,8 +185,8 @@ impl ActuatorModel for Hydraulic {
         // Displacements at the new state, so that each sample's force and displacement pair up
         // with its joint positions; the power is Σ F·ẋ = Σ τ·q̇ there.
         input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength);
-        displacement.copy_from_slice(&self.length);
-        self.actuator_power = (0..4).map(|j| force[j] * self.dlength[j] * state.qd[j]).sum();
+        out.displacement.copy_from_slice(&self.length);
+        self.actuator_power = (0..4).map(|j| out.force[j] * self.dlength[j] * state.qd[j]).sum();
         Ok(())
     }
 }

@@ -143,7 +143,7 @@ mod dynamic_mode {
     use super::super::{DynamicHydraulic, DynamicParameters, excavator_circuits};
     use crate::linkages::excavator::{BOOM_STROKE, BUCKET_STROKE, ExcavatorConfig, STICK_STROKE};
     use hexopt_core::MachineState;
-    use hexopt_core::traits::{ActuatorModel, ActuatorStep, LinkageModel};
+    use hexopt_core::traits::{ActuatorModel, ActuatorOutput, ActuatorStep, LinkageModel};
     use proptest::prelude::*;
 
     /// Runs the dynamic model for `steps` of 10 ms with joint-frame spool `commands` (m) from a
@@ -172,7 +172,7 @@ mod dynamic_mode {
         for k in 0..steps {
             linkage.actuator_loads(&state, &mut loads);
             let input = ActuatorStep { commands: &commands, loads: Some(&loads), linkage: &linkage, dt: 0.01 };
-            model.step(&input, &mut state, &mut f, &mut d).unwrap();
+            model.step(&input, &mut state, &mut ActuatorOutput { force: &mut f, displacement: &mut d }).unwrap();
             state.t = (k + 1) as f64 * 0.01;
             check(&model, &state);
         }
