@@ -147,6 +147,10 @@ enum Study {
         /// Output directory [default: results/<scenario name>/knot_study].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Continue the interrupted study (same arguments) from its checkpoint in the output
+        /// directory; the knot counts it finished are kept.
+        #[arg(long)]
+        resume: bool,
     },
 }
 
@@ -261,8 +265,8 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 return Err(format!("{failed} of {} scenario files are invalid", scenarios.len()));
             }
         }
-        Command::Study { study: Study::Knots { scenario, from, to, seed, budget, out } } => {
-            let study = KnotStudy { scenario, overrides: overrides.to_vec(), from, to, seed, budget, out };
+        Command::Study { study: Study::Knots { scenario, from, to, seed, budget, out, resume } } => {
+            let study = KnotStudy { scenario, overrides: overrides.to_vec(), from, to, seed, budget, out, resume };
             let (_, law, dir) = commands::knot_study(&study, |r| {
                 eprintln!(
                     "knots {:>3}: best {:.4} ({}), {} evaluations in {:.2} s",

@@ -15,7 +15,7 @@ pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};
 pub use run::{CHECKPOINT, GRACEFUL, INTERRUPT, RunCommand, run};
 pub use simulate::{SimulateCommand, simulate};
-pub use study::{KnotStudy, PowerLaw, StudyRow, knot_study};
+pub use study::{KnotStudy, PowerLaw, STUDY_CHECKPOINT, StudyRow, knot_study};
 pub use validate::validate;
 
 use std::path::{Path, PathBuf};

@@ -11,7 +11,7 @@ use hexopt_core::results::{RunControl, RunOptions, optimize_with, write_text};
 use hexopt_core::scenario::Override;
 use hexopt_core::traits::Termination;
 use hexopt_core::{HexoptError, Scenario};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::plot::plot_knot_study;
 
@@ -32,10 +32,40 @@ pub struct KnotStudy {
     pub budget: Option<usize>,
     /// Output directory (default `results/<scenario name>/knot_study`).
     pub out: Option<PathBuf>,
+    /// Continue an interrupted study in the output directory from its checkpoint.
+    pub resume: bool,
+}
+
+/// The study's checkpoint in its directory: its settings and the rows finished so far.
+pub const STUDY_CHECKPOINT: &str = "study_checkpoint.json";
+
+/// What a study checkpoint holds.
+#[derive(Debug, Serialize, Deserialize)]
+struct StudyCheckpoint {
+    /// The study's settings, as given: a resumed study must be the same one.
+    settings: String,
+    /// The rows finished so far.
+    rows: Vec<StudyRow>,
+}
+
+impl KnotStudy {
+    /// The settings a resumed study must share, in one line.
+    fn settings(&self) -> String {
+        let overrides: Vec<String> = self.overrides.iter().map(|o| format!("{}={}", o.key, o.value)).collect();
+        format!(
+            "{} [{}] knots {}..={} seed {:?} budget {:?}",
+            self.scenario.display(),
+            overrides.join(", "),
+            self.from,
+            self.to,
+            self.seed,
+            self.budget
+        )
+    }
 }
 
 /// One knot count's optimization.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StudyRow {
     /// Knots (or temporal steps).
     pub knots: usize,
@@ -118,9 +148,25 @@ pub fn knot_study(
     let dir = study.out.clone().unwrap_or_else(|| Path::new("results").join(base.name()).join("knot_study"));
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
     super::GRACEFUL.store(true, Ordering::Relaxed);
-    let mut rows = Vec::new();
+    let checkpoint = dir.join(STUDY_CHECKPOINT);
+    let mut rows = if study.resume {
+        let text = std::fs::read_to_string(&checkpoint).map_err(|e| HexoptError::io(&checkpoint, e))?;
+        let saved: StudyCheckpoint = serde_json::from_str(&text)
+            .map_err(|e| HexoptError::Input(format!("{}: not a study checkpoint: {e}", checkpoint.display())))?;
+        if saved.settings != study.settings() {
+            return Err(HexoptError::Input(format!(
+                "{}: the checkpoint is of another study ({}); resume it with the same scenario, --set, --from, --to, --seed and --budget",
+                checkpoint.display(),
+                saved.settings
+            )));
+        }
+        saved.rows
+    } else {
+        Vec::new()
+    };
     let mut interrupted = false;
-    for knots in study.from..=study.to {
+    let done: Vec<usize> = rows.iter().map(|r| r.knots).collect();
+    for knots in (study.from..=study.to).filter(|k| !done.contains(k)) {
         let mut overrides = study.overrides.clone();
         overrides.push(Override { key: format!("search.{key}"), value: toml::Value::Integer(knots as i64) });
         let scenario = crate::load_scenario_with(&study.scenario, &overrides)?;
@@ -146,6 +192,8 @@ pub fn knot_study(
         };
         progress(&row);
         rows.push(row);
+        let saved = StudyCheckpoint { settings: study.settings(), rows: rows.clone() };
+        write_text(&checkpoint, &serde_json::to_string(&saved).unwrap_or_default())?;
     }
     let law = PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.wall_s)).collect::<Vec<_>>());
     // Evaluations are the machine-independent measure of the same growth.
@@ -169,6 +217,10 @@ pub fn knot_study(
     });
     write_text(&dir.join("knot_study.json"), &serde_json::to_string_pretty(&json).unwrap_or_default())?;
     plot_knot_study(&rows, law, &dir)?;
+    // Complete: the checkpoint is kept only for an interrupted study, to resume it.
+    if !interrupted && checkpoint.exists() {
+        std::fs::remove_file(&checkpoint).map_err(|e| HexoptError::io(&checkpoint, e))?;
+    }
     Ok((rows, law, dir))
 }
 

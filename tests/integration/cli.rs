@@ -475,3 +475,53 @@ fn eval_skips_blank_lines_refuses_empty_values_and_stops_quietly_when_its_reader
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && !stderr.contains("Broken pipe"), "{stderr}");
 }
+
+/// knot_study.csv without its wall-clock column.
+fn study_rows(dir: &std::path::Path) -> Vec<String> {
+    let csv = std::fs::read_to_string(dir.join("knot_study.csv")).unwrap();
+    csv.lines()
+        .map(|l| l.split(',').enumerate().filter(|(i, _)| *i != 6).map(|(_, f)| f).collect::<Vec<_>>().join(","))
+        .collect()
+}
+
+#[test]
+fn an_interrupted_study_keeps_its_finished_rows_and_resumes_to_the_whole_study() {
+    let scenario = default_scenario();
+    let args = ["--from", "1", "--to", "4", "--seed", "1", "--budget", "2500"];
+    let whole = temp_dir("study-whole");
+    let status = hexopt().args(["study", "knots"]).arg(&scenario).args(args).arg("--out").arg(&whole).output().unwrap();
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let expected = study_rows(&whole);
+    assert_eq!(expected.len(), 5);
+    for (i, delay_ms) in [120u64, 400].into_iter().enumerate() {
+        let dir = temp_dir(&format!("study-cut-{i}"));
+        let mut child = hexopt()
+            .args(["study", "knots"])
+            .arg(&scenario)
+            .args(args)
+            .arg("--out")
+            .arg(&dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+        child.wait().unwrap();
+        if !dir.join(hexopt::commands::STUDY_CHECKPOINT).exists() {
+            continue; // interrupted before its first row, or after its last
+        }
+        let out = hexopt()
+            .args(["study", "knots"])
+            .arg(&scenario)
+            .args(args)
+            .arg("--out")
+            .arg(&dir)
+            .arg("--resume")
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "after {delay_ms} ms: {}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(study_rows(&dir), expected, "after {delay_ms} ms");
+        assert!(!dir.join(hexopt::commands::STUDY_CHECKPOINT).exists());
+    }
+}
