@@ -1,13 +1,20 @@
-//! The hydraulic model through whole simulations: the proposal's two coupling tests, in both modes.
+//! The hydraulic model through whole simulations: the proposal's two coupling tests, in both
+//! modes, and the shipped tasks settling under the joint servos.
 
 use hexopt::core::scenario::Override;
 
 use super::support::scenarios_dir;
 
-/// Simulates commanding the goal at once in `mode` and returns the samples as (t, q, qd).
+/// The proposal's tests command the joints at full lever: proportional spools that saturate until
+/// 2° from the target.
+const FULL_LEVER: &str = r#"machine.controller={ type = "spool_p", gain = [6.0, 6.0, 6.0, 6.0] }"#;
+
+/// Simulates commanding the goal at once at full lever in `mode` and returns the samples as
+/// (t, q, qd).
 fn direct(name: &str, mode: &str) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let path = scenarios_dir().join(format!("{name}.toml"));
-    let overrides = [Override::parse(&format!("machine.actuator.mode=\"{mode}\"")).unwrap()];
+    let overrides =
+        [Override::parse(&format!("machine.actuator.mode=\"{mode}\"")).unwrap(), Override::parse(FULL_LEVER).unwrap()];
     let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
     let mut evaluator = scenario.evaluator().unwrap();
     let r = evaluator.rollout(None).unwrap().clone();
@@ -70,7 +77,7 @@ fn swing_alone(mode: &str) -> Vec<(f64, f64, f64)> {
         format!("machine.actuator.mode=\"{mode}\""),
         "task.start=[-170.0, 20.0, -110.0, 60.0]".into(),
         "task.goal=[170.0, 20.0, -110.0, 60.0]".into(),
-        "machine.controller.gain=[60.0, 6.0, 6.0, 6.0]".into(),
+        r#"machine.controller={ type = "spool_p", gain = [60.0, 6.0, 6.0, 6.0] }"#.into(),
     ]
     .iter()
     .map(|s| Override::parse(s).unwrap())
@@ -136,4 +143,30 @@ fn an_overrunning_bucket_speeds_up_as_its_inertia_allows_in_both_modes_alike() {
     // No jump to the meter-out's steady speed on the first step.
     let first_step = qds[1][3].to_degrees();
     assert!(first_step < 30.0, "{first_step} °/s after one step");
+}
+
+#[test]
+fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_without_swing_overshoot() {
+    for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump"] {
+        for mode in ["steady_state", "dynamic"] {
+            let path = scenarios_dir().join(format!("{name}.toml"));
+            let overrides: Vec<Override> = [
+                r#"machine.actuator={ type = "hydraulic" }"#.to_string(),
+                format!("machine.actuator.mode=\"{mode}\""),
+                r#"machine.controller={ type = "joint_servo" }"#.to_string(),
+            ]
+            .iter()
+            .map(|s| Override::parse(s).unwrap())
+            .collect();
+            let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
+            let task = scenario.task.clone();
+            let mut evaluator = scenario.evaluator().unwrap();
+            let r = evaluator.rollout(None).unwrap().clone();
+            assert!(r.reached, "{name} {mode}: not settled");
+            // The swing never passes its goal by more than the goal tolerance.
+            let direction = (task.goal[0] - task.start[0]).signum();
+            let overshoot = (0..r.len()).map(|k| (r.q[k * r.joints] - task.goal[0]) * direction).fold(0.0, f64::max);
+            assert!(overshoot <= task.goal_tolerance[0], "{name} {mode}: the swing overshoots by {overshoot} rad");
+        }
+    }
 }

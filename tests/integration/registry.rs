@@ -13,6 +13,7 @@ const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::Actuator, "hydraulic"),
     (PluginKind::Controller, "position_target"),
     (PluginKind::Controller, "spool_p"),
+    (PluginKind::Controller, "joint_servo"),
     (PluginKind::SearchSpace, "joint_knots"),
     (PluginKind::SearchSpace, "spatial_knots"),
     (PluginKind::SearchSpace, "temporal"),

@@ -1,4 +1,5 @@
 //! `Controller` plugins.
 
+pub mod joint_servo;
 pub mod position_target;
 pub mod spool_p;

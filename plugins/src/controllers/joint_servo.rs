@@ -1,0 +1,206 @@
+//! `joint_servo`: the machine's joint position controllers in state-space form (proposal Fig. 20),
+//! each joint's spool from its position error and velocity. Each joint is steered to a desired
+//! velocity that the error allows: v* = sign(e)·min(k·|e|, √(2·a·|e|)), proportional near the
+//! target and, farther out, the speed from which the joint can still stop at the target at the
+//! deceleration a. The spool is g·(v* − q̇), inside the spool's stroke. So the swing is braked early
+//! enough that it stops at the target: its deceleration is that of the relief-limited braking
+//! torque over the largest swing inertia of the task's start and goal poses (with the payload),
+//! taken with a safety margin; a swing faster than v* gets the spool reversed, and the motor,
+//! driven against it, brakes at its relief.
+
+use hexopt_core::MachineState;
+use hexopt_core::error::BuildError;
+use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    Controller,
+    "joint_servo",
+    "Joint position controllers with velocity feedback; the swing braked to stop at its target",
+    r#"type = "joint_servo"
+position_gain = [1.5, 2.0, 2.0, 2.0]       # 1/s: desired speed per unit of error near the target
+velocity_gain = [2.0, 0.5, 0.3, 0.15]      # mm of spool per deg/s of speed error
+integral_gain = [0.0, 2.0, 2.0, 2.0]       # 1/s: how fast the spool integrates that term (holds a load the valve's open centre lets sag)
+deceleration = [0.0, 40.0, 60.0, 120.0]    # deg/s2 each joint can stop at; 0: from the swing's braking torque
+swing_brake_torque = 74000.0               # N m: the swing's relief-limited braking torque (CAT 320 sheet)
+brake_margin = 0.7                         # share of that deceleration the profile plans for
+stroke = 11.0                              # mm, full spool stroke
+"#
+);
+
+/// Configuration of the joint servos (display units: degrees for revolute joints).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct JointServoConfig {
+    /// Desired speed per unit of position error near the target, 1/s, per joint.
+    pub position_gain: Vec<f64>,
+    /// Spool per unit of speed error, mm per display unit per second, per joint.
+    pub velocity_gain: Vec<f64>,
+    /// Rate at which the spool integrates the speed-error term, 1/s, per joint: an open-centre
+    /// valve passes less pressure at part stroke, and a heavy boom near its target stalls
+    /// without it.
+    pub integral_gain: Vec<f64>,
+    /// The deceleration each joint plans to stop at, display units per s²; 0 for a joint whose
+    /// deceleration comes from `swing_brake_torque` and the linkage's inertia (the first).
+    pub deceleration: Vec<f64>,
+    /// The swing's braking torque, N·m.
+    pub swing_brake_torque: f64,
+    /// The share of the computed deceleration the profile plans for.
+    pub brake_margin: f64,
+    /// Full spool stroke, mm.
+    pub stroke: f64,
+}
+
+impl Default for JointServoConfig {
+    fn default() -> Self {
+        JointServoConfig {
+            position_gain: vec![1.5, 2.0, 2.0, 2.0],
+            velocity_gain: vec![2.0, 0.5, 0.3, 0.15],
+            integral_gain: vec![0.0, 2.0, 2.0, 2.0],
+            deceleration: vec![0.0, 40.0, 60.0, 120.0],
+            swing_brake_torque: 74_000.0,
+            brake_margin: 0.7,
+            stroke: 11.0,
+        }
+    }
+}
+
+#[typetag::serde(name = "joint_servo")]
+impl ControllerConfig for JointServoConfig {
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
+        let joints = ctx.linkage.joints();
+        for (key, values) in [
+            ("position_gain", &self.position_gain),
+            ("velocity_gain", &self.velocity_gain),
+            ("integral_gain", &self.integral_gain),
+            ("deceleration", &self.deceleration),
+        ] {
+            if values.len() != joints.len() {
+                return Err(BuildError::new(
+                    key,
+                    format!("has {} values but the linkage has {} joints", values.len(), joints.len()),
+                ));
+            }
+        }
+        for i in 0..joints.len() {
+            BuildError::check_range(&format!("position_gain[{i}]"), self.position_gain[i], 1e-3, 100.0)?;
+            BuildError::check_range(&format!("velocity_gain[{i}]"), self.velocity_gain[i], 1e-3, 1e3)?;
+            BuildError::check_range(&format!("integral_gain[{i}]"), self.integral_gain[i], 0.0, 100.0)?;
+            BuildError::check_range(&format!("deceleration[{i}]"), self.deceleration[i], 0.0, 1e5)?;
+        }
+        BuildError::check_range("swing_brake_torque", self.swing_brake_torque, 1.0, 1e8)?;
+        BuildError::check_range("brake_margin", self.brake_margin, 0.05, 1.0)?;
+        BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
+        let mut deceleration = Vec::with_capacity(joints.len());
+        for (i, joint) in joints.iter().enumerate() {
+            let a = if self.deceleration[i] > 0.0 {
+                joint.from_display(self.deceleration[i])
+            } else {
+                // From the braking torque over the largest inertia of the start and goal poses.
+                let inertia = [&ctx.task.start, &ctx.task.goal]
+                    .iter()
+                    .filter_map(|q| ctx.linkage.dynamics(q, &vec![0.0; q.len()]).map(|d| d.mass[(i, i)]))
+                    .fold(0.0, f64::max);
+                if inertia <= 0.0 {
+                    return Err(BuildError::new(
+                        format!("deceleration[{i}]"),
+                        format!(
+                            "0 asks for the deceleration from the braking torque, and linkage `{}` has no dynamics: give it",
+                            ctx.linkage.name()
+                        ),
+                    ));
+                }
+                self.swing_brake_torque / inertia
+            };
+            deceleration.push(self.brake_margin * a);
+        }
+        Ok(Box::new(JointServo {
+            position_gain: self.position_gain.clone(),
+            // mm per display unit per second → m per SI unit per second.
+            velocity_gain: self.velocity_gain.iter().zip(joints).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect(),
+            integral_gain: self.integral_gain.clone(),
+            integral: vec![0.0; joints.len()],
+            deceleration,
+            stroke: self.stroke * 1e-3,
+        }))
+    }
+}
+
+/// The joint servos at run time (SI).
+pub struct JointServo {
+    position_gain: Vec<f64>,
+    velocity_gain: Vec<f64>,
+    integral_gain: Vec<f64>,
+    /// Each joint's integrated spool, m (inside the stroke).
+    integral: Vec<f64>,
+    deceleration: Vec<f64>,
+    stroke: f64,
+}
+
+impl JointServo {
+    /// The desired velocity at position error `error` for joint `j`.
+    fn desired_velocity(&self, j: usize, error: f64) -> f64 {
+        let e = error.abs();
+        error.signum() * (self.position_gain[j] * e).min((2.0 * self.deceleration[j] * e).sqrt())
+    }
+}
+
+impl Controller for JointServo {
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::Spool
+    }
+
+    fn reset(&mut self) {
+        self.integral.iter_mut().for_each(|i| *i = 0.0);
+    }
+
+    fn command(&mut self, target: &[f64], state: &MachineState, dt: f64, out: &mut [f64]) {
+        for (j, o) in out.iter_mut().enumerate() {
+            let wanted = self.desired_velocity(j, target[j] - state.q[j]);
+            let proportional = self.velocity_gain[j] * (wanted - state.qd[j]);
+            // The integral stops where the spool saturates (no wind-up).
+            self.integral[j] =
+                (self.integral[j] + self.integral_gain[j] * proportional * dt).clamp(-self.stroke, self.stroke);
+            *o = (proportional + self.integral[j]).clamp(-self.stroke, self.stroke);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn servo() -> JointServo {
+        JointServo {
+            position_gain: vec![1.5],
+            velocity_gain: vec![0.1],
+            integral_gain: vec![0.0],
+            integral: vec![0.0],
+            deceleration: vec![0.25],
+            stroke: 0.011,
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn the_desired_speed_lets_the_joint_stop_at_the_target(error in -3.0f64..3.0) {
+            let s = servo();
+            let v = s.desired_velocity(0, error);
+            // Toward the target, and no faster than the speed it can stop from in that distance.
+            prop_assert!(v * error >= 0.0);
+            prop_assert!(v * v <= 2.0 * 0.25 * error.abs() + 1e-12);
+            prop_assert!(v.abs() <= 1.5 * error.abs() + 1e-12);
+        }
+
+        #[test]
+        fn a_joint_faster_than_it_can_stop_from_gets_the_spool_reversed(error in 0.01f64..3.0, excess in 0.01f64..1.0) {
+            let mut s = servo();
+            let speed = (2.0 * 0.25 * error).sqrt() + excess;
+            let mut out = [0.0];
+            let state = MachineState { t: 0.0, q: vec![0.0], qd: vec![speed] };
+            s.command(&[error], &state, 0.01, &mut out);
+            prop_assert!(out[0] < 0.0 && out[0] >= -0.011);
+        }
+    }
+}
