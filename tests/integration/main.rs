@@ -1,5 +1,7 @@
 //! hexopt's integration tests: one test crate, a module per area.
 
+#![allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
+
 mod book;
 mod cli;
 mod determinism;

@@ -112,6 +112,7 @@ impl<'a> Problem<'a> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
 mod tests {
     use super::*;
     use proptest::prelude::*;

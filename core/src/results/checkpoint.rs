@@ -126,6 +126,7 @@ fn parse(line: &str) -> Option<Entry> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
 mod tests {
     use super::*;
 

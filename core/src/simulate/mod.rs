@@ -11,4 +11,5 @@ pub use rollout::Rollout;
 pub use simulator::Simulator;
 
 #[cfg(test)]
+#[allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
 mod tests;

@@ -118,7 +118,8 @@ impl Hydraulic {
         }
         let w = 0.5 * (a + b);
         let needed = bias + mass * (w - speed) / dt;
-        let share = if ta == tb { 0.5 } else { ((needed - tb) / (ta - tb)).clamp(0.0, 1.0) };
+        let span = ta - tb;
+        let share = if span == 0.0 { 0.5 } else { ((needed - tb) / span).clamp(0.0, 1.0) };
         self.last.interpolate(&self.bracket[0], &self.bracket[1], share);
         w
     }

@@ -345,6 +345,7 @@ impl Optimizer for Annealing {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
 mod tests {
     use super::*;
     use crate::test_functions::{rastrigin_on_box, run};

@@ -28,6 +28,7 @@ pub fn propose(set: MoveSet, x: &[f64], radius: f64, rng: &mut Rng, out: &mut Ve
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
 mod tests {
     use super::*;
     use proptest::prelude::*;

@@ -28,6 +28,7 @@ pub fn standard_deviation(values: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
 mod tests {
     use super::*;
 
