@@ -51,6 +51,44 @@ pub struct ActuatorOutput<'a> {
     pub displacement: &'a mut [f64],
 }
 
+/// # Example
+///
+/// A minimal actuator model: each joint moves toward its position target at a fixed speed.
+///
+/// ```
+/// use hexopt_core::MachineState;
+/// use hexopt_core::error::SimulationError;
+/// use hexopt_core::traits::{ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind};
+///
+/// struct ConstantSpeed(f64);
+///
+/// impl ActuatorModel for ConstantSpeed {
+///     fn name(&self) -> &str {
+///         "constant_speed"
+///     }
+///     fn command_kind(&self) -> CommandKind {
+///         CommandKind::PositionTarget
+///     }
+///     fn reset(&mut self, _state: &MachineState) {}
+///     fn step(
+///         &mut self,
+///         input: &ActuatorStep<'_>,
+///         state: &mut MachineState,
+///         _out: &mut ActuatorOutput<'_>,
+///     ) -> Result<(), SimulationError> {
+///         for j in 0..state.q.len() {
+///             let step = (input.commands[j] - state.q[j]).clamp(-self.0 * input.dt, self.0 * input.dt);
+///             state.q[j] += step;
+///             state.qd[j] = step / input.dt;
+///         }
+///         Ok(())
+///     }
+/// }
+///
+/// let model = ConstantSpeed(1.0);
+/// assert!(!model.channels().force, "no forces unless it reports them");
+/// ```
+///
 /// An actuator model. It may keep internal state (pressures) and may sub-step; `step` advances
 /// the machine state by `input.dt`.
 pub trait ActuatorModel: Send {

@@ -6,6 +6,31 @@ use crate::error::BuildError;
 use crate::model::MachineState;
 
 /// A low-level controller.
+///
+/// # Example
+///
+/// The simplest controller passes the active targets on as position commands.
+///
+/// ```
+/// use hexopt_core::MachineState;
+/// use hexopt_core::traits::{CommandKind, Controller};
+///
+/// struct PassThrough;
+///
+/// impl Controller for PassThrough {
+///     fn command_kind(&self) -> CommandKind {
+///         CommandKind::PositionTarget
+///     }
+///     fn reset(&mut self) {}
+///     fn command(&mut self, target: &[f64], _state: &MachineState, _dt: f64, out: &mut [f64]) {
+///         out.copy_from_slice(target);
+///     }
+/// }
+///
+/// let mut out = [0.0; 2];
+/// PassThrough.command(&[0.5, 1.0], &MachineState::at_rest(&[0.0, 0.0]), 0.01, &mut out);
+/// assert_eq!(out, [0.5, 1.0]);
+/// ```
 pub trait Controller: Send {
     /// The kind of command it sends to the actuator model.
     fn command_kind(&self) -> CommandKind;

@@ -15,6 +15,27 @@ pub struct CostContext<'a> {
 }
 
 /// A cost term computed from a rollout.
+///
+/// # Example
+///
+/// A term that counts the samples a rollout took (its weight is applied by the cost function).
+///
+/// ```
+/// use hexopt_core::simulate::Rollout;
+/// use hexopt_core::traits::{CostContext, CostTerm};
+///
+/// struct Samples;
+///
+/// impl CostTerm for Samples {
+///     fn name(&self) -> &str {
+///         "samples"
+///     }
+///     fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
+///         rollout.len() as f64
+///     }
+/// }
+/// assert_eq!(Samples.name(), "samples");
+/// ```
 pub trait CostTerm: Send + Sync {
     /// The term's name, as it appears in `result.json` (`time`, `energy`).
     fn name(&self) -> &str;

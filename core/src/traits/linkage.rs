@@ -57,6 +57,38 @@ pub struct LinkageDynamics {
 }
 
 /// A machine's linkage. Frames: y up, the swing about y (the book's machine data).
+///
+/// # Example
+///
+/// A minimal linkage: one slider along x, its tip at the slider's position.
+///
+/// ```
+/// use hexopt_core::model::{Joint, JointKind};
+/// use hexopt_core::traits::LinkageModel;
+/// use nalgebra::Point3;
+///
+/// struct Slider(Vec<Joint>);
+///
+/// impl LinkageModel for Slider {
+///     fn name(&self) -> &str {
+///         "slider"
+///     }
+///     fn joints(&self) -> &[Joint] {
+///         &self.0
+///     }
+///     fn tip(&self, q: &[f64]) -> Point3<f64> {
+///         Point3::new(q[0], 0.0, 0.0)
+///     }
+///     fn link_points(&self, q: &[f64], out: &mut Vec<Point3<f64>>) {
+///         out.clear();
+///         out.extend([Point3::origin(), self.tip(q)]);
+///     }
+/// }
+///
+/// let slider = Slider(vec![Joint { name: "x".into(), kind: JointKind::Prismatic, min: 0.0, max: 2.0 }]);
+/// assert_eq!(slider.tip(&[1.5]).x, 1.5);
+/// assert!(slider.dynamics(&[1.5], &[0.0]).is_none(), "kinematics only unless it says otherwise");
+/// ```
 pub trait LinkageModel: Send + Sync {
     /// The plugin name, for messages.
     fn name(&self) -> &str;

@@ -40,6 +40,44 @@ pub struct StepReport {
 }
 
 /// A minimizer over `[0, 1]^d`.
+///
+/// # Example
+///
+/// Random search as a state machine: `start` evaluates the initial point, each `step` one random
+/// point; the executor owns the budget and the best point.
+///
+/// ```
+/// use hexopt_core::Rng;
+/// use hexopt_core::optimize::{History, Problem, minimize};
+/// use hexopt_core::rng;
+/// use hexopt_core::traits::{Optimizer, StepReport, Termination};
+/// use rand::RngExt;
+///
+/// struct RandomSearch;
+///
+/// impl Optimizer for RandomSearch {
+///     fn name(&self) -> &str {
+///         "random_search"
+///     }
+///     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], _rng: &mut Rng) {
+///         problem.evaluate(x0);
+///     }
+///     fn step(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> StepReport {
+///         let x: Vec<f64> = (0..problem.dimension()).map(|_| rng.random::<f64>()).collect();
+///         let current = problem.evaluate(&x);
+///         StepReport { temperature: None, current, best: problem.best().1, accepted: 1, run: 0 }
+///     }
+///     fn termination(&self) -> Option<Termination> {
+///         None
+///     }
+/// }
+///
+/// let mut f = |x: &[f64]| (x[0] - 0.3).powi(2);
+/// let mut problem = Problem::new(&mut f, 1, 200);
+/// let outcome = minimize(&mut RandomSearch, &mut problem, &[0.9], &mut rng::seeded(1), &mut History::default());
+/// assert_eq!(outcome.evaluations, 200);
+/// assert!(outcome.best_f < 0.01);
+/// ```
 pub trait Optimizer: Send {
     /// The plugin name, for results.
     fn name(&self) -> &str;

@@ -69,6 +69,38 @@ pub trait CommandProgram {
     }
 }
 
+/// # Example
+///
+/// A one-coordinate search space whose point is the goal of a one-joint machine, commanded at
+/// once.
+///
+/// ```
+/// use hexopt_core::error::SimulationError;
+/// use hexopt_core::simulate::GoalProgram;
+/// use hexopt_core::traits::{CommandProgram, LinkageModel, SearchSpace};
+///
+/// struct Goal;
+///
+/// impl SearchSpace for Goal {
+///     fn name(&self) -> &str {
+///         "goal"
+///     }
+///     fn dimension(&self) -> usize {
+///         1
+///     }
+///     fn coordinate_names(&self) -> Vec<String> {
+///         vec!["goal".into()]
+///     }
+///     fn initial_point(&self) -> Vec<f64> {
+///         vec![0.5]
+///     }
+///     fn decode(&self, v: &[f64], _linkage: &dyn LinkageModel) -> Result<Box<dyn CommandProgram>, SimulationError> {
+///         Ok(Box::new(GoalProgram::new(&[v[0]])))
+///     }
+/// }
+/// assert_eq!(Goal.initial_point().len(), Goal.dimension());
+/// ```
+///
 /// A search space over the unit box `[0, 1]^d`.
 pub trait SearchSpace: Send + Sync {
     /// The plugin name, for messages.
