@@ -67,6 +67,10 @@ enum Command {
         /// Command the goal at once instead.
         #[arg(long)]
         direct: bool,
+        /// Drive the machine open loop with a recorded spool sequence: a CSV with `t` (s) and
+        /// `<joint>_spool` (mm) columns, as a trajectory.csv has (replaces the controller).
+        #[arg(long, value_name = "FILE.csv", conflicts_with = "vector")]
+        commands: Option<PathBuf>,
         /// Output directory [default: results/<scenario name>].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -214,8 +218,22 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let stdout = std::io::stdout().lock();
             commands::eval(&scenario, EvalOptions { json }, stdin, stdout).map_err(text)?;
         }
-        Command::Simulate { scenario, vector, direct, out } => {
-            let scenario = load(&scenario)?;
+        Command::Simulate { scenario, vector, direct, commands: recorded, out } => {
+            let (scenario, direct) = match recorded {
+                Some(file) => {
+                    // The replay controller in place of the scenario's, with the file as given
+                    // on the command line (absolute, so it is not read relative to the scenario).
+                    let file = std::path::absolute(&file).map_err(|e| format!("--commands {}: {e}", file.display()))?;
+                    let controller = format!(
+                        "machine.controller={{ type = \"replay\", commands = {} }}",
+                        toml::Value::String(file.display().to_string())
+                    );
+                    let mut all = overrides.to_vec();
+                    all.push(Override::parse(&controller).map_err(text)?);
+                    (hexopt::load_scenario_with(&scenario, &all).map_err(text)?, true)
+                }
+                None => (load(&scenario)?, direct),
+            };
             let (evaluation, dir) =
                 commands::simulate(&scenario, &SimulateCommand { vector, direct, out }).map_err(text)?;
             let time = if evaluation.reached {

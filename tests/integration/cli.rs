@@ -525,3 +525,46 @@ fn an_interrupted_study_keeps_its_finished_rows_and_resumes_to_the_whole_study()
         assert!(!dir.join(hexopt::commands::STUDY_CHECKPOINT).exists());
     }
 }
+
+#[test]
+fn a_recorded_spool_sequence_replays_the_motion_it_was_recorded_from() {
+    let scenario = scenarios_dir().join("coupling_swing_stick.toml");
+    let (original, replayed) = (temp_dir("replay-orig"), temp_dir("replay-again"));
+    assert!(
+        hexopt().arg("simulate").arg(&scenario).arg("--direct").arg("--out").arg(&original).status().unwrap().success()
+    );
+    let out = hexopt()
+        .arg("simulate")
+        .arg(&scenario)
+        .arg("--commands")
+        .arg(original.join("trajectory.csv"))
+        .arg("--out")
+        .arg(&replayed)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = |dir: &std::path::Path| -> Vec<Vec<f64>> {
+        let text = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let columns: Vec<usize> =
+            ["swing", "boom", "stick", "bucket"].iter().map(|c| header.iter().position(|h| h == c).unwrap()).collect();
+        lines
+            .map(|l| {
+                let f: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+                columns.iter().map(|&c| f[c]).collect()
+            })
+            .collect()
+    };
+    let (a, b) = (rows(&original), rows(&replayed));
+    assert_eq!(a.len(), b.len());
+    // Open loop, from spools recorded to 10⁻⁴ mm: the same motion to within 10⁻³ °.
+    let worst = a.iter().zip(&b).flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (p - q).abs())).fold(0.0, f64::max);
+    assert!(worst < 1e-3, "{worst}°");
+    // A file without a joint's spool column is refused, naming the file and the column.
+    let broken = temp_dir("replay-broken").join("commands.csv");
+    std::fs::write(&broken, "t,swing_spool\n0,11\n").unwrap();
+    let out = hexopt().arg("simulate").arg(&scenario).arg("--commands").arg(&broken).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && stderr.contains("commands.csv") && stderr.contains("`boom_spool`"), "{stderr}");
+}

@@ -14,6 +14,7 @@ const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::Controller, "position_target"),
     (PluginKind::Controller, "spool_p"),
     (PluginKind::Controller, "joint_servo"),
+    (PluginKind::Controller, "replay"),
     (PluginKind::SearchSpace, "joint_knots"),
     (PluginKind::SearchSpace, "spatial_knots"),
     (PluginKind::SearchSpace, "temporal"),

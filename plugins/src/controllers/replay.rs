@@ -1,0 +1,171 @@
+//! `replay`: drives the machine open loop with a recorded spool sequence, as an operator at the
+//! joysticks did in the proposal's Test #3. The command file is a CSV in hexopt's trajectory
+//! columns: `t` (s) and `<joint>_spool` (mm) for every joint (other columns are ignored), so a
+//! rollout's own `trajectory.csv` replays as it is. Each row's spools are held until the next
+//! row's time; after the last row every spool is neutral (the levers released).
+
+use std::path::Path;
+
+use hexopt_core::MachineState;
+use hexopt_core::error::BuildError;
+use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
+use serde::{Deserialize, Serialize};
+
+register_plugin!(
+    Controller,
+    "replay",
+    "Replays a recorded spool sequence open loop (t and <joint>_spool columns, mm)",
+    r#"type = "replay"
+commands = "commands/swing_stick.csv"   # path, relative to the scenario file
+stroke = 11.0               # mm: recorded spools must lie within it
+"#
+);
+
+/// Configuration of the replay.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReplayConfig {
+    /// The command file, relative to the scenario file's folder (or absolute).
+    pub commands: String,
+    /// Full spool stroke, mm.
+    #[serde(default = "default_stroke")]
+    pub stroke: f64,
+}
+
+fn default_stroke() -> f64 {
+    11.0
+}
+
+#[typetag::serde(name = "replay")]
+impl ControllerConfig for ReplayConfig {
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
+        BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
+        let path = ctx.scenario_dir.join(&self.commands);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| BuildError::new("commands", format!("cannot read {}: {e}", path.display())))?;
+        let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
+        let (times, spools) = parse(&text, &names, self.stroke * 1e-3)
+            .map_err(|m| BuildError::new("commands", format!("{}: {m}", display(&path))))?;
+        Ok(Box::new(Replay { times, spools, joints: names.len(), next: 0 }))
+    }
+}
+
+fn display(path: &Path) -> String {
+    path.display().to_string()
+}
+
+/// The times (s) and spools (m, row-major) of a command file.
+fn parse(text: &str, joints: &[&str], stroke: f64) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or("the file is empty: it needs a header row")?;
+    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |name: &str| {
+        columns.iter().position(|c| *c == name).ok_or_else(|| {
+            format!("no `{name}` column; a command file has `t` and `<joint>_spool` (mm) for {}", joints.join(", "))
+        })
+    };
+    let t_column = find("t")?;
+    let spool_columns: Vec<usize> = joints.iter().map(|j| find(&format!("{j}_spool"))).collect::<Result<_, _>>()?;
+    let (mut times, mut spools) = (Vec::new(), Vec::new());
+    for (n, line) in lines {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let number = |c: usize| -> Result<f64, String> {
+            let field = fields
+                .get(c)
+                .ok_or_else(|| format!("line {}: has {} fields, the header {}", n + 1, fields.len(), columns.len()))?;
+            field
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("line {}: `{field}` is not a finite number", n + 1))
+        };
+        let t = number(t_column)?;
+        if t < 0.0 || times.last().is_some_and(|&last| t <= last) {
+            return Err(format!("line {}: t = {t} s: times must start at 0 or later and increase", n + 1));
+        }
+        times.push(t);
+        for (j, &c) in spool_columns.iter().enumerate() {
+            let spool = number(c)? * 1e-3;
+            if spool.abs() > stroke + 1e-12 {
+                return Err(format!(
+                    "line {}: {}_spool = {} mm is beyond the spool stroke, ±{} mm",
+                    n + 1,
+                    joints[j],
+                    spool * 1e3,
+                    stroke * 1e3
+                ));
+            }
+            spools.push(spool);
+        }
+    }
+    if times.is_empty() {
+        return Err("no command rows after the header".into());
+    }
+    Ok((times, spools))
+}
+
+/// The replay at run time.
+pub struct Replay {
+    times: Vec<f64>,
+    spools: Vec<f64>,
+    joints: usize,
+    /// The row in force at the last command.
+    next: usize,
+}
+
+impl Controller for Replay {
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::Spool
+    }
+
+    fn reset(&mut self) {
+        self.next = 0;
+    }
+
+    fn command(&mut self, _target: &[f64], state: &MachineState, _dt: f64, out: &mut [f64]) {
+        // The last row at or before t (a small tolerance for the steps' rounding).
+        while self.next + 1 < self.times.len() && self.times[self.next + 1] <= state.t + 1e-9 {
+            self.next += 1;
+        }
+        let last = *self.times.last().unwrap_or(&0.0);
+        let row = &self.spools[self.next * self.joints..(self.next + 1) * self.joints];
+        if state.t > last + 1e-9 || state.t + 1e-9 < self.times[0] {
+            out.iter_mut().for_each(|o| *o = 0.0);
+        } else {
+            out.copy_from_slice(row);
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp, reason = "the held spools are the recorded values exactly")]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_command_file_is_read_by_its_columns_and_checked() {
+        let text = "t,a_spool,b,b_spool\n0.0,1.0,9,-2.0\n0.5,11.0,9,0.0\n";
+        let (t, s) = parse(text, &["a", "b"], 0.011).unwrap();
+        assert_eq!(t, [0.0, 0.5]);
+        assert!((s[0] - 0.001).abs() < 1e-15 && (s[1] + 0.002).abs() < 1e-15 && (s[2] - 0.011).abs() < 1e-15);
+        assert!(parse("t,a_spool\n0,1\n", &["a", "b"], 0.011).unwrap_err().contains("`b_spool`"));
+        assert!(parse("t,a_spool\n0,12\n", &["a"], 0.011).unwrap_err().contains("beyond the spool stroke"));
+        assert!(parse("t,a_spool\n0.5,1\n0.5,1\n", &["a"], 0.011).unwrap_err().contains("increase"));
+        assert!(parse("t,a_spool\n0,nan\n", &["a"], 0.011).unwrap_err().contains("finite"));
+    }
+
+    #[test]
+    fn each_row_is_held_until_the_next_and_the_levers_are_released_after_the_last() {
+        let (times, spools) = parse("t,a_spool\n0,1\n0.1,2\n", &["a"], 0.011).unwrap();
+        let mut replay = Replay { times, spools, joints: 1, next: 0 };
+        let at = |r: &mut Replay, t: f64| {
+            let mut out = [9.0];
+            r.command(&[0.0], &MachineState { t, q: vec![0.0], qd: vec![0.0] }, 0.01, &mut out);
+            out[0]
+        };
+        assert_eq!(at(&mut replay, 0.0), 0.001);
+        assert_eq!(at(&mut replay, 0.05), 0.001);
+        assert_eq!(at(&mut replay, 0.1), 0.002);
+        assert_eq!(at(&mut replay, 0.2), 0.0);
+    }
+}
