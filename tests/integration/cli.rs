@@ -351,6 +351,14 @@ fn dynamics_and_draw_refuse_non_finite_values_and_poses_outside_the_joint_limits
     }
 }
 
+/// Runs `command`, sends it SIGINT (Ctrl-C) after `delay_ms`, and waits for it to end.
+fn interrupted(command: &mut Command, delay_ms: u64) -> std::process::ExitStatus {
+    let mut child = command.stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    child.wait().unwrap()
+}
+
 #[test]
 fn an_interrupted_run_leaves_a_complete_result_and_resumes_to_the_uninterrupted_one() {
     let scenario = scenarios_dir().join("two_joint_swing_spatial.toml");
@@ -360,19 +368,7 @@ fn an_interrupted_run_leaves_a_complete_result_and_resumes_to_the_uninterrupted_
     let expected = result_without_wall_clock(&whole);
     for (i, delay_ms) in [30u64, 150, 400].into_iter().enumerate() {
         let dir = temp_dir(&format!("interrupt-{i}"));
-        let mut child = hexopt()
-            .arg("run")
-            .arg(&scenario)
-            .args(args)
-            .arg("--out")
-            .arg(&dir)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
-        let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
-        let status = child.wait().unwrap();
+        let status = interrupted(hexopt().arg("run").arg(&scenario).args(args).arg("--out").arg(&dir), delay_ms);
         // A complete, valid result directory, or none.
         if dir.join("result.json").exists() {
             let result = result_without_wall_clock(&dir);
@@ -495,19 +491,7 @@ fn an_interrupted_study_keeps_its_finished_rows_and_resumes_to_the_whole_study()
     assert_eq!(expected.len(), 5);
     for (i, delay_ms) in [120u64, 400].into_iter().enumerate() {
         let dir = temp_dir(&format!("study-cut-{i}"));
-        let mut child = hexopt()
-            .args(["study", "knots"])
-            .arg(&scenario)
-            .args(args)
-            .arg("--out")
-            .arg(&dir)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
-        let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
-        child.wait().unwrap();
+        interrupted(hexopt().args(["study", "knots"]).arg(&scenario).args(args).arg("--out").arg(&dir), delay_ms);
         if !dir.join(hexopt::commands::STUDY_CHECKPOINT).exists() {
             continue; // interrupted before its first row, or after its last
         }
