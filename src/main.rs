@@ -43,8 +43,8 @@ enum Command {
         /// No progress bar and no summary.
         #[arg(long)]
         quiet: bool,
-        /// Also compute the task's time-optimal limit (grid spacing in deg) and report the best
-        /// time as a ratio to it.
+        /// Also bracket the task's least possible time (`hexopt bound`, its estimate's grid
+        /// spacing in deg) and report the best time against its proven lower bound.
         #[arg(long, num_args = 0..=1, default_missing_value = "1.0")]
         bound: Option<f64>,
     },

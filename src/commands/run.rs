@@ -67,6 +67,7 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
     let dir = super::output_dir(command.out.as_deref(), scenario)?;
     GRACEFUL.store(true, Ordering::Relaxed);
     let checkpoint = dir.join(CHECKPOINT);
+    let options = RunOptions { seed: command.seed, budget: command.budget };
     let mut log = if command.resume {
         EvaluationLog::resume(&checkpoint)?
     } else {
@@ -77,12 +78,10 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
             }
         }
         // The scenario as this run will use it, first: a resumed run reads it back.
-        let seed = command.seed.unwrap_or(scenario.file.seed);
-        let budget = command.budget.unwrap_or(scenario.file.budget);
+        let (seed, budget) = (options.seed_for(scenario), options.budget_for(scenario));
         write_text(&dir.join("scenario.resolved.toml"), &scenario.resolved_toml_for_run(seed, budget)?)?;
         EvaluationLog::create(&checkpoint)?
     };
-    let options = RunOptions { seed: command.seed, budget: command.budget };
     let show_progress = !command.quiet && std::io::stderr().is_terminal();
     let control = RunControl { stop: Some(&INTERRUPT), log: Some(&mut log) };
     let output = if show_progress {

@@ -25,7 +25,7 @@ pub fn deepest_contact(points: &[Point3<f64>], obstacles: &[Obstacle]) -> Option
     let mut deepest: Option<(f64, usize, usize)> = None;
     for (link, segment) in points.windows(2).enumerate() {
         for (o, obstacle) in obstacles.iter().enumerate() {
-            if bounding_gap(obstacle, &segment[0], &segment[1]) > 0.0 {
+            if obstacle.bounding_distance(&segment[0], &segment[1]) > 0.0 {
                 continue;
             }
             let depth = obstacle.segment_penetration(&segment[0], &segment[1]);
@@ -35,14 +35,4 @@ pub fn deepest_contact(points: &[Point3<f64>], obstacles: &[Obstacle]) -> Option
         }
     }
     deepest
-}
-
-/// The gap between the bounding boxes of segment a–b and of `obstacle`: a lower bound of their
-/// distance, cheap enough to skip most segments.
-fn bounding_gap(obstacle: &Obstacle, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
-    let (lo, hi) = match obstacle {
-        Obstacle::Box { min, max, .. } => (*min, *max),
-        Obstacle::Sphere { center, radius, .. } => (center.map(|c| c - radius), center.map(|c| c + radius)),
-    };
-    (0..3).map(|i| (lo[i] - a[i].max(b[i])).max(a[i].min(b[i]) - hi[i])).fold(f64::NEG_INFINITY, f64::max)
 }

@@ -92,6 +92,18 @@ impl Obstacle {
         }
     }
 
+    /// The distance between the bounding boxes of segment a–b and of the obstacle, m: a lower
+    /// bound of the segment's distance to it (0 when the boxes overlap), cheap enough to skip
+    /// most segments before the exact geometry.
+    pub fn bounding_distance(&self, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+        let (lo, hi) = match self {
+            Obstacle::Box { min, max, .. } => (*min, *max),
+            Obstacle::Sphere { center, radius, .. } => (center.map(|c| c - radius), center.map(|c| c + radius)),
+        };
+        let gap = |i: usize| (lo[i] - a[i].max(b[i])).max(a[i].min(b[i]) - hi[i]).max(0.0);
+        (gap(0).powi(2) + gap(1).powi(2) + gap(2).powi(2)).sqrt()
+    }
+
     /// How deep the segment a–b reaches into the obstacle, m (0 when it stays outside): the
     /// collision check's question, cheaper than the distance when the segment is clear.
     pub fn segment_penetration(&self, a: &Point3<f64>, b: &Point3<f64>) -> f64 {

@@ -23,6 +23,18 @@ pub struct RunOptions {
     pub budget: Option<usize>,
 }
 
+impl RunOptions {
+    /// The seed a run of `scenario` uses: the override, or the scenario's.
+    pub fn seed_for(&self, scenario: &Scenario) -> u64 {
+        self.seed.unwrap_or(scenario.file.seed)
+    }
+
+    /// The evaluation budget a run of `scenario` uses: the override, or the scenario's.
+    pub fn budget_for(&self, scenario: &Scenario) -> usize {
+        self.budget.unwrap_or(scenario.file.budget)
+    }
+}
+
 /// `result.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
@@ -30,7 +42,7 @@ pub struct RunResult {
     pub scenario: String,
     /// The optimizer's name.
     pub optimizer: String,
-    /// The proposal used.
+    /// The seed used.
     pub seed: u64,
     /// The evaluation budget.
     pub budget: usize,
@@ -108,8 +120,7 @@ pub fn optimize_with(
     observer: &mut dyn Observer,
     control: RunControl<'_>,
 ) -> Result<RunOutput, HexoptError> {
-    let seed = options.seed.unwrap_or(scenario.file.seed);
-    let budget = options.budget.unwrap_or(scenario.file.budget);
+    let (seed, budget) = (options.seed_for(scenario), options.budget_for(scenario));
     let mut optimizer = scenario.optimizer()?;
     let mut evaluator = scenario.evaluator()?;
     let x0 = evaluator.search().initial_point();

@@ -49,7 +49,8 @@ fn locate(root: &toml::Table, path: &str, message: &str) -> Option<String> {
         prefix = if prefix.is_empty() { part.to_string() } else { format!("{prefix}.{part}") };
     }
     // The toml crate puts the line and a snippet first; serde's own words are the last line.
-    let message = message.trim_end().lines().last().unwrap_or_default();
+    let message = last_line(message);
+    let message = message.as_str();
     let quoted = message.split('`').nth(1);
     let found = if message.starts_with("unknown field") {
         quoted.and_then(|field| find(table, &|k, _| k == field))

@@ -51,6 +51,9 @@ pub struct ActuatorOutput<'a> {
     pub displacement: &'a mut [f64],
 }
 
+/// An actuator model. It may keep internal state (pressures) and may sub-step; `step` advances
+/// the machine state by `input.dt`.
+///
 /// # Example
 ///
 /// A minimal actuator model: each joint moves toward its position target at a fixed speed.
@@ -88,9 +91,6 @@ pub struct ActuatorOutput<'a> {
 /// let model = ConstantSpeed(1.0);
 /// assert!(!model.channels().force, "no forces unless it reports them");
 /// ```
-///
-/// An actuator model. It may keep internal state (pressures) and may sub-step; `step` advances
-/// the machine state by `input.dt`.
 pub trait ActuatorModel: Send {
     /// The plugin name, for messages.
     fn name(&self) -> &str;

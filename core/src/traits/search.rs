@@ -69,6 +69,8 @@ pub trait CommandProgram {
     }
 }
 
+/// A search space over the unit box `[0, 1]^d`.
+///
 /// # Example
 ///
 /// A one-coordinate search space whose point is the goal of a one-joint machine, commanded at
@@ -100,8 +102,6 @@ pub trait CommandProgram {
 /// }
 /// assert_eq!(Goal.initial_point().len(), Goal.dimension());
 /// ```
-///
-/// A search space over the unit box `[0, 1]^d`.
 pub trait SearchSpace: Send + Sync {
     /// The plugin name, for messages.
     fn name(&self) -> &str;

@@ -4,8 +4,6 @@
 //! rollout's own `trajectory.csv` replays as it is. Each row's spools are held until the next
 //! row's time; after the last row every spool is neutral (the levers released).
 
-use std::path::Path;
-
 use hexopt_core::MachineState;
 use hexopt_core::error::BuildError;
 use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
@@ -45,13 +43,9 @@ impl ControllerConfig for ReplayConfig {
             .map_err(|e| BuildError::new("commands", format!("cannot read {}: {e}", path.display())))?;
         let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
         let (times, spools) = parse(&text, &names, self.stroke * 1e-3)
-            .map_err(|m| BuildError::new("commands", format!("{}: {m}", display(&path))))?;
+            .map_err(|m| BuildError::new("commands", format!("{}: {m}", path.display())))?;
         Ok(Box::new(Replay { times, spools, joints: names.len(), next: 0 }))
     }
-}
-
-fn display(path: &Path) -> String {
-    path.display().to_string()
 }
 
 /// The times (s) and spools (m, row-major) of a command file.

@@ -5,10 +5,8 @@
 //! obstacle (m, the deepest point along the whole path), plus `margin` of clearance wanted.
 
 use hexopt_core::error::BuildError;
-use hexopt_core::model::Obstacle;
 use hexopt_core::simulate::Rollout;
 use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
-use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 register_plugin!(
@@ -75,17 +73,6 @@ pub struct ObstacleTerm {
     margin: f64,
 }
 
-/// A lower bound of an obstacle's signed distance to any point of segment a–b: the distance
-/// between the segment's bounding box and the obstacle's, cheap enough to skip most segments.
-fn distance_lower_bound(obstacle: &Obstacle, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
-    let (lo, hi) = match obstacle {
-        Obstacle::Box { min, max, .. } => (*min, *max),
-        Obstacle::Sphere { center, radius, .. } => (center.map(|c| c - radius), center.map(|c| c + radius)),
-    };
-    let gap = |i: usize| (lo[i] - a[i].max(b[i])).max(a[i].min(b[i]) - hi[i]).max(0.0);
-    (gap(0).powi(2) + gap(1).powi(2) + gap(2).powi(2)).sqrt()
-}
-
 impl ObstacleTerm {
     /// The least signed distance between the path's links and any obstacle, m (negative when
     /// the path goes inside), where it is below the margin; otherwise some value at or above
@@ -106,7 +93,7 @@ impl ObstacleTerm {
                 for obstacle in &ctx.task.obstacles {
                     // A bound above zero also bounds any penetration: such a segment can only
                     // matter when it could come closer than the least distance found so far.
-                    if distance_lower_bound(obstacle, a, b) <= least.max(0.0) {
+                    if obstacle.bounding_distance(a, b) <= least.max(0.0) {
                         least = least.min(obstacle.segment_distance(a, b));
                     }
                 }

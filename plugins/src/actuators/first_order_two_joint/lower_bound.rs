@@ -40,13 +40,10 @@ impl FirstOrderTwoJoint {
 
     /// The stick's least time to its tolerance band at its fastest lag, s.
     fn stick_alone_bound(&self, start: f64, goal: f64, tolerance: f64, tau_in: f64, tau_out: f64) -> f64 {
-        let (lo, hi) = (self.stick.min, self.stick.max);
-        if start < goal - tolerance {
-            tau_out * ((hi - start) / (hi - (goal - tolerance))).ln()
-        } else if start > goal + tolerance {
-            tau_in * ((start - lo) / ((goal + tolerance) - lo)).ln()
-        } else {
-            0.0
+        match lag_log_distance(start, goal, tolerance, [self.stick.min, self.stick.max]) {
+            Some((distance, true)) => tau_out * distance,
+            Some((distance, false)) => tau_in * distance,
+            None => 0.0,
         }
     }
 
@@ -61,12 +58,8 @@ impl FirstOrderTwoJoint {
         tau_out: f64,
         step_motion: f64,
     ) -> f64 {
-        let (lo, hi) = (self.swing.min, self.swing.max);
-        let needed = if start[0] < goal[0] - tolerance[0] {
-            ((hi - start[0]) / (hi - (goal[0] - tolerance[0]))).ln()
-        } else if start[0] > goal[0] + tolerance[0] {
-            ((start[0] - lo) / ((goal[0] + tolerance[0]) - lo)).ln()
-        } else {
+        let Some((needed, _)) = lag_log_distance(start[0], goal[0], tolerance[0], [self.swing.min, self.swing.max])
+        else {
             return 0.0;
         };
         let (stick_lo, stick_hi) = (self.stick.min, self.stick.max);
@@ -103,11 +96,22 @@ impl FirstOrderTwoJoint {
     }
 }
 
+/// How far, in the logarithm a first-order lag covers at unit rate, a joint in `[lo, hi]` has to go
+/// from `start` to the near edge of the band `goal ± tolerance`, and whether toward larger values:
+/// a lag toward `hi` moves as d/dt ln(hi − q) = −1/τ at most. `None` when it starts in the band.
+fn lag_log_distance(start: f64, goal: f64, tolerance: f64, [lo, hi]: [f64; 2]) -> Option<(f64, bool)> {
+    if start < goal - tolerance {
+        Some((((hi - start) / (hi - (goal - tolerance))).ln(), true))
+    } else if start > goal + tolerance {
+        Some((((start - lo) / ((goal + tolerance) - lo)).ln(), false))
+    } else {
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use crate::actuators::first_order_two_joint::FirstOrderTwoJointConfig;
-    use crate::linkages::two_joint_arm::TwoJointArmConfig;
-    use hexopt_core::traits::LinkageConfig;
+    use crate::actuators::first_order_two_joint::tests::uncoupled;
 
     fn deg(x: f64) -> f64 {
         x.to_radians()
@@ -117,14 +121,7 @@ mod tests {
     fn without_coupling_the_bound_is_the_closed_form_optimum() {
         // Constant time constants (1.5 s swing): the optimum commands the swing to 210° all the
         // way, 178° of 210° in 1.5·ln(210/32) s, and the stick need not move.
-        let config = FirstOrderTwoJointConfig {
-            swing_tau_stick_in: 1.5,
-            swing_tau_stick_out: 1.5,
-            stick_tau_coupling: 0.0,
-            ..Default::default()
-        };
-        let linkage = TwoJointArmConfig::default().build().unwrap();
-        let m = config.model(linkage.joints());
+        let m = uncoupled();
         let exact = 1.5 * (210.0f64 / 32.0).ln();
         let bound = m.lower_bound([0.0, deg(-90.0)], [deg(180.0), deg(-90.0)], [deg(2.0); 2], 0.0);
         assert!(bound <= exact && bound > 0.999 * exact, "{bound} vs {exact}");

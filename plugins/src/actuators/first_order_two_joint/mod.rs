@@ -184,6 +184,18 @@ mod tests {
 
     use crate::linkages::two_joint_arm::TwoJointArmConfig;
 
+    /// The toy model with constant time constants (1.5 s swing) and no coupling: its optimum has
+    /// a closed form, against which the bound and the estimate are tested.
+    pub(super) fn uncoupled() -> FirstOrderTwoJoint {
+        let config = FirstOrderTwoJointConfig {
+            swing_tau_stick_in: 1.5,
+            swing_tau_stick_out: 1.5,
+            stick_tau_coupling: 0.0,
+            ..Default::default()
+        };
+        config.model(TwoJointArmConfig::default().build().unwrap().joints())
+    }
+
     fn model(config: FirstOrderTwoJointConfig) -> (Box<dyn LinkageModel>, Box<dyn ActuatorModel>) {
         let linkage = TwoJointArmConfig::default().build().unwrap();
         let task = Task {

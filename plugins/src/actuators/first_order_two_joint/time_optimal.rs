@@ -230,14 +230,7 @@ mod tests {
         // With constant time constants the optimum commands the swing to its limit (210°) all
         // the way: 178° of 210° takes τ·ln(210/32) with τ = 1.5 s.
         let task = toy_task();
-        let config = FirstOrderTwoJointConfig {
-            swing_tau_stick_in: 1.5,
-            swing_tau_stick_out: 1.5,
-            stick_tau_coupling: 0.0,
-            ..Default::default()
-        };
-        let linkage = TwoJointArmConfig::default().build().unwrap();
-        let m = config.model(linkage.joints());
+        let m = crate::actuators::first_order_two_joint::tests::uncoupled();
         let exact = 1.5 * (210.0f64 / 32.0).ln();
         let r = m.time_optimal(&task, 1.0, 0.01);
         assert!((r.estimate_s - exact).abs() < 0.02 * exact, "{} vs {exact}", r.estimate_s);
