@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hexopt::core::optimize::History;
-use hexopt::core::results::{RunOptions, optimize};
+use hexopt::core::run::{RunOptions, optimize};
 use hexopt::core::scenario::Override;
 
 fn default_scenario() -> hexopt::core::Scenario {

@@ -246,7 +246,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
         Command::Bound { scenario, resolution } => {
             let scenario = load(&scenario)?;
             let limit = commands::bound(&scenario, resolution).map_err(text)?;
-            println!("{}", serde_json::to_string_pretty(&limit).map_err(|e| e.to_string())?);
+            println!("{}", serde_json::to_string_pretty(&limit.report).map_err(|e| e.to_string())?);
         }
         Command::Dynamics { scenario, q, qd, qdd } => {
             let scenario = load(&scenario)?;

@@ -29,11 +29,11 @@ impl Observer for ProgressObserver {
 
     fn on_step(&mut self, record: &StepRecord) {
         self.bar.set_position(record.total_evaluations as u64);
-        let temperature = record.temperature.map(|t| format!("  T {t:.3e}")).unwrap_or_default();
+        let temperature = record.metric("temperature").map(|t| format!("  T {t:.3e}")).unwrap_or_default();
         self.bar.set_message(format!("best {:.4}  run {}{temperature}", record.best, record.run + 1));
     }
 
-    fn on_end(&mut self, _termination: Termination) {
+    fn on_end(&mut self, _termination: &Termination) {
         self.bar.finish_and_clear();
     }
 }

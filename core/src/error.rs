@@ -85,21 +85,17 @@ pub enum SimulationError {
         /// Simulated time at which it happened, in s.
         t: f64,
     },
-    /// A model reported that it could not go on (for example, a solver that diverged).
-    #[error("model `{model}` diverged at t = {t:.4} s: {reason}")]
+    /// The actuator model reported that it could not go on (for example, a solver that diverged).
+    #[error("the actuator model diverged at t = {t:.4} s: {reason}")]
     Diverged {
-        /// The model's plugin name.
-        model: String,
         /// Simulated time, in s.
         t: f64,
         /// What the model saw.
         reason: String,
     },
     /// A search vector could not be turned into a command program.
-    #[error("search vector rejected by `{search}`: {reason}")]
+    #[error("the search space rejected the vector: {reason}")]
     Decode {
-        /// The search space's plugin name.
-        search: String,
         /// Why.
         reason: String,
     },

@@ -12,33 +12,43 @@ use crate::model::{Collision, Task};
 use crate::simulate::{GoalProgram, Machine, Rollout, Simulator};
 use crate::traits::{CommandProgram, CostContext, CostTerm, SearchSpace};
 
+/// One cost term as the cost function holds it: its name, its weight λ and the term.
+pub struct Weighted {
+    /// The term's plugin name, as `result.json` lists it.
+    pub name: &'static str,
+    /// The weight λ.
+    pub weight: f64,
+    /// The term.
+    pub term: Box<dyn CostTerm>,
+}
+
 /// The weighted cost terms of a scenario.
 pub struct CostFunction {
-    terms: Vec<(f64, Box<dyn CostTerm>)>,
+    terms: Vec<Weighted>,
 }
 
 impl CostFunction {
-    /// Terms with their weights λ.
-    pub fn new(terms: Vec<(f64, Box<dyn CostTerm>)>) -> Self {
+    /// Terms with their names and weights λ.
+    pub fn new(terms: Vec<Weighted>) -> Self {
         CostFunction { terms }
     }
 
     /// Σ λ·term for a rollout.
     pub fn total(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
-        self.terms.iter().map(|(w, term)| w * term.evaluate(rollout, ctx)).sum()
+        self.terms.iter().map(|t| t.weight * t.term.evaluate(rollout, ctx)).sum()
     }
 
     /// Each term's unweighted value, by name; a name used twice gets `#2`, `#3`, … in order.
     pub fn terms(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> BTreeMap<String, f64> {
         let mut values = BTreeMap::new();
-        for (_, term) in &self.terms {
-            let mut name = term.name().to_string();
+        for t in &self.terms {
+            let mut name = t.name.to_string();
             let mut k = 1;
             while values.contains_key(&name) {
                 k += 1;
-                name = format!("{}#{k}", term.name());
+                name = format!("{}#{k}", t.name);
             }
-            values.insert(name, term.evaluate(rollout, ctx));
+            values.insert(name, t.term.evaluate(rollout, ctx));
         }
         values
     }

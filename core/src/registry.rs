@@ -73,6 +73,96 @@ pub struct PluginDescriptor {
 
 inventory::collect!(PluginDescriptor);
 
+/// The configuration traits a plugin implements, each with the kind it registers as; the
+/// [`plugin!`](crate::plugin) macro reads the kind from the trait it is given.
+pub trait PluginTrait {
+    /// The kind of plugin whose configuration implements this trait.
+    const KIND: PluginKind;
+}
+
+macro_rules! plugin_traits {
+    ($($config:ident => $kind:ident),* $(,)?) => {
+        $(impl PluginTrait for dyn crate::traits::$config {
+            const KIND: PluginKind = PluginKind::$kind;
+        })*
+    };
+}
+
+plugin_traits!(
+    LinkageConfig => Linkage,
+    ActuatorConfig => Actuator,
+    ControllerConfig => Controller,
+    SearchSpaceConfig => SearchSpace,
+    CostTermConfig => CostTerm,
+    OptimizerConfig => Optimizer,
+);
+
+/// Registers a plugin under one name: it wraps the plugin's configuration impl, which it
+/// registers with typetag under `name` (the scenario's `type = "..."`) and gives the trait's
+/// `name()`, and it submits the descriptor that `hexopt plugins` and the book's reference list.
+///
+/// ```
+/// use hexopt_core::error::BuildError;
+/// use hexopt_core::simulate::Rollout;
+/// use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
+/// use serde::{Deserialize, Serialize};
+///
+/// #[derive(Debug, Serialize, Deserialize)]
+/// #[serde(deny_unknown_fields)]
+/// struct SamplesConfig {}
+///
+/// hexopt_core::plugin! {
+///     name: "samples",
+///     summary: "The number of samples a rollout took",
+///     example: "type = \"samples\"\nweight = 1.0\n",
+///     impl CostTermConfig for SamplesConfig {
+///         fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+///             Ok(Box::new(Samples))
+///         }
+///     }
+/// }
+///
+/// struct Samples;
+///
+/// impl CostTerm for Samples {
+///     fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
+///         rollout.len() as f64
+///     }
+/// }
+///
+/// assert_eq!(SamplesConfig {}.name(), "samples");
+/// let descriptor = hexopt_core::registry::find("samples").unwrap();
+/// assert_eq!(descriptor.kind, hexopt_core::PluginKind::CostTerm);
+/// ```
+///
+/// The crate that calls it depends on `typetag` and `serde` itself (typetag's expansion names
+/// them); `examples/plugin_template` is a complete crate that does, with one plugin per trait.
+#[macro_export]
+macro_rules! plugin {
+    (
+        name: $name:literal,
+        summary: $summary:literal,
+        example: $example:expr,
+        impl $config_trait:ident for $config:ty { $($body:tt)* }
+    ) => {
+        #[::typetag::serde(name = $name)]
+        impl $config_trait for $config {
+            fn name(&self) -> &'static str {
+                $name
+            }
+            $($body)*
+        }
+        $crate::inventory::submit! {
+            $crate::PluginDescriptor {
+                kind: <dyn $config_trait as $crate::registry::PluginTrait>::KIND,
+                name: $name,
+                summary: $summary,
+                example: $example,
+            }
+        }
+    };
+}
+
 /// Every registered plugin, sorted by kind and name.
 pub fn plugins() -> Vec<&'static PluginDescriptor> {
     let mut all: Vec<_> = inventory::iter::<PluginDescriptor>.into_iter().collect();

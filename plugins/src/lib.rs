@@ -4,7 +4,6 @@
 //! by the trait they implement. Each registers its configuration with typetag (the `type = "..."`
 //! name) and its descriptor with inventory.
 
-#[macro_use]
 mod registration;
 
 pub mod actuators;

@@ -91,7 +91,11 @@ pub fn dynamics(
     );
     let linkage = scenario.linkage.as_ref();
     let no = |what: &str| {
-        HexoptError::Input(format!("{}: linkage `{}` has no {what}", scenario.path.display(), linkage.name()))
+        HexoptError::Input(format!(
+            "{}: linkage `{}` has no {what}",
+            scenario.path.display(),
+            scenario.file.machine.linkage.name()
+        ))
     };
     let d = linkage.dynamics(&q, &qd).ok_or_else(|| no("dynamics"))?;
     let n = q.len();

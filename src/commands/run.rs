@@ -6,9 +6,8 @@ use std::path::{Path, PathBuf};
 use hexopt_core::optimize::Observer;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use hexopt_core::results::{
-    EvaluationLog, LimitBracket, RunControl, RunOptions, RunResult, optimize_with, trajectory_csv, write_text,
-};
+use hexopt_core::output::{trajectory_csv, write_text};
+use hexopt_core::run::{EvaluationLog, RunControl, RunOptions, RunResult, optimize_with};
 use hexopt_core::traits::Termination;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
@@ -91,12 +90,7 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
     };
     let mut result = output.result;
     if let Some(resolution) = command.bound {
-        let limit = super::bound(scenario, resolution)?;
-        result.time_optimal = Some(LimitBracket {
-            lower_bound_s: limit.lower_bound_s,
-            achieved_s: limit.achieved_s,
-            estimate_s: limit.estimate_s,
-        });
+        result.time_optimal = Some(super::bound(scenario, resolution)?.bracket);
     }
     write_outputs(scenario, &result, &output.rollouts, &dir)?;
     // Complete: the checkpoint is kept only for an interrupted run, to resume it.

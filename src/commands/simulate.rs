@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use hexopt_core::results::{trajectory_csv, write_text};
+use hexopt_core::output::{trajectory_csv, write_text};
 use hexopt_core::{HexoptError, Scenario};
 
 use crate::plot::{Motion, Style, plot_actuators, plot_joint_paths};

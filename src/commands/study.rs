@@ -7,7 +7,8 @@ use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use hexopt_core::optimize::History;
-use hexopt_core::results::{RunControl, RunOptions, optimize_with, write_text};
+use hexopt_core::output::write_text;
+use hexopt_core::run::{RunControl, RunOptions, optimize_with};
 use hexopt_core::scenario::Override;
 use hexopt_core::traits::Termination;
 use hexopt_core::{HexoptError, Scenario};

@@ -171,7 +171,7 @@ pub fn write_svg(
         draw(&root)?;
         root.present().map_err(|e| plot_error(path, e))?;
     }
-    hexopt_core::results::write_text(path, &svg)
+    hexopt_core::output::write_text(path, &svg)
 }
 
 /// Writes a single-panel chart to `path`.

@@ -31,7 +31,7 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
     single_chart(&path, &panel, &[series("current", 0, &|r| Some(r.current)), series("best", 1, &|r| Some(r.best))])?;
     written.push(path);
 
-    if records.iter().any(|r| r.temperature.is_some()) {
+    if records.iter().any(|r| r.metric("temperature").is_some()) {
         let path = dir.join("cooling_curve.svg");
         let panel = Panel {
             title: "Cooling curve (proposal Fig. 29)",
@@ -47,7 +47,7 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
                 points: records
                     .iter()
                     .filter(|r| r.run == run)
-                    .filter_map(|r| r.temperature.map(|t| (step(r), t)))
+                    .filter_map(|r| r.metric("temperature").map(|t| (step(r), t)))
                     .collect(),
                 color: run,
                 style: Style::Solid,

@@ -1,7 +1,7 @@
 //! The same scenario and seed give the same result, bit for bit.
 
 use hexopt::core::optimize::History;
-use hexopt::core::results::{RunOptions, RunResult, optimize};
+use hexopt::core::run::{RunOptions, RunResult, optimize};
 use proptest::prelude::*;
 
 use super::support::shipped;

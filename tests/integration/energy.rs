@@ -4,7 +4,7 @@
 
 use hexopt::core::Rollout;
 use hexopt::core::optimize::History;
-use hexopt::core::results::{RunOptions, optimize};
+use hexopt::core::run::{RunOptions, optimize};
 use hexopt::core::scenario::{Override, Scenario};
 
 use super::support::{scenarios_dir, shipped_scenarios};

@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use hexopt::core::optimize::History;
-use hexopt::core::results::{RunOptions, optimize};
+use hexopt::core::run::{RunOptions, optimize};
 use proptest::prelude::*;
 
 use super::support::shipped_scenarios;

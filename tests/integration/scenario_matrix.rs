@@ -3,7 +3,7 @@
 //! loads back to the same scenario.
 
 use hexopt::core::optimize::History;
-use hexopt::core::results::{RunOptions, optimize};
+use hexopt::core::run::{RunOptions, optimize};
 
 use hexopt::core::scenario::Override;
 

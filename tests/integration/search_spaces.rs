@@ -3,7 +3,7 @@
 
 use hexopt::core::model::Obstacle;
 use hexopt::core::optimize::History;
-use hexopt::core::results::{RunOptions, RunResult, optimize};
+use hexopt::core::run::{RunOptions, RunResult, optimize};
 use nalgebra::Point3;
 
 use hexopt::core::scenario::Override;
@@ -17,7 +17,11 @@ fn run(name: &str) -> RunResult {
 #[test]
 fn every_search_space_beats_the_direct_command_and_none_beats_the_proven_lower_bound() {
     let limit = hexopt::commands::bound(&shipped("two_joint_swing"), 1.0).unwrap();
-    assert!(limit.lower_bound_s < limit.estimate_s && limit.estimate_s < limit.achieved_s + 0.02, "{limit:?}");
+    assert!(
+        limit.bracket.lower_bound_s < limit.bracket.estimate_s
+            && limit.bracket.estimate_s < limit.bracket.achieved_s + 0.02,
+        "{limit:?}"
+    );
     let mut best = f64::INFINITY;
     for name in ["two_joint_swing", "two_joint_swing_spatial", "two_joint_swing_temporal"] {
         let r = run(name);
@@ -29,14 +33,18 @@ fn every_search_space_beats_the_direct_command_and_none_beats_the_proven_lower_b
         );
         // Nothing beats the proven bound.
         assert!(
-            r.best.time_s >= limit.lower_bound_s,
+            r.best.time_s >= limit.bracket.lower_bound_s,
             "{name}: {} s below the bound {} s",
             r.best.time_s,
-            limit.lower_bound_s
+            limit.bracket.lower_bound_s
         );
         best = best.min(r.best.time_s);
     }
-    assert!(best <= 1.10 * limit.achieved_s, "best {best} s vs the shot program's {} s", limit.achieved_s);
+    assert!(
+        best <= 1.10 * limit.bracket.achieved_s,
+        "best {best} s vs the shot program's {} s",
+        limit.bracket.achieved_s
+    );
 }
 
 #[test]
@@ -44,11 +52,13 @@ fn the_shot_program_replayed_through_the_simulator_takes_the_time_the_bound_repo
     // The second method's commands as a fixed-step `temporal` stream: the simulator, with the
     // bound's goal condition (position only, no hold), reaches the goal when the bound says.
     let limit = hexopt::commands::bound(&shipped("two_joint_swing"), 1.0).unwrap();
-    let steps = limit.achieved_commands.len();
+    let commands: Vec<Vec<f64>> = serde_json::from_value(limit.report["achieved_commands"].clone()).unwrap();
+    let interval = limit.report["achieved_interval_s"].as_f64().unwrap();
+    let steps = commands.len();
     let overrides: Vec<Override> = [
         format!(
             "search={{ type = \"temporal\", steps = {steps}, step_length = {}, search_step_length = false }}",
-            limit.achieved_interval_s
+            interval
         ),
         "task.velocity_tolerance=1000.0".into(),
         "task.settle_time=0.0".into(),
@@ -58,20 +68,19 @@ fn the_shot_program_replayed_through_the_simulator_takes_the_time_the_bound_repo
     .collect();
     let scenario = hexopt::load_scenario_with(&scenarios_dir().join("two_joint_swing.toml"), &overrides).unwrap();
     let joints = scenario.joints().to_vec();
-    let vector: Vec<f64> = limit
-        .achieved_commands
+    let vector: Vec<f64> = commands
         .iter()
         .flat_map(|row| row.iter().zip(&joints).map(|(v, j)| j.to_unit(j.from_display(*v))).collect::<Vec<_>>())
         .collect();
     let e = scenario.evaluator().unwrap().evaluate(&vector);
     assert!(e.reached, "{e:?}");
     assert!(
-        (e.time_s - limit.achieved_s).abs() <= 0.011,
+        (e.time_s - limit.bracket.achieved_s).abs() <= 0.011,
         "simulator {} s vs the bound's replay {} s",
         e.time_s,
-        limit.achieved_s
+        limit.bracket.achieved_s
     );
-    assert!(e.time_s >= limit.lower_bound_s);
+    assert!(e.time_s >= limit.bracket.lower_bound_s);
 }
 
 /// The deepest any link reaches into an obstacle along the rollout, by sampling each link

@@ -1,7 +1,7 @@
 //! The proposal's two-joint task (Sec 8, Fig. 31): what the optimized motion must show.
 
 use hexopt::core::optimize::History;
-use hexopt::core::results::{RunOptions, optimize};
+use hexopt::core::run::{RunOptions, optimize};
 use proptest::prelude::*;
 
 use super::support::shipped;

@@ -24,6 +24,22 @@ pub struct Task {
 }
 
 impl Task {
+    /// A task from `start` to `goal` (SI) that is reached on position alone: every joint within
+    /// `tolerance` (SI) of the goal, at any speed, with no hold and no obstacles. For tasks built
+    /// in code (tests, tools); a scenario's task comes from its `[task]` table.
+    pub fn positional(start: Vec<f64>, goal: Vec<f64>, tolerance: f64, horizon: f64) -> Task {
+        let n = goal.len();
+        Task {
+            start,
+            goal,
+            goal_tolerance: vec![tolerance; n],
+            velocity_tolerance: vec![f64::INFINITY; n],
+            settle_time: 0.0,
+            horizon,
+            obstacles: Vec::new(),
+        }
+    }
+
     /// The largest joint error or speed relative to its tolerance: `<= 1` means every joint is
     /// within tolerance of the goal and at rest there.
     pub fn settle_ratio(&self, q: &[f64], qd: &[f64]) -> f64 {

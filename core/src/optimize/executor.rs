@@ -57,7 +57,7 @@ pub fn minimize(
         );
         observer.on_step(&record);
     };
-    observer.on_end(termination);
+    observer.on_end(&termination);
     let (best_x, best_f) = problem.best();
     // With a budget of 0 nothing was evaluated: the best point is the initial one.
     let best_x = if problem.evaluations() == 0 { x0.to_vec() } else { best_x.to_vec() };

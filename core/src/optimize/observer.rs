@@ -12,8 +12,6 @@ pub struct StepRecord {
     pub step: usize,
     /// Restart number, from 0.
     pub run: usize,
-    /// Temperature, where the optimizer has one.
-    pub temperature: Option<f64>,
     /// Cost of the current point.
     pub current: f64,
     /// Best cost ever seen (over all restarts).
@@ -30,6 +28,12 @@ pub struct StepRecord {
 }
 
 impl StepRecord {
+    /// The optimizer's own metric `name` of the step (annealing: `temperature`), where it has
+    /// one and it is a number.
+    pub fn metric(&self, name: &str) -> Option<f64> {
+        self.metrics.as_ref()?.get(name)?.as_f64()
+    }
+
     /// Builds the record of step `step` from the optimizer's report and metrics.
     pub fn from_report(
         step: usize,
@@ -42,7 +46,6 @@ impl StepRecord {
         StepRecord {
             step,
             run: report.run,
-            temperature: report.temperature,
             current: report.current,
             best,
             accepted: report.accepted,
@@ -61,7 +64,7 @@ pub trait Observer {
     /// Called after every step.
     fn on_step(&mut self, _record: &StepRecord) {}
     /// Called once at the end.
-    fn on_end(&mut self, _termination: Termination) {}
+    fn on_end(&mut self, _termination: &Termination) {}
 }
 
 /// Keeps every step record.
@@ -87,7 +90,7 @@ impl Observer for Observers<'_> {
     fn on_step(&mut self, record: &StepRecord) {
         self.0.iter_mut().for_each(|o| o.on_step(record));
     }
-    fn on_end(&mut self, termination: Termination) {
+    fn on_end(&mut self, termination: &Termination) {
         self.0.iter_mut().for_each(|o| o.on_end(termination));
     }
 }

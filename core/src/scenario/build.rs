@@ -7,10 +7,10 @@ use std::sync::{Arc, Mutex};
 use super::overrides::{self, Override};
 use super::{ScenarioFile, load};
 use crate::error::{BuildError, HexoptError};
-use crate::evaluate::{CostFunction, Evaluator};
+use crate::evaluate::{CostFunction, Evaluator, Weighted};
 use crate::model::{Joint, Task, deepest_contact};
 use crate::simulate::Machine;
-use crate::traits::{ActuatorInfo, BuildContext, LinkageModel, Optimizer, SearchSpace, TimeOptimalLimit};
+use crate::traits::{ActuatorInfo, BuildContext, LinkageModel, Optimizer, SearchSpace, TimeLimit};
 
 /// A scenario ready to run.
 pub struct Scenario {
@@ -80,10 +80,10 @@ impl Scenario {
             return Err(BuildError::new("costs", "needs at least one [[costs]] table"));
         }
         let dir = scenario_dir(path);
-        let ctx = BuildContext::new(linkage.as_ref(), &task, file.machine.time_step, &dir);
+        let ctx = BuildContext::new(linkage.as_ref(), file.machine.linkage.name(), &task, file.machine.time_step, &dir);
         let actuator = file.machine.actuator.build(&ctx).map_err(|e| e.within("machine.actuator"))?;
         let info = ActuatorInfo {
-            name: actuator.name().to_string(),
+            name: file.machine.actuator.name().to_string(),
             channels: actuator.channels(),
             command_kind: actuator.command_kind(),
         };
@@ -162,8 +162,14 @@ impl Scenario {
 
     /// The build context of the scenario's plugins, once the actuator is known.
     fn context<'a>(&'a self, dir: &'a Path) -> BuildContext<'a> {
-        BuildContext::new(self.linkage.as_ref(), &self.task, self.file.machine.time_step, dir)
-            .with_actuator(&self.actuator)
+        BuildContext::new(
+            self.linkage.as_ref(),
+            self.file.machine.linkage.name(),
+            &self.task,
+            self.file.machine.time_step,
+            dir,
+        )
+        .with_actuator(&self.actuator)
     }
 
     fn error(&self, e: BuildError) -> HexoptError {
@@ -172,7 +178,7 @@ impl Scenario {
 
     /// The task's time-optimal limit at grid spacing `resolution` (display units), where the
     /// actuator model can compute one.
-    pub fn time_optimal_limit(&self, resolution: f64) -> Result<Option<TimeOptimalLimit>, HexoptError> {
+    pub fn time_optimal_limit(&self, resolution: f64) -> Result<Option<TimeLimit>, HexoptError> {
         let dir = self.dir();
         let ctx = self.context(&dir);
         match self.file.machine.actuator.time_optimal_limit(&ctx, resolution) {
@@ -229,14 +235,15 @@ fn build_costs(file: &ScenarioFile, ctx: &BuildContext<'_>) -> Result<CostFuncti
     for (i, config) in file.costs.iter().enumerate() {
         let key = format!("costs[{i}]");
         // A weight turns a term into cost units: beyond 10⁶ per unit it only overflows the sum.
-        BuildError::check_range(&format!("{key}.weight"), config.weight(), 0.0, 1e6)?;
-        terms.push((config.weight(), config.build(ctx).map_err(|e| e.within(&key))?));
+        BuildError::check_range(&format!("{key}.weight"), config.weight, 0.0, 1e6)?;
+        let term = config.term.build(ctx).map_err(|e| e.within(&key))?;
+        terms.push(Weighted { name: config.term.name(), weight: config.weight, term });
     }
     Ok(CostFunction::new(terms))
 }
 
 fn task_in_si(file: &ScenarioFile, linkage: &dyn LinkageModel) -> Result<Task, BuildError> {
-    let (joints, linkage_name) = (linkage.joints(), linkage.name());
+    let (joints, linkage_name) = (linkage.joints(), file.machine.linkage.name());
     let t = &file.task;
     BuildError::check_positive("task.goal_tolerance", t.goal_tolerance)?;
     BuildError::check_range("task.goal_tolerance", t.goal_tolerance, 0.0, 90.0)?;

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::model::Obstacle;
 
 use crate::traits::{
-    ActuatorConfig, ControllerConfig, CostTermConfig, LinkageConfig, OptimizerConfig, SearchSpaceConfig,
+    ActuatorConfig, ControllerConfig, LinkageConfig, OptimizerConfig, SearchSpaceConfig, WeightedTerm,
 };
 
 /// A whole scenario file.
@@ -35,7 +35,7 @@ pub struct ScenarioFile {
     /// How a search vector becomes commands.
     pub search: Box<dyn SearchSpaceConfig>,
     /// The cost terms, summed with their weights.
-    pub costs: Vec<Box<dyn CostTermConfig>>,
+    pub costs: Vec<WeightedTerm>,
     /// The optimizer.
     pub optimizer: Box<dyn OptimizerConfig>,
 }

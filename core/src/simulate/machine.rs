@@ -27,9 +27,8 @@ impl Machine {
             return Err(BuildError::new(
                 "machine.controller",
                 format!(
-                    "this controller sends {:?} commands but actuator `{}` takes {:?} commands",
+                    "this controller sends {:?} commands but the actuator model takes {:?} commands",
                     controller.command_kind(),
-                    actuator.name(),
                     actuator.command_kind()
                 ),
             ));

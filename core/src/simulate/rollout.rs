@@ -49,14 +49,11 @@ pub struct Rollout {
     pub time_to_goal: Option<f64>,
     /// How far the worst joint ended outside its goal tolerance, display units.
     pub final_goal_excess: f64,
-    /// How far the machine still had to go through the program's remaining targets when the
-    /// rollout ended, display units (0 once the final target was active).
-    pub final_remaining: f64,
     /// The task's horizon, s.
     pub horizon: f64,
-    /// How far the command program's knots lay outside the workspace, m (see
-    /// `CommandProgram::infeasibility`).
-    pub infeasibility: f64,
+    /// The command program's own figures at the end of the rollout, by name (see
+    /// `CommandProgram::metrics`).
+    pub program_metrics: Vec<(&'static str, f64)>,
 }
 
 impl Rollout {
@@ -110,7 +107,12 @@ impl Rollout {
         self.collision = None;
         self.time_to_goal = None;
         self.final_goal_excess = 0.0;
-        self.final_remaining = 0.0;
-        self.infeasibility = 0.0;
+        self.program_metrics.clear();
+    }
+
+    /// The command program's metric `name` at the end of the rollout; 0 when the program does
+    /// not report it.
+    pub fn program_metric(&self, name: &str) -> f64 {
+        self.program_metrics.iter().find(|(n, _)| *n == name).map_or(0.0, |(_, v)| *v)
     }
 }

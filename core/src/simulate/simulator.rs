@@ -128,8 +128,7 @@ impl Simulator {
             self.check_collisions(machine, task);
         }
         self.rollout.final_goal_excess = task.goal_excess_display(joints, &self.state.q);
-        self.rollout.infeasibility = program.infeasibility();
-        self.rollout.final_remaining = if self.rollout.reached { 0.0 } else { program.remaining(&self.state, joints) };
+        program.metrics(&self.state, joints, &mut self.rollout.program_metrics);
         Ok(&self.rollout)
     }
 

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use nalgebra::Point3;
 
 use crate::error::SimulationError;
-use crate::evaluate::{CostFunction, Evaluator};
+use crate::evaluate::{CostFunction, Evaluator, Weighted};
 use crate::model::{Joint, JointKind, MachineState, Task};
 use crate::simulate::{GoalProgram, Machine, Simulator};
 use crate::traits::{
@@ -15,9 +15,6 @@ use crate::traits::{
 
 struct Slider(Vec<Joint>);
 impl LinkageModel for Slider {
-    fn name(&self) -> &str {
-        "slider"
-    }
     fn joints(&self) -> &[Joint] {
         &self.0
     }
@@ -36,9 +33,6 @@ struct ConstantSpeed {
     speed: f64,
 }
 impl ActuatorModel for ConstantSpeed {
-    fn name(&self) -> &str {
-        "constant_speed"
-    }
     fn command_kind(&self) -> CommandKind {
         CommandKind::PositionTarget
     }
@@ -73,9 +67,6 @@ impl Controller for PassThrough {
 
 struct NoSearch;
 impl SearchSpace for NoSearch {
-    fn name(&self) -> &str {
-        "none"
-    }
     fn dimension(&self) -> usize {
         0
     }
@@ -92,9 +83,6 @@ impl SearchSpace for NoSearch {
 
 struct TimeTerm;
 impl CostTerm for TimeTerm {
-    fn name(&self) -> &str {
-        "time"
-    }
     fn evaluate(&self, rollout: &crate::simulate::Rollout, _ctx: &CostContext<'_>) -> f64 {
         rollout.time_to_goal.unwrap_or(rollout.horizon)
     }
@@ -125,9 +113,6 @@ struct Spring {
     zeta: f64,
 }
 impl ActuatorModel for Spring {
-    fn name(&self) -> &str {
-        "spring"
-    }
     fn command_kind(&self) -> CommandKind {
         CommandKind::PositionTarget
     }
@@ -216,14 +201,14 @@ fn a_non_finite_state_stops_the_rollout_with_a_reason() {
 
 #[test]
 fn a_failed_evaluation_costs_the_failure_cost_and_is_counted() {
-    let costs = CostFunction::new(vec![(1.0, Box::new(TimeTerm))]);
+    let costs = CostFunction::new(vec![Weighted { name: "time", weight: 1.0, term: Box::new(TimeTerm) }]);
     let mut evaluator = Evaluator::new(machine(f64::NAN), Arc::new(NoSearch), costs, task(), 0.01, 123.0);
     assert_eq!(evaluator.cost(&[]), 123.0);
     let e = evaluator.evaluate(&[]);
     assert_eq!(e.cost, 123.0);
     assert!(e.failure.unwrap().contains("non-finite position"));
     assert_eq!(evaluator.failures().0, 2);
-    let costs = CostFunction::new(vec![(2.0, Box::new(TimeTerm))]);
+    let costs = CostFunction::new(vec![Weighted { name: "time", weight: 2.0, term: Box::new(TimeTerm) }]);
     let mut healthy = Evaluator::new(machine(1.0), Arc::new(NoSearch), costs, task(), 0.01, 123.0);
     assert!((healthy.cost(&[]) - 1.8).abs() < 1e-9, "weights multiply the terms");
 }
@@ -244,5 +229,5 @@ fn a_controller_and_actuator_of_different_command_kinds_are_refused() {
             .err()
             .unwrap();
     assert_eq!(error.key, "machine.controller");
-    assert!(error.message.contains("constant_speed"));
+    assert!(error.message.contains("Spool commands") && error.message.contains("PositionTarget"), "{}", error.message);
 }

@@ -18,6 +18,31 @@ pub enum CommandKind {
     Spool,
 }
 
+/// How a command that is not the position target itself is written in trajectory files.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommandColumn {
+    /// The column is `<joint>_<suffix>`.
+    pub suffix: &'static str,
+    /// The unit it is shown in.
+    pub unit: &'static str,
+    /// Display value per SI value.
+    pub scale: f64,
+}
+
+impl CommandKind {
+    /// The command's own trajectory column; `None` when the command is the position target
+    /// (already written as `<joint>_cmd`).
+    pub fn column(self) -> Option<CommandColumn> {
+        match self {
+            CommandKind::PositionTarget => None,
+            CommandKind::Spool => Some(CommandColumn { suffix: "spool", unit: "mm", scale: 1000.0 }),
+        }
+    }
+}
+
+/// What an actuator step returns: `Err` when the model cannot go on.
+pub type StepResult = Result<(), SimulationError>;
+
 /// Which per-joint quantities an actuator model reports each step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct ActuatorChannels {
@@ -60,25 +85,16 @@ pub struct ActuatorOutput<'a> {
 ///
 /// ```
 /// use hexopt_core::MachineState;
-/// use hexopt_core::error::SimulationError;
-/// use hexopt_core::traits::{ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind};
+/// use hexopt_core::traits::{ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, StepResult};
 ///
 /// struct ConstantSpeed(f64);
 ///
 /// impl ActuatorModel for ConstantSpeed {
-///     fn name(&self) -> &str {
-///         "constant_speed"
-///     }
 ///     fn command_kind(&self) -> CommandKind {
 ///         CommandKind::PositionTarget
 ///     }
 ///     fn reset(&mut self, _state: &MachineState) {}
-///     fn step(
-///         &mut self,
-///         input: &ActuatorStep<'_>,
-///         state: &mut MachineState,
-///         _out: &mut ActuatorOutput<'_>,
-///     ) -> Result<(), SimulationError> {
+///     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, _out: &mut ActuatorOutput<'_>) -> StepResult {
 ///         for j in 0..state.q.len() {
 ///             let step = (input.commands[j] - state.q[j]).clamp(-self.0 * input.dt, self.0 * input.dt);
 ///             state.q[j] += step;
@@ -92,9 +108,6 @@ pub struct ActuatorOutput<'a> {
 /// assert!(!model.channels().force, "no forces unless it reports them");
 /// ```
 pub trait ActuatorModel: Send {
-    /// The plugin name, for messages.
-    fn name(&self) -> &str;
-
     /// The kind of command this model takes.
     fn command_kind(&self) -> CommandKind;
 
@@ -122,60 +135,42 @@ pub trait ActuatorModel: Send {
 
     /// Advances `state` by `input.dt`, writing forces and displacements into `out` where
     /// `channels` says so.
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        out: &mut ActuatorOutput<'_>,
-    ) -> Result<(), SimulationError>;
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult;
+}
+
+/// Where the least possible time to goal lies (`result.json`'s `time_optimal`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LimitBracket {
+    /// No command program reaches the goal sooner, s (proven).
+    pub lower_bound_s: f64,
+    /// A command program found independently of the search reaches it in this time, s.
+    pub achieved_s: f64,
+    /// The dynamic program's estimate, s (neither bound).
+    pub estimate_s: f64,
 }
 
 /// The least time in which any command program could do a task, for models simple enough to
-/// solve (the toy model), bracketed by methods independent of the search: a proven lower bound,
-/// a command program that achieves a time (an upper bound), and an estimate between them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TimeOptimalLimit {
-    /// No command program, simulated at the scenario's time step, reaches the goal sooner, s.
-    pub lower_bound_s: f64,
-    /// The same bound for the model in continuous time, s.
-    pub continuous_lower_bound_s: f64,
-    /// How the bound is proved.
-    pub lower_bound_method: String,
-    /// A command program that reaches the goal in this time when simulated, s: an upper bound
-    /// on the least time.
-    pub achieved_s: f64,
-    /// How that program was found.
-    pub achieved_method: String,
-    /// Its commands, held for `achieved_interval_s` each, then the goal: rows of each joint's
-    /// command (display units).
-    pub achieved_commands: Vec<Vec<f64>>,
-    /// How long each of those commands is held, s.
-    pub achieved_interval_s: f64,
-    /// An estimate of the least time, s (neither bound).
-    pub estimate_s: f64,
-    /// The estimate's optimal feedback simulated, s.
-    pub policy_time_s: f64,
-    /// How the estimate was computed.
-    pub estimate_method: String,
-    /// Grid spacing of the estimate, display units.
-    pub resolution: f64,
-    /// The estimate's optimal motion: rows of t (s) and each joint (display units).
-    pub path: Vec<Vec<f64>>,
+/// solve (the toy model): the bracket the run reports, and the model's own account of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeLimit {
+    /// The proven lower bound, a time a command program achieves, and an estimate between.
+    pub bracket: LimitBracket,
+    /// Everything the model computed, as `hexopt bound` prints it.
+    pub report: serde_json::Value,
 }
 
 /// Scenario configuration of an actuator model (`[machine.actuator]`).
 #[typetag::serde(tag = "type")]
 pub trait ActuatorConfig: std::fmt::Debug + Send + Sync {
+    /// The plugin's `type` name; [`plugin!`](crate::plugin) writes it from the registered name.
+    fn name(&self) -> &'static str;
+
     /// Checks the values against the linkage and task, and builds the model.
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError>;
 
     /// The task's time-optimal limit at grid spacing `resolution` (display units), where this
-    /// model can compute one; `None` where it cannot.
-    fn time_optimal_limit(
-        &self,
-        _ctx: &BuildContext<'_>,
-        _resolution: f64,
-    ) -> Option<Result<TimeOptimalLimit, BuildError>> {
+    /// model can compute one (an optional capability); `None` where it cannot.
+    fn time_optimal_limit(&self, _ctx: &BuildContext<'_>, _resolution: f64) -> Option<Result<TimeLimit, BuildError>> {
         None
     }
 }

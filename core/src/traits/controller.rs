@@ -45,6 +45,9 @@ pub trait Controller: Send {
 /// Scenario configuration of a controller (`[machine.controller]`).
 #[typetag::serde(tag = "type")]
 pub trait ControllerConfig: std::fmt::Debug + Send + Sync {
+    /// The plugin's `type` name; [`plugin!`](crate::plugin) writes it from the registered name.
+    fn name(&self) -> &'static str;
+
     /// Checks the values and builds the controller.
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError>;
 }

@@ -11,8 +11,8 @@ use crate::model::{Joint, MachineState};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum KinematicsError {
     /// This linkage has no inverse kinematics.
-    #[error("linkage `{0}` has no inverse kinematics")]
-    NotSupported(String),
+    #[error("the linkage has no inverse kinematics")]
+    NotSupported,
     /// The request has the wrong number of coordinates.
     #[error("expected {expected} tip coordinates, got {got}")]
     WrongLength {
@@ -70,9 +70,6 @@ pub struct LinkageDynamics {
 /// struct Slider(Vec<Joint>);
 ///
 /// impl LinkageModel for Slider {
-///     fn name(&self) -> &str {
-///         "slider"
-///     }
 ///     fn joints(&self) -> &[Joint] {
 ///         &self.0
 ///     }
@@ -90,9 +87,6 @@ pub struct LinkageDynamics {
 /// assert!(slider.dynamics(&[1.5], &[0.0]).is_none(), "kinematics only unless it says otherwise");
 /// ```
 pub trait LinkageModel: Send + Sync {
-    /// The plugin name, for messages.
-    fn name(&self) -> &str;
-
     /// The joint table, in the order every vector of joint values uses.
     fn joints(&self) -> &[Joint];
 
@@ -118,7 +112,7 @@ pub trait LinkageModel: Send + Sync {
     /// Joint positions that put the tip at `coordinates` (along `tip_axes`), or at the nearest
     /// reachable point with the distance to it; `hint` picks the branch closest to it.
     fn inverse_kinematics(&self, _coordinates: &[f64], _hint: &[f64]) -> Result<IkSolution, KinematicsError> {
-        Err(KinematicsError::NotSupported(self.name().to_string()))
+        Err(KinematicsError::NotSupported)
     }
 
     /// The equation-of-motion terms at `q`, `qd`, or `None` for a kinematics-only linkage.
@@ -151,6 +145,9 @@ pub trait LinkageModel: Send + Sync {
 /// Scenario configuration of a linkage (`[machine.linkage]`).
 #[typetag::serde(tag = "type")]
 pub trait LinkageConfig: std::fmt::Debug + Send + Sync {
+    /// The plugin's `type` name; [`plugin!`](crate::plugin) writes it from the registered name.
+    fn name(&self) -> &'static str;
+
     /// Checks the values and builds the model.
     fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError>;
 }

@@ -12,10 +12,11 @@ mod optimizer;
 mod search;
 
 pub use actuator::{
-    ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, TimeOptimalLimit,
+    ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, CommandColumn, CommandKind,
+    LimitBracket, StepResult, TimeLimit,
 };
 pub use controller::{Controller, ControllerConfig};
-pub use cost::{CostContext, CostTerm, CostTermConfig};
+pub use cost::{CostContext, CostTerm, CostTermConfig, WeightedTerm};
 pub use linkage::{IkSolution, KinematicsError, LinkageConfig, LinkageDynamics, LinkageModel, TipAxis};
 pub use optimizer::{Optimizer, OptimizerConfig, StepReport, Termination};
-pub use search::{ActuatorInfo, BuildContext, CommandProgram, SearchSpace, SearchSpaceConfig};
+pub use search::{ActuatorInfo, BuildContext, CommandProgram, SearchSpace, SearchSpaceConfig, program_metrics};

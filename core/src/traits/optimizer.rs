@@ -8,27 +8,57 @@ use crate::error::BuildError;
 use crate::optimize::Problem;
 use crate::rng::Rng;
 
-/// Why an optimization stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+/// Why an optimization stopped, as `result.json` spells it (`budget_exhausted`, `interrupted`,
+/// or the optimizer's own rule).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(from = "String", into = "String")]
 pub enum Termination {
-    /// The optimizer's own convergence test passed (simplex: fatol and xatol).
-    Converged,
-    /// The best cost did not change beyond the tolerance over the configured number of steps.
-    SteadyState,
-    /// The temperature fell below its floor.
-    Frozen,
+    /// The optimizer's own stopping rule fired, by the name it gives it (simplex: `converged`;
+    /// annealing: `steady_state`, `frozen`).
+    Finished(String),
     /// The evaluation budget is spent.
     BudgetExhausted,
     /// The run was interrupted (Ctrl-C); the result is the best point so far.
     Interrupted,
 }
 
-/// What one optimizer step did (one simplex iteration, one annealing temperature).
+impl Termination {
+    /// The optimizer's own stopping rule called `rule`.
+    pub fn finished(rule: &str) -> Self {
+        Termination::Finished(rule.to_string())
+    }
+}
+
+impl std::fmt::Display for Termination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Termination::Finished(rule) => rule,
+            Termination::BudgetExhausted => "budget_exhausted",
+            Termination::Interrupted => "interrupted",
+        })
+    }
+}
+
+impl From<Termination> for String {
+    fn from(t: Termination) -> String {
+        t.to_string()
+    }
+}
+
+impl From<String> for Termination {
+    fn from(s: String) -> Termination {
+        match s.as_str() {
+            "budget_exhausted" => Termination::BudgetExhausted,
+            "interrupted" => Termination::Interrupted,
+            _ => Termination::Finished(s),
+        }
+    }
+}
+
+/// What one optimizer step did (one simplex iteration, one annealing temperature); the
+/// optimizer's own figures (a temperature) go in [`Optimizer::metrics`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepReport {
-    /// Temperature during the step, for optimizers that have one.
-    pub temperature: Option<f64>,
     /// Cost of the current point at the end of the step.
     pub current: f64,
     /// Best cost this optimizer has seen.
@@ -56,16 +86,13 @@ pub struct StepReport {
 /// struct RandomSearch;
 ///
 /// impl Optimizer for RandomSearch {
-///     fn name(&self) -> &str {
-///         "random_search"
-///     }
 ///     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], _rng: &mut Rng) {
 ///         problem.evaluate(x0);
 ///     }
 ///     fn step(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> StepReport {
 ///         let x: Vec<f64> = (0..problem.dimension()).map(|_| rng.random::<f64>()).collect();
 ///         let current = problem.evaluate(&x);
-///         StepReport { temperature: None, current, best: problem.best().1, accepted: 1, run: 0 }
+///         StepReport { current, best: problem.best().1, accepted: 1, run: 0 }
 ///     }
 ///     fn termination(&self) -> Option<Termination> {
 ///         None
@@ -79,9 +106,6 @@ pub struct StepReport {
 /// assert!(outcome.best_f < 0.01);
 /// ```
 pub trait Optimizer: Send {
-    /// The plugin name, for results.
-    fn name(&self) -> &str;
-
     /// Prepares a run from `x0`, evaluating it.
     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng);
 
@@ -101,6 +125,15 @@ pub trait Optimizer: Send {
 /// Scenario configuration of an optimizer (`[optimizer]`).
 #[typetag::serde(tag = "type")]
 pub trait OptimizerConfig: std::fmt::Debug + Send + Sync {
+    /// The plugin's `type` name; [`plugin!`](crate::plugin) writes it from the registered name.
+    fn name(&self) -> &'static str;
+
+    /// How results name the optimizer: its `type` name unless it wraps others
+    /// (`restarts(4x annealing)`).
+    fn label(&self) -> String {
+        self.name().to_string()
+    }
+
     /// Checks the values and builds the optimizer for a `dimension`-dimensional box.
     fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError>;
 }

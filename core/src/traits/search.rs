@@ -14,6 +14,8 @@ pub struct BuildContext<'a> {
     pub task: &'a Task,
     /// The linkage (and through it the joint table).
     pub linkage: &'a dyn LinkageModel,
+    /// The linkage's plugin name, for messages.
+    pub linkage_name: &'a str,
     /// The actuator model's name and channels; `None` while the actuator itself is built.
     pub actuator: Option<&'a ActuatorInfo>,
     /// The simulation step, s.
@@ -25,9 +27,16 @@ pub struct BuildContext<'a> {
 
 impl<'a> BuildContext<'a> {
     /// The context for `linkage` and `task` of a scenario simulated at `time_step` (s) in
-    /// `scenario_dir`, before the actuator model is built.
-    pub fn new(linkage: &'a dyn LinkageModel, task: &'a Task, time_step: f64, scenario_dir: &'a Path) -> Self {
-        BuildContext { task, linkage, actuator: None, time_step, scenario_dir }
+    /// `scenario_dir`, before the actuator model is built; the linkage is called `linkage_name`
+    /// in messages.
+    pub fn new(
+        linkage: &'a dyn LinkageModel,
+        linkage_name: &'a str,
+        task: &'a Task,
+        time_step: f64,
+        scenario_dir: &'a Path,
+    ) -> Self {
+        BuildContext { task, linkage, linkage_name, actuator: None, time_step, scenario_dir }
     }
 
     /// The same context once the actuator model is known.
@@ -54,19 +63,23 @@ pub trait CommandProgram {
     /// every joint.
     fn update(&mut self, state: &MachineState, linkage: &dyn LinkageModel, target: &mut [f64]) -> bool;
 
-    /// How far the machine at `state` still has to go through the program's remaining targets
-    /// to the goal (display units summed over joints; 0 once the final target is active): what
-    /// the `time` term adds for a rollout that runs out of time before its last knot.
-    fn remaining(&self, _state: &MachineState, _joints: &[Joint]) -> f64 {
-        0.0
-    }
+    /// The program's own figures at the end of a rollout that ended at `state`, each pushed
+    /// onto `out` by name; they reach the cost terms as [`Rollout::program_metric`]
+    /// (crate::simulate::Rollout::program_metric). Names the shipped plugins share are in
+    /// [`program_metrics`].
+    fn metrics(&self, _state: &MachineState, _joints: &[Joint], _out: &mut Vec<(&'static str, f64)>) {}
+}
 
-    /// How far the program's requested knots lay outside the workspace (m summed over knots;
-    /// 0 when every knot was reachable). Such knots are replaced by the nearest reachable point,
-    /// and the `kinematic_limit` cost term scores the distance (proposal Eq. 9).
-    fn infeasibility(&self) -> f64 {
-        0.0
-    }
+/// Names of the program metrics that search spaces report and cost terms read.
+pub mod program_metrics {
+    /// How far the machine still has to go through the program's remaining targets to the goal
+    /// (display units summed over joints; 0 once the final target is active): what the `time`
+    /// term adds for a rollout that runs out of time before its last knot.
+    pub const REMAINING: &str = "remaining";
+    /// How far the program's requested knots lay outside the workspace (m summed over knots).
+    /// Such knots are replaced by the nearest reachable point, and the `kinematic_limit` term
+    /// scores the distance (proposal Eq. 9).
+    pub const INFEASIBILITY: &str = "infeasibility";
 }
 
 /// A search space over the unit box `[0, 1]^d`.
@@ -84,9 +97,6 @@ pub trait CommandProgram {
 /// struct Goal;
 ///
 /// impl SearchSpace for Goal {
-///     fn name(&self) -> &str {
-///         "goal"
-///     }
 ///     fn dimension(&self) -> usize {
 ///         1
 ///     }
@@ -103,9 +113,6 @@ pub trait CommandProgram {
 /// assert_eq!(Goal.initial_point().len(), Goal.dimension());
 /// ```
 pub trait SearchSpace: Send + Sync {
-    /// The plugin name, for messages.
-    fn name(&self) -> &str;
-
     /// The number of coordinates, d.
     fn dimension(&self) -> usize;
 
@@ -123,6 +130,9 @@ pub trait SearchSpace: Send + Sync {
 /// Scenario configuration of a search space (`[search]`).
 #[typetag::serde(tag = "type")]
 pub trait SearchSpaceConfig: std::fmt::Debug + Send + Sync {
+    /// The plugin's `type` name; [`plugin!`](crate::plugin) writes it from the registered name.
+    fn name(&self) -> &'static str;
+
     /// Checks the values against the linkage and task, and builds the search space.
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError>;
 }

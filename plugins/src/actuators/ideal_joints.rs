@@ -13,16 +13,6 @@ use hexopt_core::{BuildError, Joint, MachineState};
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Actuator,
-    "ideal_joints",
-    "Placeholder: velocity-limited first-order joints, no coupling; forces from inverse dynamics",
-    r#"type = "ideal_joints"
-max_speed = [67.8, 8.9, 19.0, 38.0]   # deg/s per joint (excavator: swing 11.3 rpm; full strokes in 8, 6.5, 3.5 s)
-gain = 2.0                            # 1/s: speed per unit of position error, below the limit
-"#
-);
-
 /// Configuration of the ideal joints.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -39,37 +29,44 @@ impl Default for IdealJointsConfig {
     }
 }
 
-#[typetag::serde(name = "ideal_joints")]
-impl ActuatorConfig for IdealJointsConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
-        BuildError::check_positive("gain", self.gain)?;
-        if self.max_speed.len() != ctx.linkage.joints().len() {
-            return Err(BuildError::new(
-                "max_speed",
-                format!(
-                    "has {} values but linkage `{}` has {} joints",
-                    self.max_speed.len(),
-                    ctx.linkage.name(),
-                    ctx.linkage.joints().len()
-                ),
-            ));
+hexopt_core::plugin! {
+    name: "ideal_joints",
+    summary: "Placeholder: velocity-limited first-order joints, no coupling; forces from inverse dynamics",
+    example: r#"type = "ideal_joints"
+max_speed = [67.8, 8.9, 19.0, 38.0]   # deg/s per joint (excavator: swing 11.3 rpm; full strokes in 8, 6.5, 3.5 s)
+gain = 2.0                            # 1/s: speed per unit of position error, below the limit
+"#,
+    impl ActuatorConfig for IdealJointsConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
+            BuildError::check_positive("gain", self.gain)?;
+            if self.max_speed.len() != ctx.linkage.joints().len() {
+                return Err(BuildError::new(
+                    "max_speed",
+                    format!(
+                        "has {} values but linkage `{}` has {} joints",
+                        self.max_speed.len(),
+                        ctx.linkage_name,
+                        ctx.linkage.joints().len()
+                    ),
+                ));
+            }
+            for (i, v) in self.max_speed.iter().enumerate() {
+                BuildError::check_positive(&format!("max_speed[{i}]"), *v)?;
+            }
+            let n = ctx.linkage.joints().len();
+            let (mut l, mut d) = (vec![0.0; n], vec![0.0; n]);
+            let has_forces = ctx.linkage.actuator_geometry(&ctx.task.start, &mut l, &mut d)
+                && ctx.linkage.dynamics(&ctx.task.start, &vec![0.0; n]).is_some();
+            Ok(Box::new(IdealJoints {
+                joints: ctx.linkage.joints().to_vec(),
+                max_speed: self.max_speed.iter().zip(ctx.linkage.joints()).map(|(v, j)| j.from_display(*v)).collect(),
+                gain: self.gain,
+                has_forces,
+                length: l,
+                dlength: d,
+                previous_qd: vec![0.0; n],
+            }))
         }
-        for (i, v) in self.max_speed.iter().enumerate() {
-            BuildError::check_positive(&format!("max_speed[{i}]"), *v)?;
-        }
-        let n = ctx.linkage.joints().len();
-        let (mut l, mut d) = (vec![0.0; n], vec![0.0; n]);
-        let has_forces = ctx.linkage.actuator_geometry(&ctx.task.start, &mut l, &mut d)
-            && ctx.linkage.dynamics(&ctx.task.start, &vec![0.0; n]).is_some();
-        Ok(Box::new(IdealJoints {
-            joints: ctx.linkage.joints().to_vec(),
-            max_speed: self.max_speed.iter().zip(ctx.linkage.joints()).map(|(v, j)| j.from_display(*v)).collect(),
-            gain: self.gain,
-            has_forces,
-            length: l,
-            dlength: d,
-            previous_qd: vec![0.0; n],
-        }))
     }
 }
 
@@ -85,10 +82,6 @@ pub struct IdealJoints {
 }
 
 impl ActuatorModel for IdealJoints {
-    fn name(&self) -> &str {
-        "ideal_joints"
-    }
-
     fn command_kind(&self) -> CommandKind {
         CommandKind::PositionTarget
     }
@@ -123,7 +116,6 @@ impl ActuatorModel for IdealJoints {
                 state.qd.iter().zip(&self.previous_qd).map(|(a, b)| (a - b) / input.dt),
             );
             let dynamics = input.linkage.dynamics(&state.q, &state.qd).ok_or_else(|| SimulationError::Diverged {
-                model: self.name().into(),
                 t: state.t,
                 reason: "the linkage stopped providing dynamics".into(),
             })?;

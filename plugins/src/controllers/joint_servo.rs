@@ -13,21 +13,6 @@ use hexopt_core::error::BuildError;
 use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Controller,
-    "joint_servo",
-    "Joint position controllers with velocity feedback; the swing braked to stop at its target",
-    r#"type = "joint_servo"
-position_gain = [1.5, 2.0, 2.0, 2.0]       # 1/s: desired speed per unit of error near the target
-velocity_gain = [2.0, 0.5, 0.3, 0.15]      # mm of spool per deg/s of speed error
-integral_gain = [0.0, 2.0, 2.0, 2.0]       # 1/s: how fast the spool integrates that term (holds a load the valve's open centre lets sag)
-deceleration = [0.0, 40.0, 60.0, 120.0]    # deg/s2 each joint can stop at; 0: from the swing's braking torque
-swing_brake_torque = 74000.0               # N m: the swing's relief-limited braking torque (CAT 320 sheet)
-brake_margin = 0.7                         # share of that deceleration the profile plans for
-stroke = 11.0                              # mm, full spool stroke
-"#
-);
-
 /// Configuration of the joint servos (display units: degrees for revolute joints).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -65,64 +50,76 @@ impl Default for JointServoConfig {
     }
 }
 
-#[typetag::serde(name = "joint_servo")]
-impl ControllerConfig for JointServoConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
-        let joints = ctx.linkage.joints();
-        for (key, values) in [
-            ("position_gain", &self.position_gain),
-            ("velocity_gain", &self.velocity_gain),
-            ("integral_gain", &self.integral_gain),
-            ("deceleration", &self.deceleration),
-        ] {
-            if values.len() != joints.len() {
-                return Err(BuildError::new(
-                    key,
-                    format!("has {} values but the linkage has {} joints", values.len(), joints.len()),
-                ));
-            }
-        }
-        for i in 0..joints.len() {
-            BuildError::check_range(&format!("position_gain[{i}]"), self.position_gain[i], 1e-3, 100.0)?;
-            BuildError::check_range(&format!("velocity_gain[{i}]"), self.velocity_gain[i], 1e-3, 1e3)?;
-            BuildError::check_range(&format!("integral_gain[{i}]"), self.integral_gain[i], 0.0, 100.0)?;
-            BuildError::check_range(&format!("deceleration[{i}]"), self.deceleration[i], 0.0, 1e5)?;
-        }
-        BuildError::check_range("swing_brake_torque", self.swing_brake_torque, 1.0, 1e8)?;
-        BuildError::check_range("brake_margin", self.brake_margin, 0.05, 1.0)?;
-        BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
-        let mut deceleration = Vec::with_capacity(joints.len());
-        for (i, joint) in joints.iter().enumerate() {
-            let a = if self.deceleration[i] > 0.0 {
-                joint.from_display(self.deceleration[i])
-            } else {
-                // From the braking torque over the largest inertia of the start and goal poses.
-                let inertia = [&ctx.task.start, &ctx.task.goal]
-                    .iter()
-                    .filter_map(|q| ctx.linkage.dynamics(q, &vec![0.0; q.len()]).map(|d| d.mass[(i, i)]))
-                    .fold(0.0, f64::max);
-                if inertia <= 0.0 {
+hexopt_core::plugin! {
+    name: "joint_servo",
+    summary: "Joint position controllers with velocity feedback; the swing braked to stop at its target",
+    example: r#"type = "joint_servo"
+position_gain = [1.5, 2.0, 2.0, 2.0]       # 1/s: desired speed per unit of error near the target
+velocity_gain = [2.0, 0.5, 0.3, 0.15]      # mm of spool per deg/s of speed error
+integral_gain = [0.0, 2.0, 2.0, 2.0]       # 1/s: how fast the spool integrates that term (holds a load the valve's open centre lets sag)
+deceleration = [0.0, 40.0, 60.0, 120.0]    # deg/s2 each joint can stop at; 0: from the swing's braking torque
+swing_brake_torque = 74000.0               # N m: the swing's relief-limited braking torque (CAT 320 sheet)
+brake_margin = 0.7                         # share of that deceleration the profile plans for
+stroke = 11.0                              # mm, full spool stroke
+"#,
+    impl ControllerConfig for JointServoConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
+            let joints = ctx.linkage.joints();
+            for (key, values) in [
+                ("position_gain", &self.position_gain),
+                ("velocity_gain", &self.velocity_gain),
+                ("integral_gain", &self.integral_gain),
+                ("deceleration", &self.deceleration),
+            ] {
+                if values.len() != joints.len() {
                     return Err(BuildError::new(
-                        format!("deceleration[{i}]"),
-                        format!(
-                            "0 asks for the deceleration from the braking torque, and linkage `{}` has no dynamics: give it",
-                            ctx.linkage.name()
-                        ),
+                        key,
+                        format!("has {} values but the linkage has {} joints", values.len(), joints.len()),
                     ));
                 }
-                self.swing_brake_torque / inertia
-            };
-            deceleration.push(self.brake_margin * a);
+            }
+            for i in 0..joints.len() {
+                BuildError::check_range(&format!("position_gain[{i}]"), self.position_gain[i], 1e-3, 100.0)?;
+                BuildError::check_range(&format!("velocity_gain[{i}]"), self.velocity_gain[i], 1e-3, 1e3)?;
+                BuildError::check_range(&format!("integral_gain[{i}]"), self.integral_gain[i], 0.0, 100.0)?;
+                BuildError::check_range(&format!("deceleration[{i}]"), self.deceleration[i], 0.0, 1e5)?;
+            }
+            BuildError::check_range("swing_brake_torque", self.swing_brake_torque, 1.0, 1e8)?;
+            BuildError::check_range("brake_margin", self.brake_margin, 0.05, 1.0)?;
+            BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
+            let mut deceleration = Vec::with_capacity(joints.len());
+            for (i, joint) in joints.iter().enumerate() {
+                let a = if self.deceleration[i] > 0.0 {
+                    joint.from_display(self.deceleration[i])
+                } else {
+                    // From the braking torque over the largest inertia of the start and goal poses.
+                    let inertia = [&ctx.task.start, &ctx.task.goal]
+                        .iter()
+                        .filter_map(|q| ctx.linkage.dynamics(q, &vec![0.0; q.len()]).map(|d| d.mass[(i, i)]))
+                        .fold(0.0, f64::max);
+                    if inertia <= 0.0 {
+                        return Err(BuildError::new(
+                            format!("deceleration[{i}]"),
+                            format!(
+                                "0 asks for the deceleration from the braking torque, and linkage `{}` has no dynamics: give it",
+                                ctx.linkage_name
+                            ),
+                        ));
+                    }
+                    self.swing_brake_torque / inertia
+                };
+                deceleration.push(self.brake_margin * a);
+            }
+            Ok(Box::new(JointServo {
+                position_gain: self.position_gain.clone(),
+                // mm per display unit per second → m per SI unit per second.
+                velocity_gain: self.velocity_gain.iter().zip(joints).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect(),
+                integral_gain: self.integral_gain.clone(),
+                integral: vec![0.0; joints.len()],
+                deceleration,
+                stroke: self.stroke * 1e-3,
+            }))
         }
-        Ok(Box::new(JointServo {
-            position_gain: self.position_gain.clone(),
-            // mm per display unit per second → m per SI unit per second.
-            velocity_gain: self.velocity_gain.iter().zip(joints).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect(),
-            integral_gain: self.integral_gain.clone(),
-            integral: vec![0.0; joints.len()],
-            deceleration,
-            stroke: self.stroke * 1e-3,
-        }))
     }
 }
 

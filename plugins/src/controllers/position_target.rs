@@ -6,23 +6,20 @@ use hexopt_core::error::BuildError;
 use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Controller,
-    "position_target",
-    "Passes the active position target through, for models that include the closed loop",
-    r#"type = "position_target"
-"#
-);
-
 /// Configuration: nothing to set.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PositionTargetConfig {}
 
-#[typetag::serde(name = "position_target")]
-impl ControllerConfig for PositionTargetConfig {
-    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
-        Ok(Box::new(PositionTarget))
+hexopt_core::plugin! {
+    name: "position_target",
+    summary: "Passes the active position target through, for models that include the closed loop",
+    example: r#"type = "position_target"
+"#,
+    impl ControllerConfig for PositionTargetConfig {
+        fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
+            Ok(Box::new(PositionTarget))
+        }
     }
 }
 

@@ -9,16 +9,6 @@ use hexopt_core::error::BuildError;
 use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Controller,
-    "replay",
-    "Replays a recorded spool sequence open loop (t and <joint>_spool columns, mm)",
-    r#"type = "replay"
-commands = "commands/swing_stick.csv"   # path, relative to the scenario file
-stroke = 11.0               # mm: recorded spools must lie within it
-"#
-);
-
 /// Configuration of the replay.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -34,17 +24,24 @@ fn default_stroke() -> f64 {
     11.0
 }
 
-#[typetag::serde(name = "replay")]
-impl ControllerConfig for ReplayConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
-        BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
-        let path = ctx.scenario_dir.join(&self.commands);
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| BuildError::new("commands", format!("cannot read {}: {e}", path.display())))?;
-        let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
-        let (times, spools) = parse(&text, &names, self.stroke * 1e-3)
-            .map_err(|m| BuildError::new("commands", format!("{}: {m}", path.display())))?;
-        Ok(Box::new(Replay { times, spools, joints: names.len(), next: 0 }))
+hexopt_core::plugin! {
+    name: "replay",
+    summary: "Replays a recorded spool sequence open loop (t and <joint>_spool columns, mm)",
+    example: r#"type = "replay"
+commands = "commands/swing_stick.csv"   # path, relative to the scenario file
+stroke = 11.0               # mm: recorded spools must lie within it
+"#,
+    impl ControllerConfig for ReplayConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
+            BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
+            let path = ctx.scenario_dir.join(&self.commands);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| BuildError::new("commands", format!("cannot read {}: {e}", path.display())))?;
+            let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
+            let (times, spools) = parse(&text, &names, self.stroke * 1e-3)
+                .map_err(|m| BuildError::new("commands", format!("{}: {m}", path.display())))?;
+            Ok(Box::new(Replay { times, spools, joints: names.len(), next: 0 }))
+        }
     }
 }
 

@@ -8,16 +8,6 @@ use hexopt_core::error::BuildError;
 use hexopt_core::traits::{BuildContext, CommandKind, Controller, ControllerConfig};
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Controller,
-    "spool_p",
-    "Proportional joint position controllers commanding valve spools, saturating at full stroke",
-    r#"type = "spool_p"
-gain = [2.0, 3.0, 2.0, 2.0]   # mm of spool per deg of position error, per joint
-stroke = 11.0                 # mm, full spool stroke
-"#
-);
-
 /// Configuration of the spool controllers.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -34,22 +24,29 @@ impl Default for SpoolPConfig {
     }
 }
 
-#[typetag::serde(name = "spool_p")]
-impl ControllerConfig for SpoolPConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
-        if self.gain.len() != ctx.linkage.joints().len() {
-            return Err(BuildError::new(
-                "gain",
-                format!("has {} values but the linkage has {} joints", self.gain.len(), ctx.linkage.joints().len()),
-            ));
+hexopt_core::plugin! {
+    name: "spool_p",
+    summary: "Proportional joint position controllers commanding valve spools, saturating at full stroke",
+    example: r#"type = "spool_p"
+gain = [2.0, 3.0, 2.0, 2.0]   # mm of spool per deg of position error, per joint
+stroke = 11.0                 # mm, full spool stroke
+"#,
+    impl ControllerConfig for SpoolPConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
+            if self.gain.len() != ctx.linkage.joints().len() {
+                return Err(BuildError::new(
+                    "gain",
+                    format!("has {} values but the linkage has {} joints", self.gain.len(), ctx.linkage.joints().len()),
+                ));
+            }
+            for (i, g) in self.gain.iter().enumerate() {
+                BuildError::check_positive(&format!("gain[{i}]"), *g)?;
+            }
+            BuildError::check_positive("stroke", self.stroke)?;
+            // mm per display unit → m per SI unit.
+            let gain = self.gain.iter().zip(ctx.linkage.joints()).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect();
+            Ok(Box::new(SpoolP { gain, stroke: self.stroke * 1e-3 }))
         }
-        for (i, g) in self.gain.iter().enumerate() {
-            BuildError::check_positive(&format!("gain[{i}]"), *g)?;
-        }
-        BuildError::check_positive("stroke", self.stroke)?;
-        // mm per display unit → m per SI unit.
-        let gain = self.gain.iter().zip(ctx.linkage.joints()).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect();
-        Ok(Box::new(SpoolP { gain, stroke: self.stroke * 1e-3 }))
     }
 }
 

@@ -10,16 +10,6 @@ use hexopt_core::simulate::Rollout;
 use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    CostTerm,
-    "energy",
-    "Proposal Eq. 7: work of the actuators, sum of the integral of F dx, J (needs actuator forces)",
-    r#"type = "energy"
-weight = 1.0
-mode = "positive"   # "positive" (work done by the actuators), "signed", "absolute" or "engine"
-"#
-);
-
 /// Which work counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -38,9 +28,6 @@ pub enum WorkMode {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnergyConfig {
-    /// Weight λ_energy, per J.
-    #[serde(default = "super::default_weight")]
-    pub weight: f64,
     /// Which work counts.
     #[serde(default = "default_mode")]
     pub mode: WorkMode,
@@ -50,36 +37,39 @@ fn default_mode() -> WorkMode {
     WorkMode::Positive
 }
 
-#[typetag::serde(name = "energy")]
-impl CostTermConfig for EnergyConfig {
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
-        let actuator =
-            ctx.actuator.ok_or_else(|| BuildError::new("type", "the energy term needs the actuator model"))?;
-        if self.mode == WorkMode::Engine {
-            if !actuator.channels.power {
+hexopt_core::plugin! {
+    name: "energy",
+    summary: "Proposal Eq. 7: work of the actuators, sum of the integral of F dx, J (needs actuator forces)",
+    example: r#"type = "energy"
+weight = 1.0
+mode = "positive"   # "positive" (work done by the actuators), "signed", "absolute" or "engine"
+"#,
+    impl CostTermConfig for EnergyConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+            let actuator =
+                ctx.actuator.ok_or_else(|| BuildError::new("type", "the energy term needs the actuator model"))?;
+            if self.mode == WorkMode::Engine {
+                if !actuator.channels.power {
+                    return Err(BuildError::new(
+                        "mode",
+                        format!(
+                            "`engine` needs the engine power, and actuator model `{}` does not report it; use the hydraulic model",
+                            actuator.name
+                        ),
+                    ));
+                }
+            } else if !(actuator.channels.force && actuator.channels.displacement) {
                 return Err(BuildError::new(
-                    "mode",
+                    "type",
                     format!(
-                        "`engine` needs the engine power, and actuator model `{}` does not report it; use the hydraulic model",
+                        "the energy term needs actuator forces and displacements, and actuator model `{}` reports none; \
+                         use an actuator model that does, or remove this term",
                         actuator.name
                     ),
                 ));
             }
-        } else if !(actuator.channels.force && actuator.channels.displacement) {
-            return Err(BuildError::new(
-                "type",
-                format!(
-                    "the energy term needs actuator forces and displacements, and actuator model `{}` reports none; \
-                     use an actuator model that does, or remove this term",
-                    actuator.name
-                ),
-            ));
+            Ok(Box::new(Energy { mode: self.mode }))
         }
-        Ok(Box::new(Energy { mode: self.mode }))
     }
 }
 
@@ -118,10 +108,6 @@ fn actuator_work(rollout: &Rollout, count: impl Fn(f64) -> f64) -> f64 {
 }
 
 impl CostTerm for Energy {
-    fn name(&self) -> &str {
-        "energy"
-    }
-
     fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
         self.work(rollout)
     }

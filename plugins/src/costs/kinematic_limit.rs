@@ -7,19 +7,8 @@
 
 use hexopt_core::error::BuildError;
 use hexopt_core::simulate::Rollout;
-use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
+use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig, program_metrics};
 use serde::{Deserialize, Serialize};
-
-register_plugin!(
-    CostTerm,
-    "kinematic_limit",
-    "Proposal Eq. 9: 1 when the path leaves the workspace (joint limits, unreachable knots, ground), or how far",
-    r#"type = "kinematic_limit"
-weight = 1.0
-mode = "indicator"      # "indicator" (proposal Eq. 9: 0 or 1) or "depth" (deepest violation)
-# ground_height = 0.0   # m; when set, the tip must stay above it
-"#
-);
 
 /// How the violation is scored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -35,9 +24,6 @@ pub enum LimitMode {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct KinematicLimitConfig {
-    /// Weight λ_kinematic.
-    #[serde(default = "super::default_weight")]
-    pub weight: f64,
     /// Indicator or depth.
     #[serde(default = "default_mode")]
     pub mode: LimitMode,
@@ -50,18 +36,22 @@ fn default_mode() -> LimitMode {
     LimitMode::Indicator
 }
 
-#[typetag::serde(name = "kinematic_limit")]
-impl CostTermConfig for KinematicLimitConfig {
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
-        if let Some(h) = self.ground_height {
-            // The ground is near the machine's base: within 100 m of it.
-            BuildError::check_range("ground_height", h, -100.0, 100.0)?;
+hexopt_core::plugin! {
+    name: "kinematic_limit",
+    summary: "Proposal Eq. 9: 1 when the path leaves the workspace (joint limits, unreachable knots, ground), or how far",
+    example: r#"type = "kinematic_limit"
+weight = 1.0
+mode = "indicator"      # "indicator" (proposal Eq. 9: 0 or 1) or "depth" (deepest violation)
+# ground_height = 0.0   # m; when set, the tip must stay above it
+"#,
+    impl CostTermConfig for KinematicLimitConfig {
+        fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+            if let Some(h) = self.ground_height {
+                // The ground is near the machine's base: within 100 m of it.
+                BuildError::check_range("ground_height", h, -100.0, 100.0)?;
+            }
+            Ok(Box::new(KinematicLimit { mode: self.mode, ground_height: self.ground_height }))
         }
-        Ok(Box::new(KinematicLimit { mode: self.mode, ground_height: self.ground_height }))
     }
 }
 
@@ -83,7 +73,7 @@ impl KinematicLimit {
                 worst = worst.max(joint.to_display(outside));
             }
         }
-        worst = worst.max(rollout.infeasibility);
+        worst = worst.max(rollout.program_metric(program_metrics::INFEASIBILITY));
         if let Some(ground) = self.ground_height {
             for k in 0..rollout.len() {
                 let tip = ctx.linkage.tip(rollout.q_at(k));
@@ -95,10 +85,6 @@ impl KinematicLimit {
 }
 
 impl CostTerm for KinematicLimit {
-    fn name(&self) -> &str {
-        "kinematic_limit"
-    }
-
     fn evaluate(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
         let depth = self.deepest_violation(rollout, ctx);
         match self.mode {

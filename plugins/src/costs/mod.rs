@@ -4,7 +4,3 @@ pub mod energy;
 pub mod kinematic_limit;
 pub mod obstacle;
 pub mod time;
-
-fn default_weight() -> f64 {
-    1.0
-}

@@ -9,17 +9,6 @@ use hexopt_core::simulate::Rollout;
 use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    CostTerm,
-    "obstacle",
-    "Proposal Eq. 8: 1 when the links touch an obstacle, or the deepest penetration (m) along the path",
-    r#"type = "obstacle"
-weight = 1.0
-mode = "depth"    # "indicator" (proposal Eq. 8: 0 or 1) or "depth" (deepest penetration, m)
-margin = 0.0      # m of clearance wanted: closer than this counts as penetration
-"#
-);
-
 /// How a collision is scored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -34,9 +23,6 @@ pub enum ObstacleMode {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleConfig {
-    /// Weight λ_obstacle (per m in depth mode).
-    #[serde(default = "super::default_weight")]
-    pub weight: f64,
     /// Indicator or depth.
     #[serde(default = "default_mode")]
     pub mode: ObstacleMode,
@@ -49,21 +35,25 @@ fn default_mode() -> ObstacleMode {
     ObstacleMode::Depth
 }
 
-#[typetag::serde(name = "obstacle")]
-impl CostTermConfig for ObstacleConfig {
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
-        BuildError::check_range("margin", self.margin, 0.0, 10.0)?;
-        if ctx.task.obstacles.is_empty() {
-            return Err(BuildError::new(
-                "type",
-                "the obstacle term has no obstacle to check: add [[task.obstacles]] tables (shape = \"box\" or \"sphere\")",
-            ));
+hexopt_core::plugin! {
+    name: "obstacle",
+    summary: "Proposal Eq. 8: 1 when the links touch an obstacle, or the deepest penetration (m) along the path",
+    example: r#"type = "obstacle"
+weight = 1.0
+mode = "depth"    # "indicator" (proposal Eq. 8: 0 or 1) or "depth" (deepest penetration, m)
+margin = 0.0      # m of clearance wanted: closer than this counts as penetration
+"#,
+    impl CostTermConfig for ObstacleConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+            BuildError::check_range("margin", self.margin, 0.0, 10.0)?;
+            if ctx.task.obstacles.is_empty() {
+                return Err(BuildError::new(
+                    "type",
+                    "the obstacle term has no obstacle to check: add [[task.obstacles]] tables (shape = \"box\" or \"sphere\")",
+                ));
+            }
+            Ok(Box::new(ObstacleTerm { mode: self.mode, margin: self.margin }))
         }
-        Ok(Box::new(ObstacleTerm { mode: self.mode, margin: self.margin }))
     }
 }
 
@@ -104,10 +94,6 @@ impl ObstacleTerm {
 }
 
 impl CostTerm for ObstacleTerm {
-    fn name(&self) -> &str {
-        "obstacle"
-    }
-
     fn evaluate(&self, rollout: &Rollout, ctx: &CostContext<'_>) -> f64 {
         let depth = (self.margin - self.clearance(rollout, ctx)).max(0.0);
         match self.mode {

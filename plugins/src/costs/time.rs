@@ -7,27 +7,13 @@
 
 use hexopt_core::error::BuildError;
 use hexopt_core::simulate::Rollout;
-use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig};
+use hexopt_core::traits::{BuildContext, CostContext, CostTerm, CostTermConfig, program_metrics};
 use serde::{Deserialize, Serialize};
-
-register_plugin!(
-    CostTerm,
-    "time",
-    "Time to reach the goal, s; horizon plus a distance penalty when it is not reached",
-    r#"type = "time"
-weight = 1.0
-unreached_penalty = 0.1   # s per deg (per m) still to go when the horizon ends the rollout
-collision_penalty = 10.0  # s per m of the deepest penetration, when a link enters an obstacle of the task
-"#
-);
 
 /// Configuration of the time term.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeConfig {
-    /// Weight λ_time.
-    #[serde(default = "super::default_weight")]
-    pub weight: f64,
     /// Seconds added per display unit still to go at the horizon: the worst joint's distance
     /// outside the goal tolerance plus the path through the program's remaining targets.
     #[serde(default = "default_unreached_penalty")]
@@ -46,19 +32,23 @@ fn default_unreached_penalty() -> f64 {
     0.1
 }
 
-#[typetag::serde(name = "time")]
-impl CostTermConfig for TimeConfig {
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
-        BuildError::check_range("unreached_penalty", self.unreached_penalty, 0.0, 1e3)?;
-        BuildError::check_range("collision_penalty", self.collision_penalty, 0.0, 1e4)?;
-        Ok(Box::new(TimeToGoal {
-            unreached_penalty: self.unreached_penalty,
-            collision_penalty: self.collision_penalty,
-        }))
+hexopt_core::plugin! {
+    name: "time",
+    summary: "Time to reach the goal, s; horizon plus a distance penalty when it is not reached",
+    example: r#"type = "time"
+weight = 1.0
+unreached_penalty = 0.1   # s per deg (per m) still to go when the horizon ends the rollout
+collision_penalty = 10.0  # s per m of the deepest penetration, when a link enters an obstacle of the task
+"#,
+    impl CostTermConfig for TimeConfig {
+        fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn CostTerm>, BuildError> {
+            BuildError::check_range("unreached_penalty", self.unreached_penalty, 0.0, 1e3)?;
+            BuildError::check_range("collision_penalty", self.collision_penalty, 0.0, 1e4)?;
+            Ok(Box::new(TimeToGoal {
+                unreached_penalty: self.unreached_penalty,
+                collision_penalty: self.collision_penalty,
+            }))
+        }
     }
 }
 
@@ -69,17 +59,14 @@ pub struct TimeToGoal {
 }
 
 impl CostTerm for TimeToGoal {
-    fn name(&self) -> &str {
-        "time"
-    }
-
     fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
         match rollout.time_to_goal {
             Some(t) => t,
             None => {
                 let depth = rollout.collision.as_ref().map_or(0.0, |c| c.depth);
                 rollout.horizon
-                    + self.unreached_penalty * (rollout.final_goal_excess + rollout.final_remaining)
+                    + self.unreached_penalty
+                        * (rollout.final_goal_excess + rollout.program_metric(program_metrics::REMAINING))
                     + self.collision_penalty * depth
             }
         }

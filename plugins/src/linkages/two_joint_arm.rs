@@ -6,20 +6,6 @@ use hexopt_core::{BuildError, Joint};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Linkage,
-    "two_joint_arm",
-    "Swing and stick of an excavator with boom and bucket fixed (proposal Fig. 27); kinematics only",
-    r#"type = "two_joint_arm"
-swing_limits = [-30.0, 210.0]   # deg
-stick_limits = [-150.0, -30.0]  # deg, relative to the boom axis
-boom_pivot = [-0.164, 3.128]    # m, (reach, height) from the swing axis at ground level
-boom_length = 7.11              # m
-boom_angle = 30.0               # deg, fixed
-stick_length = 3.654            # m
-"#
-);
-
 /// Configuration of the two-joint arm. Lengths from the 25 t machine of
 /// `book/src/reference/machine_data.md` (OpenHydraulics excavator).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -60,32 +46,43 @@ fn check_limits(key: &str, limits: [f64; 2]) -> Result<(), BuildError> {
     }
 }
 
-#[typetag::serde(name = "two_joint_arm")]
-impl LinkageConfig for TwoJointArmConfig {
-    fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError> {
-        check_limits("swing_limits", self.swing_limits)?;
-        check_limits("stick_limits", self.stick_limits)?;
-        BuildError::check_positive("boom_length", self.boom_length)?;
-        BuildError::check_positive("stick_length", self.stick_length)?;
-        BuildError::check_range("boom_angle", self.boom_angle, -90.0, 90.0)?;
-        if !self.boom_pivot.iter().all(|v| v.is_finite()) {
-            return Err(BuildError::new("boom_pivot", "must be two finite numbers"));
+hexopt_core::plugin! {
+    name: "two_joint_arm",
+    summary: "Swing and stick of an excavator with boom and bucket fixed (proposal Fig. 27); kinematics only",
+    example: r#"type = "two_joint_arm"
+swing_limits = [-30.0, 210.0]   # deg
+stick_limits = [-150.0, -30.0]  # deg, relative to the boom axis
+boom_pivot = [-0.164, 3.128]    # m, (reach, height) from the swing axis at ground level
+boom_length = 7.11              # m
+boom_angle = 30.0               # deg, fixed
+stick_length = 3.654            # m
+"#,
+    impl LinkageConfig for TwoJointArmConfig {
+        fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError> {
+            check_limits("swing_limits", self.swing_limits)?;
+            check_limits("stick_limits", self.stick_limits)?;
+            BuildError::check_positive("boom_length", self.boom_length)?;
+            BuildError::check_positive("stick_length", self.stick_length)?;
+            BuildError::check_range("boom_angle", self.boom_angle, -90.0, 90.0)?;
+            if !self.boom_pivot.iter().all(|v| v.is_finite()) {
+                return Err(BuildError::new("boom_pivot", "must be two finite numbers"));
+            }
+            let mut arm = TwoJointArm {
+                joints: vec![
+                    Joint::revolute_deg("swing", self.swing_limits[0], self.swing_limits[1]),
+                    Joint::revolute_deg("stick", self.stick_limits[0], self.stick_limits[1]),
+                ],
+                boom_pivot: self.boom_pivot,
+                boom_angle: self.boom_angle.to_radians(),
+                stick_length: self.stick_length,
+                reach_range: [0.0; 2],
+                stick_pivot: [0.0; 2],
+            };
+            let (sin, cos) = arm.boom_angle.sin_cos();
+            arm.stick_pivot = [self.boom_pivot[0] + self.boom_length * cos, self.boom_pivot[1] + self.boom_length * sin];
+            arm.reach_range = arm.reach_over_stick_range();
+            Ok(Box::new(arm))
         }
-        let mut arm = TwoJointArm {
-            joints: vec![
-                Joint::revolute_deg("swing", self.swing_limits[0], self.swing_limits[1]),
-                Joint::revolute_deg("stick", self.stick_limits[0], self.stick_limits[1]),
-            ],
-            boom_pivot: self.boom_pivot,
-            boom_angle: self.boom_angle.to_radians(),
-            stick_length: self.stick_length,
-            reach_range: [0.0; 2],
-            stick_pivot: [0.0; 2],
-        };
-        let (sin, cos) = arm.boom_angle.sin_cos();
-        arm.stick_pivot = [self.boom_pivot[0] + self.boom_length * cos, self.boom_pivot[1] + self.boom_length * sin];
-        arm.reach_range = arm.reach_over_stick_range();
-        Ok(Box::new(arm))
     }
 }
 
@@ -174,10 +171,6 @@ impl TwoJointArm {
 }
 
 impl LinkageModel for TwoJointArm {
-    fn name(&self) -> &str {
-        "two_joint_arm"
-    }
-
     fn joints(&self) -> &[Joint] {
         &self.joints
     }

@@ -10,21 +10,6 @@ use hexopt_core::traits::{Optimizer, OptimizerConfig, StepReport, Termination};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Optimizer,
-    "restarts",
-    "Runs an inner optimizer from several start points (the initial one, then random) and keeps the best",
-    r#"type = "restarts"
-runs = 4                # the first from the initial point, the others from random points
-[optimizer.inner]       # any optimizer's table
-type = "simplex"
-adaptive = false
-initial_step = 0.1
-xatol = 1e-4
-fatol = 1e-4
-"#
-);
-
 /// Configuration of the restart wrapper.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -40,23 +25,37 @@ fn default_runs() -> usize {
     4
 }
 
-#[typetag::serde(name = "restarts")]
-impl OptimizerConfig for RestartsConfig {
-    fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
-        BuildError::check_count_range("runs", self.runs, 1, 10_000)?;
-        let first = self.inner.build(dimension).map_err(|e| e.within("inner"))?;
-        let mut inners = vec![first];
-        for _ in 1..self.runs {
-            inners.push(self.inner.build(dimension).map_err(|e| e.within("inner"))?);
+hexopt_core::plugin! {
+    name: "restarts",
+    summary: "Runs an inner optimizer from several start points (the initial one, then random) and keeps the best",
+    example: r#"type = "restarts"
+runs = 4                # the first from the initial point, the others from random points
+[optimizer.inner]       # any optimizer's table
+type = "simplex"
+adaptive = false
+initial_step = 0.1
+xatol = 1e-4
+fatol = 1e-4
+"#,
+    impl OptimizerConfig for RestartsConfig {
+        fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
+            BuildError::check_count_range("runs", self.runs, 1, 10_000)?;
+            let first = self.inner.build(dimension).map_err(|e| e.within("inner"))?;
+            let mut inners = vec![first];
+            for _ in 1..self.runs {
+                inners.push(self.inner.build(dimension).map_err(|e| e.within("inner"))?);
+            }
+            Ok(Box::new(Restarts { inners, run: 0, started: false, x0: Vec::new(), last: None }))
         }
-        let name = format!("restarts({}x {})", self.runs, inners[0].name());
-        Ok(Box::new(Restarts { name, inners, run: 0, started: false, x0: Vec::new(), last: None }))
+
+        fn label(&self) -> String {
+            format!("restarts({}x {})", self.runs, self.inner.label())
+        }
     }
 }
 
 /// The restart wrapper at run time.
 pub struct Restarts {
-    name: String,
     inners: Vec<Box<dyn Optimizer>>,
     run: usize,
     started: bool,
@@ -77,10 +76,6 @@ impl Restarts {
 }
 
 impl Optimizer for Restarts {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng) {
         self.x0 = x0.to_vec();
         self.run = 0;
@@ -107,7 +102,7 @@ impl Optimizer for Restarts {
     }
 
     fn termination(&self) -> Option<Termination> {
-        if self.run >= self.inners.len() { self.last } else { None }
+        if self.run >= self.inners.len() { self.last.clone() } else { None }
     }
 
     /// The metrics of the run that made the last step.

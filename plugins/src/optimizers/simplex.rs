@@ -10,18 +10,6 @@ use hexopt_core::optimize::Problem;
 use hexopt_core::traits::{Optimizer, OptimizerConfig, StepReport, Termination};
 use serde::{Deserialize, Serialize};
 
-register_plugin!(
-    Optimizer,
-    "simplex",
-    "Nelder-Mead downhill simplex on the unit box, standard or Gao-Han adaptive coefficients",
-    r#"type = "simplex"
-adaptive = false      # Gao-Han coefficients (better above ~5 dimensions)
-initial_step = 0.1    # edge of the initial simplex, unit-box coordinates
-xatol = 1e-4          # converged when every vertex is this close to the best one ...
-fatol = 1e-4          # ... and every cost this close to the best cost
-"#
-);
-
 /// Configuration of the downhill simplex.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -67,13 +55,22 @@ impl SimplexConfig {
     }
 }
 
-#[typetag::serde(name = "simplex")]
-impl OptimizerConfig for SimplexConfig {
-    fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
-        BuildError::check_range("initial_step", self.initial_step, 1e-9, 1.0)?;
-        BuildError::check_non_negative("xatol", self.xatol)?;
-        BuildError::check_non_negative("fatol", self.fatol)?;
-        Ok(Box::new(self.simplex(dimension)))
+hexopt_core::plugin! {
+    name: "simplex",
+    summary: "Nelder-Mead downhill simplex on the unit box, standard or Gao-Han adaptive coefficients",
+    example: r#"type = "simplex"
+adaptive = false      # Gao-Han coefficients (better above ~5 dimensions)
+initial_step = 0.1    # edge of the initial simplex, unit-box coordinates
+xatol = 1e-4          # converged when every vertex is this close to the best one ...
+fatol = 1e-4          # ... and every cost this close to the best cost
+"#,
+    impl OptimizerConfig for SimplexConfig {
+        fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
+            BuildError::check_range("initial_step", self.initial_step, 1e-9, 1.0)?;
+            BuildError::check_non_negative("xatol", self.xatol)?;
+            BuildError::check_non_negative("fatol", self.fatol)?;
+            Ok(Box::new(self.simplex(dimension)))
+        }
     }
 }
 
@@ -134,7 +131,7 @@ impl Simplex {
     }
 
     fn report(&self, accepted: usize) -> StepReport {
-        StepReport { temperature: None, current: self.costs[0], best: self.costs[0], accepted, run: 0 }
+        StepReport { current: self.costs[0], best: self.costs[0], accepted, run: 0 }
     }
 
     /// One Nelder–Mead iteration; returns the operation that ended it.
@@ -195,10 +192,6 @@ impl Simplex {
 }
 
 impl Optimizer for Simplex {
-    fn name(&self) -> &str {
-        "simplex"
-    }
-
     /// The initial simplex: `x0` and one vertex per coordinate, `initial_step` away along it
     /// (toward the inside of the box when that would leave it).
     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], _rng: &mut Rng) {
@@ -217,7 +210,7 @@ impl Optimizer for Simplex {
 
     fn step(&mut self, problem: &mut Problem<'_>, _rng: &mut Rng) -> StepReport {
         if self.vertices.len() < 2 {
-            self.termination = Some(Termination::Converged);
+            self.termination = Some(Termination::finished("converged"));
             return self.report(0);
         }
         let operation = self.iterate(problem);
@@ -225,13 +218,13 @@ impl Optimizer for Simplex {
         let (x_spread, f_spread) = self.spreads();
         self.metrics = SimplexMetrics { operation, x_spread, f_spread };
         if x_spread <= self.config.xatol && f_spread <= self.config.fatol {
-            self.termination = Some(Termination::Converged);
+            self.termination = Some(Termination::finished("converged"));
         }
         self.report(usize::from(matches!(operation, "reflect" | "expand" | "contract")))
     }
 
     fn termination(&self) -> Option<Termination> {
-        self.termination
+        self.termination.clone()
     }
 
     fn metrics(&self) -> Option<&dyn erased_serde::Serialize> {
@@ -249,7 +242,7 @@ mod tests {
         let config = SimplexConfig { xatol: 1e-8, fatol: 1e-10, ..Default::default() };
         let outcome = run(&mut config.simplex(2), &mut rosenbrock_on_box, &[0.2, 0.3], 5_000, 0);
         assert!(outcome.best_f < 1e-8, "{outcome:?}");
-        assert_eq!(outcome.termination, Termination::Converged);
+        assert_eq!(outcome.termination, Termination::finished("converged"));
     }
 
     #[test]

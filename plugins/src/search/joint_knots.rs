@@ -5,23 +5,13 @@
 //! With `tolerance_range` set, each knot's tolerance for each joint is a search coordinate too.
 
 use hexopt_core::error::{BuildError, SimulationError};
-use hexopt_core::traits::{BuildContext, CommandProgram, LinkageModel, SearchSpace, SearchSpaceConfig};
+use hexopt_core::traits::{
+    BuildContext, CommandProgram, LinkageModel, SearchSpace, SearchSpaceConfig, program_metrics,
+};
 use hexopt_core::{Joint, MachineState};
 use serde::{Deserialize, Serialize};
 
 use super::unit_vector;
-
-register_plugin!(
-    SearchSpace,
-    "joint_knots",
-    "Knots in joint space, each joint advancing through its own knots (proposal Fig. 24)",
-    r#"type = "joint_knots"
-knots = 1               # intermediate knots between start and goal
-knot_tolerance = 2.0    # deg (m for prismatic joints): a joint moves on within this of its knot
-# tolerance_range = [0.5, 45.0]  # deg; when set, each knot's tolerance per joint is searched too,
-#                                # starting from knot_tolerance
-"#
-);
 
 /// Configuration of joint-space knots.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -43,22 +33,31 @@ impl Default for JointKnotsConfig {
     }
 }
 
-#[typetag::serde(name = "joint_knots")]
-impl SearchSpaceConfig for JointKnotsConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
-        unit_vector::check_knot_count("knots", self.knots)?;
-        BuildError::check_positive("knot_tolerance", self.knot_tolerance)?;
-        if let Some(range) = self.tolerance_range {
-            unit_vector::check_range("tolerance_range", range, true)?;
+hexopt_core::plugin! {
+    name: "joint_knots",
+    summary: "Knots in joint space, each joint advancing through its own knots (proposal Fig. 24)",
+    example: r#"type = "joint_knots"
+knots = 1               # intermediate knots between start and goal
+knot_tolerance = 2.0    # deg (m for prismatic joints): a joint moves on within this of its knot
+# tolerance_range = [0.5, 45.0]  # deg; when set, each knot's tolerance per joint is searched too,
+#                                # starting from knot_tolerance
+"#,
+    impl SearchSpaceConfig for JointKnotsConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
+            unit_vector::check_knot_count("knots", self.knots)?;
+            BuildError::check_positive("knot_tolerance", self.knot_tolerance)?;
+            if let Some(range) = self.tolerance_range {
+                unit_vector::check_range("tolerance_range", range, true)?;
+            }
+            Ok(Box::new(JointKnots {
+                knots: self.knots,
+                joints: ctx.linkage.joints().to_vec(),
+                tolerance: self.knot_tolerance,
+                tolerance_range: self.tolerance_range,
+                start: ctx.task.start.clone(),
+                goal: ctx.task.goal.clone(),
+            }))
         }
-        Ok(Box::new(JointKnots {
-            knots: self.knots,
-            joints: ctx.linkage.joints().to_vec(),
-            tolerance: self.knot_tolerance,
-            tolerance_range: self.tolerance_range,
-            start: ctx.task.start.clone(),
-            goal: ctx.task.goal.clone(),
-        }))
     }
 }
 
@@ -74,10 +73,6 @@ pub struct JointKnots {
 }
 
 impl SearchSpace for JointKnots {
-    fn name(&self) -> &str {
-        "joint_knots"
-    }
-
     fn dimension(&self) -> usize {
         let per_knot = if self.tolerance_range.is_some() { 2 } else { 1 };
         per_knot * self.knots * self.joints.len()
@@ -110,7 +105,7 @@ impl SearchSpace for JointKnots {
     }
 
     fn decode(&self, v: &[f64], _linkage: &dyn LinkageModel) -> Result<Box<dyn CommandProgram>, SimulationError> {
-        unit_vector::check(self.name(), v, self.dimension())?;
+        unit_vector::check(v, self.dimension())?;
         let n = self.joints.len();
         let positions = self.knots * n;
         let mut targets: Vec<f64> =
@@ -156,15 +151,16 @@ impl CommandProgram for KnotProgram {
         all_final
     }
 
-    fn remaining(&self, state: &MachineState, joints: &[Joint]) -> f64 {
+    fn metrics(&self, state: &MachineState, joints: &[Joint], out: &mut Vec<(&'static str, f64)>) {
         let knot = |k: usize, j: usize| self.targets[k * self.joints + j];
-        (0..self.joints)
+        let remaining = (0..self.joints)
             .filter(|&j| self.next[j] < self.knots)
             .map(|j| {
                 let ahead = (self.next[j]..self.knots).map(|k| (knot(k + 1, j) - knot(k, j)).abs()).sum::<f64>();
                 joints[j].to_display((state.q[j] - knot(self.next[j], j)).abs() + ahead)
             })
-            .sum()
+            .sum();
+        out.push((program_metrics::REMAINING, remaining));
     }
 }
 
@@ -178,16 +174,13 @@ mod tests {
 
     fn space(knots: usize) -> (Box<dyn LinkageModel>, Box<dyn SearchSpace>) {
         let linkage = TwoJointArmConfig::default().build().unwrap();
-        let task = Task {
-            start: vec![0.0, (-90f64).to_radians()],
-            goal: vec![std::f64::consts::PI, (-90f64).to_radians()],
-            goal_tolerance: vec![2f64.to_radians(); 2],
-            velocity_tolerance: vec![f64::INFINITY; 2],
-            settle_time: 0.0,
-            horizon: 20.0,
-            obstacles: Vec::new(),
-        };
-        let ctx = BuildContext::new(linkage.as_ref(), &task, 0.01, std::path::Path::new("."));
+        let task = Task::positional(
+            vec![0.0, (-90f64).to_radians()],
+            vec![std::f64::consts::PI, (-90f64).to_radians()],
+            2f64.to_radians(),
+            20.0,
+        );
+        let ctx = BuildContext::new(linkage.as_ref(), "two_joint_arm", &task, 0.01, std::path::Path::new("."));
         let space = JointKnotsConfig { knots, knot_tolerance: 2.0, tolerance_range: None }.build(&ctx).unwrap();
         (linkage, space)
     }

@@ -12,23 +12,13 @@
 //! that grows with that lead: the knot's velocity, expressed as position commands.
 
 use hexopt_core::error::{BuildError, SimulationError};
-use hexopt_core::traits::{BuildContext, CommandProgram, LinkageModel, SearchSpace, SearchSpaceConfig, TipAxis};
+use hexopt_core::traits::{
+    BuildContext, CommandProgram, LinkageModel, SearchSpace, SearchSpaceConfig, TipAxis, program_metrics,
+};
 use hexopt_core::{Joint, MachineState};
 use serde::{Deserialize, Serialize};
 
 use super::unit_vector;
-
-register_plugin!(
-    SearchSpace,
-    "spatial_knots",
-    "Knots of the tip path in cartesian space, through inverse kinematics (proposal Fig. 23)",
-    r#"type = "spatial_knots"
-knots = 1               # intermediate tip knots between start and goal
-tip_tolerance = 0.25    # m: every joint moves on once the tip is this close to its knot
-knot_lead = false       # add a lead coordinate per knot (a knot velocity for position controllers)
-max_lead = 0.5          # largest lead, as a fraction of the chord from the previous knot to the next
-"#
-);
 
 /// Configuration of tip-space knots.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -50,29 +40,38 @@ impl Default for SpatialKnotsConfig {
     }
 }
 
-#[typetag::serde(name = "spatial_knots")]
-impl SearchSpaceConfig for SpatialKnotsConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
-        unit_vector::check_knot_count("knots", self.knots)?;
-        BuildError::check_positive("tip_tolerance", self.tip_tolerance)?;
-        BuildError::check_range("max_lead", self.max_lead, 0.0, 2.0)?;
-        let axes = ctx.linkage.tip_axes();
-        if axes.is_empty() {
-            return Err(BuildError::new(
-                "type",
-                format!("spatial knots need inverse kinematics, and linkage `{}` has none", ctx.linkage.name()),
-            ));
+hexopt_core::plugin! {
+    name: "spatial_knots",
+    summary: "Knots of the tip path in cartesian space, through inverse kinematics (proposal Fig. 23)",
+    example: r#"type = "spatial_knots"
+knots = 1               # intermediate tip knots between start and goal
+tip_tolerance = 0.25    # m: every joint moves on once the tip is this close to its knot
+knot_lead = false       # add a lead coordinate per knot (a knot velocity for position controllers)
+max_lead = 0.5          # largest lead, as a fraction of the chord from the previous knot to the next
+"#,
+    impl SearchSpaceConfig for SpatialKnotsConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
+            unit_vector::check_knot_count("knots", self.knots)?;
+            BuildError::check_positive("tip_tolerance", self.tip_tolerance)?;
+            BuildError::check_range("max_lead", self.max_lead, 0.0, 2.0)?;
+            let axes = ctx.linkage.tip_axes();
+            if axes.is_empty() {
+                return Err(BuildError::new(
+                    "type",
+                    format!("spatial knots need inverse kinematics, and linkage `{}` has none", ctx.linkage_name),
+                ));
+            }
+            let mut space = SpatialKnots {
+                config: self.clone(),
+                axes,
+                joints: ctx.linkage.joints().to_vec(),
+                start: ctx.task.start.clone(),
+                goal: ctx.task.goal.clone(),
+                initial: Vec::new(),
+            };
+            space.initial = space.straight_line(ctx.linkage);
+            Ok(Box::new(space))
         }
-        let mut space = SpatialKnots {
-            config: self.clone(),
-            axes,
-            joints: ctx.linkage.joints().to_vec(),
-            start: ctx.task.start.clone(),
-            goal: ctx.task.goal.clone(),
-            initial: Vec::new(),
-        };
-        space.initial = space.straight_line(ctx.linkage);
-        Ok(Box::new(space))
     }
 }
 
@@ -109,7 +108,7 @@ impl SpatialKnots {
     }
 
     fn decode_with(&self, v: &[f64], linkage: &dyn LinkageModel) -> Result<KnotPath, SimulationError> {
-        unit_vector::check(self.name(), v, self.dimension())?;
+        unit_vector::check(v, self.dimension())?;
         let (n, per_knot) = (self.joints.len(), self.per_knot());
         let mut knots: Vec<Vec<f64>> = Vec::with_capacity(self.config.knots + 2);
         knots.push(self.start.clone());
@@ -123,7 +122,7 @@ impl SpatialKnots {
                 .collect();
             let solution = linkage
                 .inverse_kinematics(&request, knots.last().expect("start"))
-                .map_err(|e| SimulationError::Decode { search: self.name().into(), reason: e.to_string() })?;
+                .map_err(|e| SimulationError::Decode { reason: e.to_string() })?;
             infeasibility += solution.residual;
             knots.push(solution.q);
         }
@@ -159,10 +158,6 @@ impl SpatialKnots {
 }
 
 impl SearchSpace for SpatialKnots {
-    fn name(&self) -> &str {
-        "spatial_knots"
-    }
-
     fn dimension(&self) -> usize {
         self.config.knots * self.per_knot()
     }
@@ -215,20 +210,19 @@ impl CommandProgram for KnotPath {
         self.next == self.knots
     }
 
-    fn remaining(&self, state: &MachineState, joints: &[Joint]) -> f64 {
-        if self.next >= self.knots {
-            return 0.0;
-        }
+    fn metrics(&self, state: &MachineState, joints: &[Joint], out: &mut Vec<(&'static str, f64)>) {
         let target = |k: usize, j: usize| self.targets[k * self.joints + j];
-        (0..self.joints)
-            .map(|j| {
-                let ahead = (self.next..self.knots).map(|k| (target(k + 1, j) - target(k, j)).abs()).sum::<f64>();
-                joints[j].to_display((state.q[j] - target(self.next, j)).abs() + ahead)
-            })
-            .sum()
-    }
-
-    fn infeasibility(&self) -> f64 {
-        self.infeasibility
+        let remaining = if self.next >= self.knots {
+            0.0
+        } else {
+            (0..self.joints)
+                .map(|j| {
+                    let ahead = (self.next..self.knots).map(|k| (target(k + 1, j) - target(k, j)).abs()).sum::<f64>();
+                    joints[j].to_display((state.q[j] - target(self.next, j)).abs() + ahead)
+                })
+                .sum()
+        };
+        out.push((program_metrics::REMAINING, remaining));
+        out.push((program_metrics::INFEASIBILITY, self.infeasibility));
     }
 }

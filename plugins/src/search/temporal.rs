@@ -12,18 +12,6 @@ use serde::{Deserialize, Serialize};
 
 use super::unit_vector;
 
-register_plugin!(
-    SearchSpace,
-    "temporal",
-    "A command stream of n time steps, then the goal; the step length is searched too (proposal Fig. 25)",
-    r#"type = "temporal"
-steps = 4                          # commands in the stream, each held for one step
-step_length = 1.0                  # s: the initial step length (the fixed one when not searched)
-search_step_length = true          # make the step length a search coordinate ...
-step_length_range = [0.1, 3.0]     # s: ... in this range
-"#
-);
-
 /// Configuration of the temporal command stream.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -50,26 +38,35 @@ impl TemporalConfig {
     }
 }
 
-#[typetag::serde(name = "temporal")]
-impl SearchSpaceConfig for TemporalConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
-        unit_vector::check_knot_count("steps", self.steps)?;
-        BuildError::check_positive("step_length", self.step_length)?;
-        if let Some(range) = self.searched_range() {
-            unit_vector::check_range("step_length_range", range, true)?;
-            if !(range[0]..=range[1]).contains(&self.step_length) {
-                return Err(BuildError::new(
-                    "step_length",
-                    format!("the initial step length {} s must lie in step_length_range {range:?}", self.step_length),
-                ));
+hexopt_core::plugin! {
+    name: "temporal",
+    summary: "A command stream of n time steps, then the goal; the step length is searched too (proposal Fig. 25)",
+    example: r#"type = "temporal"
+steps = 4                          # commands in the stream, each held for one step
+step_length = 1.0                  # s: the initial step length (the fixed one when not searched)
+search_step_length = true          # make the step length a search coordinate ...
+step_length_range = [0.1, 3.0]     # s: ... in this range
+"#,
+    impl SearchSpaceConfig for TemporalConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SearchSpace>, BuildError> {
+            unit_vector::check_knot_count("steps", self.steps)?;
+            BuildError::check_positive("step_length", self.step_length)?;
+            if let Some(range) = self.searched_range() {
+                unit_vector::check_range("step_length_range", range, true)?;
+                if !(range[0]..=range[1]).contains(&self.step_length) {
+                    return Err(BuildError::new(
+                        "step_length",
+                        format!("the initial step length {} s must lie in step_length_range {range:?}", self.step_length),
+                    ));
+                }
             }
+            Ok(Box::new(Temporal {
+                config: self.clone(),
+                joints: ctx.linkage.joints().to_vec(),
+                start: ctx.task.start.clone(),
+                goal: ctx.task.goal.clone(),
+            }))
         }
-        Ok(Box::new(Temporal {
-            config: self.clone(),
-            joints: ctx.linkage.joints().to_vec(),
-            start: ctx.task.start.clone(),
-            goal: ctx.task.goal.clone(),
-        }))
     }
 }
 
@@ -82,10 +79,6 @@ pub struct Temporal {
 }
 
 impl SearchSpace for Temporal {
-    fn name(&self) -> &str {
-        "temporal"
-    }
-
     fn dimension(&self) -> usize {
         self.config.steps * self.joints.len() + usize::from(self.config.search_step_length)
     }
@@ -119,7 +112,7 @@ impl SearchSpace for Temporal {
     }
 
     fn decode(&self, v: &[f64], _linkage: &dyn LinkageModel) -> Result<Box<dyn CommandProgram>, SimulationError> {
-        unit_vector::check(self.name(), v, self.dimension())?;
+        unit_vector::check(v, self.dimension())?;
         let n = self.joints.len();
         let commands = self.config.steps * n;
         let step_length = match self.config.searched_range() {
@@ -162,16 +155,8 @@ mod tests {
     #[test]
     fn the_stream_holds_each_command_for_one_step_then_the_goal() {
         let linkage = TwoJointArmConfig::default().build().unwrap();
-        let task = Task {
-            start: vec![0.0, -1.5],
-            goal: vec![3.0, -1.5],
-            goal_tolerance: vec![0.03; 2],
-            velocity_tolerance: vec![f64::INFINITY; 2],
-            settle_time: 0.0,
-            horizon: 20.0,
-            obstacles: Vec::new(),
-        };
-        let ctx = BuildContext::new(linkage.as_ref(), &task, 0.01, std::path::Path::new("."));
+        let task = Task::positional(vec![0.0, -1.5], vec![3.0, -1.5], 0.03, 20.0);
+        let ctx = BuildContext::new(linkage.as_ref(), "two_joint_arm", &task, 0.01, std::path::Path::new("."));
         let space =
             TemporalConfig { steps: 2, step_length: 1.0, search_step_length: true, step_length_range: [0.5, 2.5] }
                 .build(&ctx)

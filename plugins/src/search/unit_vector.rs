@@ -5,8 +5,8 @@
 use hexopt_core::error::SimulationError;
 
 /// `Ok` when `v` has `dimension` coordinates, each in [0, 1].
-pub fn check(search: &str, v: &[f64], dimension: usize) -> Result<(), SimulationError> {
-    let reject = |reason: String| Err(SimulationError::Decode { search: search.into(), reason });
+pub fn check(v: &[f64], dimension: usize) -> Result<(), SimulationError> {
+    let reject = |reason: String| Err(SimulationError::Decode { reason });
     if v.len() != dimension {
         return reject(format!("expected {dimension} coordinates, got {}", v.len()));
     }

@@ -13,7 +13,7 @@
 
 use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{
-    ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind, TimeOptimalLimit,
+    ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind, LimitBracket, TimeLimit,
 };
 use hexopt_core::{BuildError, Joint, MachineState};
 use serde::{Deserialize, Serialize};
@@ -22,18 +22,7 @@ mod lower_bound;
 mod shooting;
 mod time_optimal;
 
-register_plugin!(
-    Actuator,
-    "first_order_two_joint",
-    "The proposal's two-joint toy model: first-order swing and stick with coupled time constants (Eq. 11-12)",
-    r#"type = "first_order_two_joint"
-swing_tau_stick_in = 1.0    # s, swing time constant with the stick fully in
-swing_tau_stick_out = 2.0   # s, with the stick fully out
-stick_tau = 0.4             # s, stick time constant with the swing at rest
-stick_tau_coupling = 0.2    # s, added moving in (taken off moving out) at full swing speed
-swing_speed_max = 90.0      # deg/s, swing speed of full coupling
-"#
-);
+pub use time_optimal::TimeOptimalLimit;
 
 /// Configuration of the toy model; defaults are the proposal's.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -63,45 +52,58 @@ impl Default for FirstOrderTwoJointConfig {
     }
 }
 
-#[typetag::serde(name = "first_order_two_joint")]
-impl ActuatorConfig for FirstOrderTwoJointConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
-        // Time constants of 1 ms to 100 s, and a full-coupling swing speed up to 3600°/s.
-        BuildError::check_range("swing_tau_stick_in", self.swing_tau_stick_in, 1e-3, 100.0)?;
-        BuildError::check_range("swing_tau_stick_out", self.swing_tau_stick_out, 1e-3, 100.0)?;
-        BuildError::check_range("stick_tau", self.stick_tau, 1e-3, 100.0)?;
-        BuildError::check_range("swing_speed_max", self.swing_speed_max, 1e-3, 3600.0)?;
-        if !(self.stick_tau_coupling.is_finite() && self.stick_tau_coupling.abs() < self.stick_tau) {
-            return Err(BuildError::new(
-                "stick_tau_coupling",
-                format!(
-                    "must be finite with |value| < stick_tau = {}, got {}",
-                    self.stick_tau, self.stick_tau_coupling
-                ),
-            ));
+hexopt_core::plugin! {
+    name: "first_order_two_joint",
+    summary: "The proposal's two-joint toy model: first-order swing and stick with coupled time constants (Eq. 11-12)",
+    example: r#"type = "first_order_two_joint"
+swing_tau_stick_in = 1.0    # s, swing time constant with the stick fully in
+swing_tau_stick_out = 2.0   # s, with the stick fully out
+stick_tau = 0.4             # s, stick time constant with the swing at rest
+stick_tau_coupling = 0.2    # s, added moving in (taken off moving out) at full swing speed
+swing_speed_max = 90.0      # deg/s, swing speed of full coupling
+"#,
+    impl ActuatorConfig for FirstOrderTwoJointConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
+            // Time constants of 1 ms to 100 s, and a full-coupling swing speed up to 3600°/s.
+            BuildError::check_range("swing_tau_stick_in", self.swing_tau_stick_in, 1e-3, 100.0)?;
+            BuildError::check_range("swing_tau_stick_out", self.swing_tau_stick_out, 1e-3, 100.0)?;
+            BuildError::check_range("stick_tau", self.stick_tau, 1e-3, 100.0)?;
+            BuildError::check_range("swing_speed_max", self.swing_speed_max, 1e-3, 3600.0)?;
+            if !(self.stick_tau_coupling.is_finite() && self.stick_tau_coupling.abs() < self.stick_tau) {
+                return Err(BuildError::new(
+                    "stick_tau_coupling",
+                    format!(
+                        "must be finite with |value| < stick_tau = {}, got {}",
+                        self.stick_tau, self.stick_tau_coupling
+                    ),
+                ));
+            }
+            if ctx.linkage.joints().len() != 2 {
+                return Err(BuildError::new(
+                    "type",
+                    format!(
+                        "the two-joint model needs a linkage with two joints (swing, stick); `{}` has {}",
+                        ctx.linkage_name,
+                        ctx.linkage.joints().len()
+                    ),
+                ));
+            }
+            Ok(Box::new(self.model(ctx.linkage.joints())))
         }
-        if ctx.linkage.joints().len() != 2 {
-            return Err(BuildError::new(
-                "type",
-                format!(
-                    "the two-joint model needs a linkage with two joints (swing, stick); `{}` has {}",
-                    ctx.linkage.name(),
-                    ctx.linkage.joints().len()
-                ),
-            ));
-        }
-        Ok(Box::new(self.model(ctx.linkage.joints())))
-    }
 
-    fn time_optimal_limit(
-        &self,
-        ctx: &BuildContext<'_>,
-        resolution: f64,
-    ) -> Option<Result<TimeOptimalLimit, BuildError>> {
-        Some(self.build(ctx).and_then(|_| {
-            BuildError::check_range("resolution", resolution, 0.05, 10.0)?;
-            Ok(self.model(ctx.linkage.joints()).time_optimal(ctx.task, resolution, ctx.time_step))
-        }))
+        fn time_optimal_limit(&self, ctx: &BuildContext<'_>, resolution: f64) -> Option<Result<TimeLimit, BuildError>> {
+            Some(self.build(ctx).and_then(|_| {
+                BuildError::check_range("resolution", resolution, 0.05, 10.0)?;
+                let limit = self.model(ctx.linkage.joints()).time_optimal(ctx.task, resolution, ctx.time_step);
+                let bracket = LimitBracket {
+                    lower_bound_s: limit.lower_bound_s,
+                    achieved_s: limit.achieved_s,
+                    estimate_s: limit.estimate_s,
+                };
+                let report = serde_json::to_value(&limit).map_err(|e| BuildError::new("type", e.to_string()))?;
+                Ok(TimeLimit { bracket, report })
+            }))
+        }
     }
 }
 
@@ -149,10 +151,6 @@ fn lag(q: f64, target: f64, tau: f64, dt: f64) -> (f64, f64) {
 }
 
 impl ActuatorModel for FirstOrderTwoJoint {
-    fn name(&self) -> &str {
-        "first_order_two_joint"
-    }
-
     fn command_kind(&self) -> CommandKind {
         CommandKind::PositionTarget
     }
@@ -198,16 +196,8 @@ mod tests {
 
     fn model(config: FirstOrderTwoJointConfig) -> (Box<dyn LinkageModel>, Box<dyn ActuatorModel>) {
         let linkage = TwoJointArmConfig::default().build().unwrap();
-        let task = Task {
-            start: vec![0.0; 2],
-            goal: vec![0.0; 2],
-            goal_tolerance: vec![0.01; 2],
-            velocity_tolerance: vec![f64::INFINITY; 2],
-            settle_time: 0.0,
-            horizon: 10.0,
-            obstacles: Vec::new(),
-        };
-        let ctx = BuildContext::new(linkage.as_ref(), &task, 0.01, std::path::Path::new("."));
+        let task = Task::positional(vec![0.0; 2], vec![0.0; 2], 0.01, 10.0);
+        let ctx = BuildContext::new(linkage.as_ref(), "two_joint_arm", &task, 0.01, std::path::Path::new("."));
         let actuator = config.build(&ctx).unwrap();
         (linkage, actuator)
     }

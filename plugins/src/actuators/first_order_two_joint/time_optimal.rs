@@ -19,9 +19,42 @@
 //! search space can beat it.
 
 use hexopt_core::Task;
-use hexopt_core::traits::TimeOptimalLimit;
+use serde::Serialize;
 
 use super::{FirstOrderTwoJoint, lag};
+
+/// The least time in which any command program could do a task, for models simple enough to
+/// solve (the toy model), bracketed by methods independent of the search: a proven lower bound,
+/// a command program that achieves a time (an upper bound), and an estimate between them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeOptimalLimit {
+    /// No command program, simulated at the scenario's time step, reaches the goal sooner, s.
+    pub lower_bound_s: f64,
+    /// The same bound for the model in continuous time, s.
+    pub continuous_lower_bound_s: f64,
+    /// How the bound is proved.
+    pub lower_bound_method: String,
+    /// A command program that reaches the goal in this time when simulated, s: an upper bound
+    /// on the least time.
+    pub achieved_s: f64,
+    /// How that program was found.
+    pub achieved_method: String,
+    /// Its commands, held for `achieved_interval_s` each, then the goal: rows of each joint's
+    /// command (display units).
+    pub achieved_commands: Vec<Vec<f64>>,
+    /// How long each of those commands is held, s.
+    pub achieved_interval_s: f64,
+    /// An estimate of the least time, s (neither bound).
+    pub estimate_s: f64,
+    /// The estimate's optimal feedback simulated, s.
+    pub policy_time_s: f64,
+    /// How the estimate was computed.
+    pub estimate_method: String,
+    /// Grid spacing of the estimate, display units.
+    pub resolution: f64,
+    /// The estimate's optimal motion: rows of t (s) and each joint (display units).
+    pub path: Vec<Vec<f64>>,
+}
 
 struct Grid {
     lo: [f64; 2],
@@ -209,15 +242,12 @@ mod tests {
     use hexopt_core::traits::LinkageConfig;
 
     fn toy_task() -> Task {
-        Task {
-            start: vec![0.0, (-90f64).to_radians()],
-            goal: vec![std::f64::consts::PI, (-90f64).to_radians()],
-            goal_tolerance: vec![2f64.to_radians(); 2],
-            velocity_tolerance: vec![f64::INFINITY; 2],
-            settle_time: 0.0,
-            horizon: 20.0,
-            obstacles: Vec::new(),
-        }
+        Task::positional(
+            vec![0.0, (-90f64).to_radians()],
+            vec![std::f64::consts::PI, (-90f64).to_radians()],
+            2f64.to_radians(),
+            20.0,
+        )
     }
 
     fn model() -> FirstOrderTwoJoint {

@@ -334,7 +334,7 @@ impl ActuatorModel for DynamicHydraulic {
         state: &mut MachineState,
         out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
-        let fail = |t: f64, reason: String| SimulationError::Diverged { model: "hydraulic".into(), t, reason };
+        let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
         if !self.initialized {
             self.hold(input, state);
         }

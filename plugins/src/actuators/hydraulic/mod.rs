@@ -4,14 +4,10 @@
 //! analytically at every step) or in dynamic mode (every pressure a state, sub-stepped with the
 //! linkage dynamics).
 
-/// The `ActuatorModel` methods both modes share: the same name, command and channels, reported
+/// The `ActuatorModel` methods both modes share: the same command and channels, reported
 /// from a `last: SteadyState` and an `actuator_power: f64` (W) field.
 macro_rules! hydraulic_reports {
     () => {
-        fn name(&self) -> &str {
-            "hydraulic"
-        }
-
         fn command_kind(&self) -> CommandKind {
             CommandKind::Spool
         }
@@ -47,35 +43,6 @@ pub use model::Hydraulic;
 use hexopt_core::BuildError;
 use hexopt_core::traits::{ActuatorConfig, ActuatorModel, BuildContext};
 use serde::{Deserialize, Serialize};
-
-register_plugin!(
-    Actuator,
-    "hydraulic",
-    "Analytic hydraulics: engine, two power-limited pumps, open-centre valves, cylinders, swing motor",
-    r#"type = "hydraulic"
-mode = "steady_state"      # "steady_state" (the proposal's learned tables' quantities) or "dynamic" (pressures as states)
-
-[machine.actuator.power]
-engine_power = 125000.0    # W (CAT 325)
-efficiency = 0.85
-max_flow = 0.003575        # m3/s per pump (214.5 L/min)
-idle_fraction = 0.15       # pump flow with every spool neutral
-relief = 34300000.0        # Pa, main relief
-relief_override = 1000000.0
-
-[machine.actuator.valve]
-stroke = 0.011             # m, spool stroke each way
-dead_band = 0.001          # m
-meter_in = 0.00012         # m2 at full stroke
-meter_out = 0.00008        # m2: smaller, to hold back overrunning loads
-bypass = 0.00025           # m2 at neutral, closing to 0 at full stroke
-
-[machine.actuator.oil]
-density = 870.0
-discharge = 0.67
-transition = 10000.0       # Pa: the orifice law turns linear below this drop
-"#
-);
 
 /// How the model computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -113,75 +80,101 @@ impl Default for HydraulicConfig {
     }
 }
 
-#[typetag::serde(name = "hydraulic")]
-impl ActuatorConfig for HydraulicConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
-        let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
-        if names != ["swing", "boom", "stick", "bucket"] {
-            return Err(BuildError::new(
-                "type",
-                format!(
-                    "the hydraulic model drives an excavator's swing, boom, stick and bucket; linkage `{}` has {}",
-                    ctx.linkage.name(),
-                    names.join(", ")
-                ),
-            ));
-        }
-        // Ranges a real machine of any size can have: engines of 1 kW to 10 MW, pumps up to
-        // 6000 L/min, reliefs from 1 to 100 MPa, valves of up to a spool of 0.1 m and 0.01 m²
-        // openings, mineral oils and water glycols (500–2000 kg/m³).
-        let p = &self.power;
-        BuildError::check_range("power.engine_power", p.engine_power, 1e3, 1e7)?;
-        BuildError::check_range("power.efficiency", p.efficiency, 0.1, 1.0)?;
-        BuildError::check_range("power.max_flow", p.max_flow, 1e-5, 0.1)?;
-        BuildError::check_range("power.idle_fraction", p.idle_fraction, 0.0, 1.0)?;
-        BuildError::check_range("power.relief", p.relief, 1e6, 1e8)?;
-        BuildError::check_range("power.relief_override", p.relief_override, 1e4, 1e7)?;
-        let v = &self.valve;
-        BuildError::check_range("valve.stroke", v.stroke, 1e-4, 0.1)?;
-        BuildError::check_range("valve.dead_band", v.dead_band, 0.0, 0.9 * v.stroke)?;
-        BuildError::check_range("valve.meter_in", v.meter_in, 1e-7, 0.01)?;
-        BuildError::check_range("valve.meter_out", v.meter_out, 1e-7, 0.01)?;
-        BuildError::check_range("valve.bypass", v.bypass, 0.0, 0.01)?;
-        BuildError::check_range("oil.density", self.oil.density, 500.0, 2000.0)?;
-        BuildError::check_range("oil.discharge", self.oil.discharge, 0.1, 1.0)?;
-        BuildError::check_range("oil.transition", self.oil.transition, 1.0, 1e6)?;
-        // What the actuators need of the linkage comes through its actuator map: the swing's gear
-        // ratio is its ∂C/∂θ, the cylinders' strokes its actuator travel.
-        let (mut length, mut dlength) = (vec![0.0; 4], vec![0.0; 4]);
-        let travel = ctx.linkage.actuator_travel();
-        if !ctx.linkage.actuator_geometry(ctx.task.start.as_slice(), &mut length, &mut dlength) || travel.len() != 4 {
-            return Err(BuildError::new(
-                "type",
-                format!("the hydraulic model needs the actuator map and travel of linkage `{}`", ctx.linkage.name()),
-            ));
-        }
-        let gear_ratio = dlength[0];
-        let cylinder = |j: usize| -> Result<[f64; 2], BuildError> {
-            travel[j].ok_or_else(|| {
-                BuildError::new(
+hexopt_core::plugin! {
+    name: "hydraulic",
+    summary: "Analytic hydraulics: engine, two power-limited pumps, open-centre valves, cylinders, swing motor",
+    example: r#"type = "hydraulic"
+mode = "steady_state"      # "steady_state" (the proposal's learned tables' quantities) or "dynamic" (pressures as states)
+
+[machine.actuator.power]
+engine_power = 125000.0    # W (CAT 325)
+efficiency = 0.85
+max_flow = 0.003575        # m3/s per pump (214.5 L/min)
+idle_fraction = 0.15       # pump flow with every spool neutral
+relief = 34300000.0        # Pa, main relief
+relief_override = 1000000.0
+
+[machine.actuator.valve]
+stroke = 0.011             # m, spool stroke each way
+dead_band = 0.001          # m
+meter_in = 0.00012         # m2 at full stroke
+meter_out = 0.00008        # m2: smaller, to hold back overrunning loads
+bypass = 0.00025           # m2 at neutral, closing to 0 at full stroke
+
+[machine.actuator.oil]
+density = 870.0
+discharge = 0.67
+transition = 10000.0       # Pa: the orifice law turns linear below this drop
+"#,
+    impl ActuatorConfig for HydraulicConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
+            let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
+            if names != ["swing", "boom", "stick", "bucket"] {
+                return Err(BuildError::new(
                     "type",
-                    format!("joint `{}` of the linkage has no cylinder travel", ctx.linkage.joints()[j].name),
-                )
-            })
-        };
-        // Circuit order: boom, bucket, stick.
-        let cylinders = [cylinder(1)?, cylinder(3)?, cylinder(2)?];
-        let mut circuits = excavator_circuits();
-        circuits.power = self.power;
-        circuits.oil = self.oil;
-        for f in circuits.pumps.iter_mut().flatten() {
-            f.valve = self.valve;
-        }
-        if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
-            *displacement = 74.0e3 / gear_ratio / 29.4e6;
-        }
-        Ok(match self.mode {
-            HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, gear_ratio, ctx.linkage.joints())),
-            HydraulicMode::Dynamic => {
-                Box::new(DynamicHydraulic::new(circuits, DynamicParameters::default(), gear_ratio, cylinders))
+                    format!(
+                        "the hydraulic model drives an excavator's swing, boom, stick and bucket; linkage `{}` has {}",
+                        ctx.linkage_name,
+                        names.join(", ")
+                    ),
+                ));
             }
-        })
+            // Ranges a real machine of any size can have: engines of 1 kW to 10 MW, pumps up to
+            // 6000 L/min, reliefs from 1 to 100 MPa, valves of up to a spool of 0.1 m and 0.01 m²
+            // openings, mineral oils and water glycols (500–2000 kg/m³).
+            let p = &self.power;
+            BuildError::check_range("power.engine_power", p.engine_power, 1e3, 1e7)?;
+            BuildError::check_range("power.efficiency", p.efficiency, 0.1, 1.0)?;
+            BuildError::check_range("power.max_flow", p.max_flow, 1e-5, 0.1)?;
+            BuildError::check_range("power.idle_fraction", p.idle_fraction, 0.0, 1.0)?;
+            BuildError::check_range("power.relief", p.relief, 1e6, 1e8)?;
+            BuildError::check_range("power.relief_override", p.relief_override, 1e4, 1e7)?;
+            let v = &self.valve;
+            BuildError::check_range("valve.stroke", v.stroke, 1e-4, 0.1)?;
+            BuildError::check_range("valve.dead_band", v.dead_band, 0.0, 0.9 * v.stroke)?;
+            BuildError::check_range("valve.meter_in", v.meter_in, 1e-7, 0.01)?;
+            BuildError::check_range("valve.meter_out", v.meter_out, 1e-7, 0.01)?;
+            BuildError::check_range("valve.bypass", v.bypass, 0.0, 0.01)?;
+            BuildError::check_range("oil.density", self.oil.density, 500.0, 2000.0)?;
+            BuildError::check_range("oil.discharge", self.oil.discharge, 0.1, 1.0)?;
+            BuildError::check_range("oil.transition", self.oil.transition, 1.0, 1e6)?;
+            // What the actuators need of the linkage comes through its actuator map: the swing's gear
+            // ratio is its ∂C/∂θ, the cylinders' strokes its actuator travel.
+            let (mut length, mut dlength) = (vec![0.0; 4], vec![0.0; 4]);
+            let travel = ctx.linkage.actuator_travel();
+            if !ctx.linkage.actuator_geometry(ctx.task.start.as_slice(), &mut length, &mut dlength) || travel.len() != 4 {
+                return Err(BuildError::new(
+                    "type",
+                    format!("the hydraulic model needs the actuator map and travel of linkage `{}`", ctx.linkage_name),
+                ));
+            }
+            let gear_ratio = dlength[0];
+            let cylinder = |j: usize| -> Result<[f64; 2], BuildError> {
+                travel[j].ok_or_else(|| {
+                    BuildError::new(
+                        "type",
+                        format!("joint `{}` of the linkage has no cylinder travel", ctx.linkage.joints()[j].name),
+                    )
+                })
+            };
+            // Circuit order: boom, bucket, stick.
+            let cylinders = [cylinder(1)?, cylinder(3)?, cylinder(2)?];
+            let mut circuits = excavator_circuits();
+            circuits.power = self.power;
+            circuits.oil = self.oil;
+            for f in circuits.pumps.iter_mut().flatten() {
+                f.valve = self.valve;
+            }
+            if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
+                *displacement = 74.0e3 / gear_ratio / 29.4e6;
+            }
+            Ok(match self.mode {
+                HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, gear_ratio, ctx.linkage.joints())),
+                HydraulicMode::Dynamic => {
+                    Box::new(DynamicHydraulic::new(circuits, DynamicParameters::default(), gear_ratio, cylinders))
+                }
+            })
+        }
     }
 }
 

@@ -141,12 +141,11 @@ impl ActuatorModel for Hydraulic {
         state: &mut MachineState,
         out: &mut ActuatorOutput<'_>,
     ) -> Result<(), SimulationError> {
-        let fail = |reason: String| SimulationError::Diverged { model: "hydraulic".into(), t: state.t, reason };
+        let fail = |reason: String| SimulationError::Diverged { t: state.t, reason };
         if !input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength) {
-            return Err(fail(format!("linkage `{}` has no actuator map", input.linkage.name())));
+            return Err(fail("the linkage has no actuator map".to_string()));
         }
-        let loads =
-            input.loads.ok_or_else(|| fail(format!("linkage `{}` gives no actuator loads", input.linkage.name())))?;
+        let loads = input.loads.ok_or_else(|| fail("the linkage gives no actuator loads".to_string()))?;
         for (j, joint) in self.joints.iter().enumerate() {
             let c = FUNCTION_OF_JOINT[j];
             let spool = input.commands[j] * self.dlength[j].signum();
@@ -222,7 +221,6 @@ pub(super) fn check_envelope(envelope: &[f64], dlength: &[f64], qd: &[f64], t: f
         let limit = envelope[FUNCTION_OF_JOINT[j]];
         if speed.is_nan() || speed > limit {
             return Err(SimulationError::Diverged {
-                model: "hydraulic".into(),
                 t,
                 reason: format!(
                     "the {name} moved at {speed:.3e} {}, beyond the {limit:.3} its meter-out can pass at 1.5 times the \

@@ -19,21 +19,6 @@ pub use geometry::{BucketLinkage, JointCylinder};
 pub use kinematics::TipOrientation;
 pub use parameters::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
 
-register_plugin!(
-    Linkage,
-    "excavator",
-    "A 25 t excavator: swing, boom, stick, bucket; kinematics, cylinder map and rigid-body dynamics",
-    r#"type = "excavator"
-swing_limits = [-180.0, 180.0]    # deg
-bucket_mass = 900.0               # kg (assumption for a 1.1 m3 bucket)
-bucket_tip = 1.45                 # m, bucket pivot to tip (assumption)
-payload_mass = 0.0                # kg: 0 empty, about 1000 half, 2000 full (1.1 m3 of soil)
-payload_position = [0.9, -0.45]   # m, in the bucket frame (pivot origin, x toward the tip)
-swing_gear_ratio = 106.0          # motor turns per swing turn (assumption)
-tip_orientation = "pitch"         # a tip knot's 4th coordinate: "pitch" (bucket from horizontal) or "bucket" (its joint angle)
-"#
-);
-
 /// Configuration of the excavator linkage; the rest of the machine is in `parameters.rs`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -129,10 +114,22 @@ impl ExcavatorConfig {
     }
 }
 
-#[typetag::serde(name = "excavator")]
-impl LinkageConfig for ExcavatorConfig {
-    fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError> {
-        Ok(Box::new(self.excavator()?))
+hexopt_core::plugin! {
+    name: "excavator",
+    summary: "A 25 t excavator: swing, boom, stick, bucket; kinematics, cylinder map and rigid-body dynamics",
+    example: r#"type = "excavator"
+swing_limits = [-180.0, 180.0]    # deg
+bucket_mass = 900.0               # kg (assumption for a 1.1 m3 bucket)
+bucket_tip = 1.45                 # m, bucket pivot to tip (assumption)
+payload_mass = 0.0                # kg: 0 empty, about 1000 half, 2000 full (1.1 m3 of soil)
+payload_position = [0.9, -0.45]   # m, in the bucket frame (pivot origin, x toward the tip)
+swing_gear_ratio = 106.0          # motor turns per swing turn (assumption)
+tip_orientation = "pitch"         # a tip knot's 4th coordinate: "pitch" (bucket from horizontal) or "bucket" (its joint angle)
+"#,
+    impl LinkageConfig for ExcavatorConfig {
+        fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError> {
+            Ok(Box::new(self.excavator()?))
+        }
     }
 }
 
@@ -160,10 +157,6 @@ impl Excavator {
 }
 
 impl LinkageModel for Excavator {
-    fn name(&self) -> &str {
-        "excavator"
-    }
-
     fn joints(&self) -> &[Joint] {
         &self.joints
     }

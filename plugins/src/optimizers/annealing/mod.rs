@@ -20,29 +20,6 @@ pub use schedule::{hrsv_next_temperature, standard_deviation, white_start_temper
 
 use super::simplex::{Simplex, SimplexConfig, SimplexMetrics};
 
-register_plugin!(
-    Optimizer,
-    "annealing",
-    "Simulated annealing: White's start temperature, HRSV cooling, steady-state stop, optional simplex polish",
-    r#"type = "annealing"
-moves = "uniform"             # "uniform" (seed: one coordinate set anywhere in its range) or "local"
-local_step = 0.5              # local moves: half-width at T0 (unit box) ...
-local_step_exponent = 0.25    # ... times (T/T0)^exponent
-min_local_step = 0.01         # local moves: smallest half-width
-accept = 0.85                 # White: acceptance ratio wanted at T0
-infinity_moves = 50           # White: moves at infinite temperature to measure sigma
-cooling = 0.7                 # HRSV lambda
-min_cooling_factor = 0.5      # T(i+1) >= this * T(i)
-accepts_per_dimension = 10    # equilibrium: this many accepted moves per coordinate ...
-moves_per_dimension = 50      # ... or this many tries per coordinate, per temperature
-steady_temperatures = 8       # steady state: current and best cost unchanged over this many temperatures ...
-steady_tolerance = 1e-4       # ... beyond this relative change
-frozen_ratio = 1e-9           # stop when T < frozen_ratio * T0
-polish = false                # finish with a downhill simplex from the best point
-polish_budget = 500           # evaluations the polish may spend
-"#
-);
-
 /// Configuration of simulated annealing.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -124,31 +101,53 @@ impl AnnealingConfig {
     }
 }
 
-#[typetag::serde(name = "annealing")]
-impl OptimizerConfig for AnnealingConfig {
-    fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
-        BuildError::check_range("accept", self.accept, 1e-6, 1.0 - 1e-6)?;
-        BuildError::check_count("infinity_moves", self.infinity_moves, 2)?;
-        BuildError::check_positive("cooling", self.cooling)?;
-        BuildError::check_range("min_cooling_factor", self.min_cooling_factor, 0.0, 1.0 - 1e-9)?;
-        BuildError::check_count("accepts_per_dimension", self.accepts_per_dimension, 1)?;
-        BuildError::check_count("moves_per_dimension", self.moves_per_dimension, 1)?;
-        BuildError::check_count("steady_temperatures", self.steady_temperatures, 1)?;
-        BuildError::check_non_negative("steady_tolerance", self.steady_tolerance)?;
-        BuildError::check_range("frozen_ratio", self.frozen_ratio, 0.0, 1.0)?;
-        BuildError::check_range("local_step", self.local_step, 0.0, 1.0)?;
-        BuildError::check_range("local_step_exponent", self.local_step_exponent, 0.0, 4.0)?;
-        BuildError::check_range("min_local_step", self.min_local_step, 0.0, 1.0)?;
-        if self.polish {
-            BuildError::check_count("polish_budget", self.polish_budget, dimension + 2)?;
+hexopt_core::plugin! {
+    name: "annealing",
+    summary: "Simulated annealing: White's start temperature, HRSV cooling, steady-state stop, optional simplex polish",
+    example: r#"type = "annealing"
+moves = "uniform"             # "uniform" (seed: one coordinate set anywhere in its range) or "local"
+local_step = 0.5              # local moves: half-width at T0 (unit box) ...
+local_step_exponent = 0.25    # ... times (T/T0)^exponent
+min_local_step = 0.01         # local moves: smallest half-width
+accept = 0.85                 # White: acceptance ratio wanted at T0
+infinity_moves = 50           # White: moves at infinite temperature to measure sigma
+cooling = 0.7                 # HRSV lambda
+min_cooling_factor = 0.5      # T(i+1) >= this * T(i)
+accepts_per_dimension = 10    # equilibrium: this many accepted moves per coordinate ...
+moves_per_dimension = 50      # ... or this many tries per coordinate, per temperature
+steady_temperatures = 8       # steady state: current and best cost unchanged over this many temperatures ...
+steady_tolerance = 1e-4       # ... beyond this relative change
+frozen_ratio = 1e-9           # stop when T < frozen_ratio * T0
+polish = false                # finish with a downhill simplex from the best point
+polish_budget = 500           # evaluations the polish may spend
+"#,
+    impl OptimizerConfig for AnnealingConfig {
+        fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
+            BuildError::check_range("accept", self.accept, 1e-6, 1.0 - 1e-6)?;
+            BuildError::check_count("infinity_moves", self.infinity_moves, 2)?;
+            BuildError::check_positive("cooling", self.cooling)?;
+            BuildError::check_range("min_cooling_factor", self.min_cooling_factor, 0.0, 1.0 - 1e-9)?;
+            BuildError::check_count("accepts_per_dimension", self.accepts_per_dimension, 1)?;
+            BuildError::check_count("moves_per_dimension", self.moves_per_dimension, 1)?;
+            BuildError::check_count("steady_temperatures", self.steady_temperatures, 1)?;
+            BuildError::check_non_negative("steady_tolerance", self.steady_tolerance)?;
+            BuildError::check_range("frozen_ratio", self.frozen_ratio, 0.0, 1.0)?;
+            BuildError::check_range("local_step", self.local_step, 0.0, 1.0)?;
+            BuildError::check_range("local_step_exponent", self.local_step_exponent, 0.0, 4.0)?;
+            BuildError::check_range("min_local_step", self.min_local_step, 0.0, 1.0)?;
+            if self.polish {
+                BuildError::check_count("polish_budget", self.polish_budget, dimension + 2)?;
+            }
+            Ok(Box::new(self.annealing(dimension)))
         }
-        Ok(Box::new(self.annealing(dimension)))
     }
 }
 
 /// What one annealing step measured, recorded in the history.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct AnnealingMetrics {
+    /// The temperature of the step (the cooling curve, proposal Fig. 29).
+    pub temperature: f64,
     /// Standard deviation of the costs accepted at the temperature (HRSV's σ).
     pub sigma: f64,
     /// Accepted moves over tried moves at the temperature.
@@ -236,24 +235,20 @@ impl Annealing {
             self.steady_count += 1;
         }
         if self.steady_count >= self.config.steady_temperatures {
-            Some(Termination::SteadyState)
+            Some(Termination::finished("steady_state"))
         } else if self.temperature < self.config.frozen_ratio * self.start_temperature {
-            Some(Termination::Frozen)
+            Some(Termination::finished("frozen"))
         } else {
             None
         }
     }
 
-    fn report(&self, temperature: Option<f64>, accepted: usize) -> StepReport {
-        StepReport { temperature, current: self.current_cost, best: self.best_cost, accepted, run: 0 }
+    fn report(&self, accepted: usize) -> StepReport {
+        StepReport { current: self.current_cost, best: self.best_cost, accepted, run: 0 }
     }
 }
 
 impl Optimizer for Annealing {
-    fn name(&self) -> &str {
-        "annealing"
-    }
-
     /// Evaluates `x0`, then measures σ∞ with `infinity_moves` moves that are all accepted (a
     /// random walk at infinite temperature) and sets White's start temperature. The annealing
     /// itself starts from `x0`.
@@ -292,6 +287,7 @@ impl Optimizer for Annealing {
                 let c = &self.config;
                 self.temperature = hrsv_next_temperature(self.temperature, sigma, c.cooling, c.min_cooling_factor);
                 self.metrics = AnnealingMetrics {
+                    temperature,
                     sigma,
                     acceptance_ratio: accepted as f64 / tries.max(1) as f64,
                     next_temperature: self.temperature,
@@ -309,7 +305,7 @@ impl Optimizer for Annealing {
                         Phase::Done(finished)
                     };
                 }
-                self.report(Some(temperature), accepted)
+                self.report(accepted)
             }
             Phase::Polishing { simplex, outer_limit, finished } => {
                 let report = simplex.step(problem, rng);
@@ -320,17 +316,17 @@ impl Optimizer for Annealing {
                 }
                 if simplex.termination().is_some() || problem.exhausted() {
                     problem.set_local_limit(*outer_limit);
-                    self.phase = Phase::Done(*finished);
+                    self.phase = Phase::Done(finished.clone());
                 }
-                StepReport { temperature: None, ..self.report(None, report.accepted) }
+                self.report(report.accepted)
             }
-            Phase::Done(_) => self.report(None, 0),
+            Phase::Done(_) => self.report(0),
         }
     }
 
     fn termination(&self) -> Option<Termination> {
-        match self.phase {
-            Phase::Done(t) => Some(t),
+        match &self.phase {
+            Phase::Done(t) => Some(t.clone()),
             _ => None,
         }
     }
@@ -395,7 +391,7 @@ mod tests {
         };
         let outcome = run(&mut AnnealingConfig::default().annealing(2), &mut f, &[0.5, 0.5], 1_000_000, 3);
         assert!(
-            matches!(outcome.termination, Termination::SteadyState | Termination::Frozen),
+            [Termination::finished("steady_state"), Termination::finished("frozen")].contains(&outcome.termination),
             "{:?}",
             outcome.termination
         );

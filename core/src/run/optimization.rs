@@ -12,7 +12,7 @@ use crate::optimize::{History, Observer, Observers, Outcome, Problem, StepRecord
 use crate::rng;
 use crate::scenario::Scenario;
 use crate::simulate::Rollout;
-use crate::traits::Termination;
+use crate::traits::{LimitBracket, Termination};
 
 /// Overrides of a scenario's run settings from the command line.
 #[derive(Debug, Clone, Copy, Default)]
@@ -70,17 +70,6 @@ pub struct RunResult {
     /// lower bound and a time a command program achieves.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time_optimal: Option<LimitBracket>,
-}
-
-/// Where the least possible time to goal lies (`result.json`'s `time_optimal`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct LimitBracket {
-    /// No command program reaches the goal sooner, s (proven).
-    pub lower_bound_s: f64,
-    /// A command program found independently of the search reaches it in this time, s.
-    pub achieved_s: f64,
-    /// The dynamic program's estimate, s (neither bound).
-    pub estimate_s: f64,
 }
 
 /// A finished optimization: the record, the optimizer's outcome and the rollouts of the best,
@@ -184,12 +173,12 @@ pub fn optimize_with(
     let (direct, direct_rollout) = evaluator.evaluate_with_rollout(None);
     let result = RunResult {
         scenario: scenario.name().to_string(),
-        optimizer: optimizer.name().to_string(),
+        optimizer: scenario.file.optimizer.label(),
         seed,
         budget,
         evaluations: outcome.evaluations,
         wall_s,
-        termination: outcome.termination,
+        termination: outcome.termination.clone(),
         failed_evaluations,
         last_failure,
         coordinates: evaluator.search().coordinate_names(),

@@ -1,25 +1,23 @@
 //! Trajectory CSV files (the book's output reference): `t`, then per joint `<joint>`, `<joint>_vel`,
-//! `<joint>_cmd`, where the model has them `<joint>_spool` (mm) and `<joint>_force`, then
+//! `<joint>_cmd`, where the command is not the target its own column (`<joint>_spool`, mm) and `<joint>_force`, then
 //! `tip_x`, `tip_y`, `tip_z` (m). Angles in degrees.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
-use crate::error::HexoptError;
 use crate::model::Joint;
 use crate::simulate::Rollout;
 use crate::traits::CommandKind;
 
 /// The CSV text of a rollout (its tip path must have been computed).
 pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind) -> String {
-    let spool = command == CommandKind::Spool;
+    let column = command.column();
     let mut header = vec!["t".to_string()];
     for j in joints {
         header.push(j.name.clone());
         header.push(format!("{}_vel", j.name));
         header.push(format!("{}_cmd", j.name));
-        if spool {
-            header.push(format!("{}_spool", j.name));
+        if let Some(c) = column {
+            header.push(format!("{}_{}", j.name, c.suffix));
         }
         if rollout.channels.force {
             header.push(format!("{}_force", j.name));
@@ -44,8 +42,8 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
                 j.to_display(rollout.qd[at]),
                 j.to_display(rollout.target[at])
             );
-            if spool {
-                let _ = write!(out, ",{:.4}", rollout.command[at] * 1000.0);
+            if let Some(c) = column {
+                let _ = write!(out, ",{:.4}", rollout.command[at] * c.scale);
             }
             if rollout.channels.force {
                 let _ = write!(out, ",{:.3}", rollout.force[at]);
@@ -63,17 +61,4 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
         out.push('\n');
     }
     out
-}
-
-/// Writes `text` to `path`, naming the path in the error.
-pub fn write_text(path: &Path, text: &str) -> Result<(), HexoptError> {
-    // Atomically: a temporary file beside it, then a rename, so that a reader (or an interrupt)
-    // never sees half a file.
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temporary = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
-    std::fs::write(&temporary, text).map_err(|e| HexoptError::io(path, e))?;
-    std::fs::rename(&temporary, path).map_err(|e| {
-        let _ = std::fs::remove_file(&temporary);
-        HexoptError::io(path, e)
-    })
 }
