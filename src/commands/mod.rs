@@ -13,7 +13,7 @@ pub use bound::bound;
 pub use dynamics::{DynamicsReport, dynamics, parse_joint_values};
 pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};
-pub use run::{CHECKPOINT, GRACEFUL, INTERRUPT, RunCommand, run};
+pub use run::{CHECKPOINT, GRACEFUL, INTERRUPT, OUTPUT_FILES, RunCommand, run};
 pub use simulate::{SimulateCommand, simulate};
 pub use study::{KnotStudy, PowerLaw, STUDY_CHECKPOINT, StudyRow, knot_study};
 pub use validate::validate;

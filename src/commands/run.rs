@@ -44,7 +44,7 @@ pub const CHECKPOINT: &str = "checkpoint.log";
 
 /// Every file a run writes, `result.json` first: a directory with `result.json` holds a
 /// complete run, and a new run removes the files of an earlier one before it starts.
-const OUTPUT_FILES: &[&str] = &[
+pub const OUTPUT_FILES: &[&str] = &[
     "result.json",
     "best.csv",
     "initial.csv",

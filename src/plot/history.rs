@@ -19,27 +19,20 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
         color,
         style: Style::Solid,
     };
+    let panel = |title, y_label, log_y| Panel { title, x_label: "step", y_label, log_y, legend_lower: false };
 
     let path = dir.join("cost_per_step.svg");
-    let panel = Panel {
-        title: "Cost per step (proposal Fig. 28)",
-        x_label: "step",
-        y_label: "cost",
-        log_y: false,
-        legend_lower: false,
-    };
-    single_chart(&path, &panel, &[series("current", 0, &|r| Some(r.current)), series("best", 1, &|r| Some(r.best))])?;
+    let panel_cost = panel("Cost per step (proposal Fig. 28)", "cost", false);
+    single_chart(
+        &path,
+        &panel_cost,
+        &[series("current", 0, &|r| Some(r.current)), series("best", 1, &|r| Some(r.best))],
+    )?;
     written.push(path);
 
     if records.iter().any(|r| r.metric("temperature").is_some()) {
         let path = dir.join("cooling_curve.svg");
-        let panel = Panel {
-            title: "Cooling curve (proposal Fig. 29)",
-            x_label: "step",
-            y_label: "temperature",
-            log_y: true,
-            legend_lower: false,
-        };
+        let panel = panel("Cooling curve (proposal Fig. 29)", "temperature", true);
         let runs = records.iter().map(|r| r.run).max().unwrap_or(0) + 1;
         let per_run: Vec<Series> = (0..runs)
             .map(|run| Series {
@@ -58,13 +51,7 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
     }
 
     let path = dir.join("evaluations_per_step.svg");
-    let panel = Panel {
-        title: "Cost evaluations per step (proposal Fig. 30)",
-        x_label: "step",
-        y_label: "evaluations",
-        log_y: false,
-        legend_lower: false,
-    };
+    let panel = panel("Cost evaluations per step (proposal Fig. 30)", "evaluations", false);
     single_chart(&path, &panel, &[series("evaluations", 0, &|r| Some(r.evaluations as f64))])?;
     written.push(path);
     Ok(written)

@@ -13,29 +13,43 @@ fn default_scenario() -> std::path::PathBuf {
     scenarios_dir().join("two_joint_swing.toml")
 }
 
+/// `hexopt eval` (with `flags`) of the default scenario, every stream piped.
+fn spawn_eval(flags: &[&str]) -> std::process::Child {
+    hexopt()
+        .arg("eval")
+        .args(flags)
+        .arg(default_scenario())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// `hexopt eval` of the default scenario fed `input`, to its end.
+fn eval_output(flags: &[&str], input: &str) -> std::process::Output {
+    let mut child = spawn_eval(flags);
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// `hexopt run` of the default scenario at `seed` and `budget` into `dir`, quietly.
+fn run_default(seed: u64, budget: usize, dir: &std::path::Path) -> std::process::Output {
+    let (seed, budget) = (seed.to_string(), budget.to_string());
+    let scenario = default_scenario();
+    let args = ["run", scenario.to_str().unwrap(), "--seed", &seed, "--budget", &budget, "--quiet", "--out"];
+    hexopt().args(args).arg(dir).output().unwrap()
+}
+
 #[test]
 fn run_writes_every_result_file() {
     let dir = temp_dir("run");
-    let status = hexopt()
-        .args(["run", default_scenario().to_str().unwrap(), "--seed", "1", "--budget", "600", "--quiet", "--out"])
-        .arg(&dir)
-        .status()
-        .unwrap();
-    assert!(status.success());
-    for file in [
-        "result.json",
-        "best.csv",
-        "initial.csv",
-        "direct.csv",
-        "scenario.resolved.toml",
-        "joint_paths.svg",
-        "cost_per_step.svg",
-        "cooling_curve.svg",
-        "evaluations_per_step.svg",
-    ] {
+    assert!(run_default(1, 600, &dir).status.success());
+    for file in hexopt::commands::OUTPUT_FILES.iter().filter(|f| **f != hexopt::commands::CHECKPOINT) {
         let path = dir.join(file);
         assert!(path.metadata().map(|m| m.len() > 0).unwrap_or(false), "{file} missing");
     }
+    assert!(!dir.join(hexopt::commands::CHECKPOINT).exists(), "a finished run removes its checkpoint");
     let result: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
     for key in ["scenario", "optimizer", "seed", "evaluations", "wall_s", "initial", "best", "direct", "history"] {
@@ -71,14 +85,7 @@ fn eval_answers_each_line_in_order_with_the_libraries_cost() {
     let vectors: Vec<[f64; 2]> = (0..50).map(|i| [(i as f64 * 0.37) % 1.0, (i as f64 * 0.11) % 1.0]).collect();
     let input: String =
         vectors.iter().map(|v| format!("{} {}\n", v[0], v[1])).collect::<String>().replace("0.5 ", "0.5, ");
-    let mut child = hexopt()
-        .args(["eval", default_scenario().to_str().unwrap()])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = eval_output(&[], &input);
     assert!(out.status.success());
     let costs: Vec<f64> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
     let mut evaluator = shipped("two_joint_swing").evaluator().unwrap();
@@ -90,14 +97,7 @@ fn eval_answers_each_line_in_order_with_the_libraries_cost() {
 
 #[test]
 fn eval_json_writes_each_term() {
-    let mut child = hexopt()
-        .args(["eval", "--json", default_scenario().to_str().unwrap()])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(b"0.1,0.0\n").unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = eval_output(&["--json"], "0.1,0.0\n");
     let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(line["terms"]["time"].as_f64().unwrap() > 0.0);
     assert_eq!(line["terms"]["kinematic_limit"].as_f64(), Some(0.0));
@@ -110,15 +110,7 @@ fn eval_rejects_a_bad_line_naming_it() {
         ("0.5 x\n", "line 1: `x` is not a number"),
         ("0.5 1.5\n", "outside the unit box"),
     ] {
-        let mut child = hexopt()
-            .args(["eval", default_scenario().to_str().unwrap()])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
-        let out = child.wait_with_output().unwrap();
+        let out = eval_output(&[], input);
         assert!(!out.status.success());
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains(says), "{stderr}");
@@ -271,11 +263,7 @@ fn result_without_wall_clock(dir: &std::path::Path) -> serde_json::Value {
 #[test]
 fn rerunning_the_resolved_scenario_repeats_the_run_with_its_command_line_overrides() {
     let first = temp_dir("resolved-first");
-    let out = hexopt()
-        .args(["run", default_scenario().to_str().unwrap(), "--seed", "3", "--budget", "700", "--quiet", "--out"])
-        .arg(&first)
-        .output()
-        .unwrap();
+    let out = run_default(3, 700, &first);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let resolved: toml::Table = std::fs::read_to_string(first.join("scenario.resolved.toml")).unwrap().parse().unwrap();
     assert_eq!(resolved["seed"].as_integer(), Some(3));
@@ -431,30 +419,14 @@ fn messages_blame_the_right_place_in_a_user_s_words() {
 
 #[test]
 fn eval_skips_blank_lines_refuses_empty_values_and_stops_quietly_when_its_reader_does() {
-    let run = |input: &str| {
-        let mut child = hexopt()
-            .args(["eval", default_scenario().to_str().unwrap()])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
-        child.wait_with_output().unwrap()
-    };
+    let run = |input: &str| eval_output(&[], input);
     let out = run("0.13 0.0\n\n   \n0.13,0.0\n");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2);
     let out = run(",,0.5,0.5\n");
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("empty value"));
     // A reader that closes early (`| head -1`): no error, no "Broken pipe".
-    let mut child = hexopt()
-        .args(["eval", default_scenario().to_str().unwrap()])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn_eval(&[]);
     let mut stdin = child.stdin.take().unwrap();
     let mut stdout = child.stdout.take().unwrap();
     let mut first = [0u8; 4];

@@ -13,6 +13,8 @@ pub struct Problem<'a> {
     evaluations: usize,
     best_x: Vec<f64>,
     best_f: f64,
+    run_best_x: Vec<f64>,
+    run_best_f: f64,
 }
 
 impl<'a> Problem<'a> {
@@ -27,6 +29,8 @@ impl<'a> Problem<'a> {
             evaluations: 0,
             best_x: vec![0.5; dimension],
             best_f: f64::INFINITY,
+            run_best_x: vec![0.5; dimension],
+            run_best_f: f64::INFINITY,
         }
     }
 
@@ -59,10 +63,14 @@ impl<'a> Problem<'a> {
         self.evaluations += 1;
         let f = (self.objective)(x);
         let f = if f.is_nan() { f64::INFINITY } else { f };
-        if f < self.best_f {
-            self.best_f = f;
-            self.best_x.clear();
-            self.best_x.extend(x.iter().map(|v| v.clamp(0.0, 1.0)));
+        if f < self.run_best_f {
+            self.run_best_f = f;
+            self.run_best_x.clear();
+            self.run_best_x.extend(x.iter().map(|v| v.clamp(0.0, 1.0)));
+            if f < self.best_f {
+                self.best_f = f;
+                self.best_x.clone_from(&self.run_best_x);
+            }
         }
         f
     }
@@ -108,6 +116,18 @@ impl<'a> Problem<'a> {
     /// The best point ever evaluated, and its cost (+∞ before the first evaluation).
     pub fn best(&self) -> (&[f64], f64) {
         (&self.best_x, self.best_f)
+    }
+
+    /// Starts a new run (an optimizer's `start`, one of several restarts): from here
+    /// [`Problem::run_best`] counts only the points evaluated since.
+    pub fn begin_run(&mut self) {
+        self.run_best_f = f64::INFINITY;
+    }
+
+    /// The best point evaluated since the last [`Problem::begin_run`] (since the start when
+    /// there was none), and its cost: the one place an optimizer finds its own best point.
+    pub fn run_best(&self) -> (&[f64], f64) {
+        (&self.run_best_x, self.run_best_f)
     }
 }
 

@@ -10,7 +10,7 @@ use crate::model::{Joint, JointKind, MachineState, Task};
 use crate::simulate::{GoalProgram, Machine, Simulator};
 use crate::traits::{
     ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, CommandProgram, Controller, CostContext, CostTerm,
-    LinkageModel, SearchSpace,
+    LinkageModel, SearchSpace, StepResult,
 };
 
 struct Slider(Vec<Joint>);
@@ -37,12 +37,7 @@ impl ActuatorModel for ConstantSpeed {
         CommandKind::PositionTarget
     }
     fn reset(&mut self, _state: &MachineState) {}
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        _out: &mut ActuatorOutput<'_>,
-    ) -> Result<(), SimulationError> {
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, _: &mut ActuatorOutput<'_>) -> StepResult {
         if self.speed.is_nan() {
             state.q[0] = f64::NAN;
             return Ok(());
@@ -117,12 +112,7 @@ impl ActuatorModel for Spring {
         CommandKind::PositionTarget
     }
     fn reset(&mut self, _state: &MachineState) {}
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        _out: &mut ActuatorOutput<'_>,
-    ) -> Result<(), SimulationError> {
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, _: &mut ActuatorOutput<'_>) -> StepResult {
         let accel = self.omega.powi(2) * (input.commands[0] - state.q[0]) - 2.0 * self.zeta * self.omega * state.qd[0];
         state.qd[0] += accel * input.dt;
         state.q[0] += state.qd[0] * input.dt;

@@ -94,7 +94,7 @@ pub struct ActuatorOutput<'a> {
 ///         CommandKind::PositionTarget
 ///     }
 ///     fn reset(&mut self, _state: &MachineState) {}
-///     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, _out: &mut ActuatorOutput<'_>) -> StepResult {
+///     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, _: &mut ActuatorOutput<'_>) -> StepResult {
 ///         for j in 0..state.q.len() {
 ///             let step = (input.commands[j] - state.q[j]).clamp(-self.0 * input.dt, self.0 * input.dt);
 ///             state.q[j] += step;

@@ -52,12 +52,7 @@ impl ActuatorModel for SpeedLimited {
     fn reset(&mut self, _state: &MachineState) {}
 
     // REQUIRED: advance the state by one step; an `Err` fails the evaluation with its reason.
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        _out: &mut ActuatorOutput<'_>,
-    ) -> StepResult {
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, _: &mut ActuatorOutput<'_>) -> StepResult {
         if input.commands.len() != self.joints {
             return Err(SimulationError::Diverged { t: state.t, reason: "wrong number of commands".into() });
         }

@@ -8,6 +8,7 @@
 use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{
     ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind,
+    StepResult,
 };
 use hexopt_core::{BuildError, Joint, MachineState};
 use nalgebra::DVector;
@@ -95,12 +96,7 @@ impl ActuatorModel for IdealJoints {
         self.previous_qd.extend_from_slice(&state.qd);
     }
 
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        out: &mut ActuatorOutput<'_>,
-    ) -> Result<(), SimulationError> {
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         for (j, joint) in self.joints.iter().enumerate() {
             let target = joint.clamp(input.commands[j]);
             let speed = (self.gain * (target - state.q[j])).clamp(-self.max_speed[j], self.max_speed[j]);

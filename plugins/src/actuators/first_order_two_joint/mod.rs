@@ -11,9 +11,9 @@
 //! q(t+dt) = q_cmd + (q − q_cmd)·exp(−dt/τ), which is stable for any step and exact for constant
 //! time constants.
 
-use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{
-    ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind, LimitBracket, TimeLimit,
+    ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind, LimitBracket, StepResult,
+    TimeLimit,
 };
 use hexopt_core::{BuildError, Joint, MachineState};
 use serde::{Deserialize, Serialize};
@@ -157,12 +157,7 @@ impl ActuatorModel for FirstOrderTwoJoint {
 
     fn reset(&mut self, _state: &MachineState) {}
 
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        _out: &mut ActuatorOutput<'_>,
-    ) -> Result<(), SimulationError> {
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, _: &mut ActuatorOutput<'_>) -> StepResult {
         let swing_cmd = self.swing.clamp(input.commands[0]);
         let stick_cmd = self.stick.clamp(input.commands[1]);
         let (swing, stick, swing_speed) = (state.q[0], state.q[1], state.qd[0]);

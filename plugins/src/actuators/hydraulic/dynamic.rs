@@ -12,7 +12,9 @@
 
 use hexopt_core::MachineState;
 use hexopt_core::error::SimulationError;
-use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, LinkageModel};
+use hexopt_core::traits::{
+    ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, LinkageModel, StepResult,
+};
 use nalgebra::DVector;
 
 use super::{Circuits, Drive, Function, JOINT_OF_FUNCTION, Oil, SteadyState};
@@ -328,12 +330,7 @@ impl ActuatorModel for DynamicHydraulic {
         self.actuator_power = 0.0;
     }
 
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        out: &mut ActuatorOutput<'_>,
-    ) -> Result<(), SimulationError> {
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
         if !self.initialized {
             self.hold(input, state);

@@ -6,7 +6,7 @@
 //! its acceleration (proposal Sec 6.2.1).
 
 use hexopt_core::error::SimulationError;
-use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind};
+use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, StepResult};
 use hexopt_core::{Joint, MachineState};
 
 use super::{Circuits, FUNCTION_OF_JOINT, FunctionInput, SteadyState};
@@ -135,12 +135,7 @@ impl ActuatorModel for Hydraulic {
 
     /// Spool commands are in joint terms (positive moves the joint positively); the valve's own
     /// sign follows the cylinder's ∂C/∂θ.
-    fn step(
-        &mut self,
-        input: &ActuatorStep<'_>,
-        state: &mut MachineState,
-        out: &mut ActuatorOutput<'_>,
-    ) -> Result<(), SimulationError> {
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         let fail = |reason: String| SimulationError::Diverged { t: state.t, reason };
         if !input.linkage.actuator_geometry(&state.q, &mut self.length, &mut self.dlength) {
             return Err(fail("the linkage has no actuator map".to_string()));

@@ -88,8 +88,6 @@ impl AnnealingConfig {
             start_temperature: 0.0,
             current: Vec::new(),
             current_cost: f64::INFINITY,
-            best_cost: f64::INFINITY,
-            best: Vec::new(),
             steady_count: 0,
             steady_reference: [f64::INFINITY; 2],
             candidate: Vec::new(),
@@ -173,8 +171,6 @@ pub struct Annealing {
     start_temperature: f64,
     current: Vec<f64>,
     current_cost: f64,
-    best: Vec<f64>,
-    best_cost: f64,
     steady_count: usize,
     steady_reference: [f64; 2],
     candidate: Vec<f64>,
@@ -191,12 +187,7 @@ impl Annealing {
     }
 
     fn evaluate_candidate(&mut self, problem: &mut Problem<'_>) -> f64 {
-        let f = problem.evaluate(&self.candidate);
-        if f < self.best_cost {
-            self.best_cost = f;
-            self.best.clone_from(&self.candidate);
-        }
-        f
+        problem.evaluate(&self.candidate)
     }
 
     /// One temperature: moves until quasi-equilibrium; returns the accepted and tried counts.
@@ -224,12 +215,12 @@ impl Annealing {
     /// Steady state, frozen, or still going. Steady state: neither the current cost nor the best
     /// cost has moved beyond the tolerance over `steady_temperatures` temperatures (at a high
     /// temperature the current cost keeps moving, so the run goes on until the chain freezes).
-    fn finished(&mut self) -> Option<Termination> {
+    fn finished(&mut self, best_cost: f64) -> Option<Termination> {
         let tolerance = |reference: f64| self.config.steady_tolerance * reference.abs().max(f64::MIN_POSITIVE);
         let [current_ref, best_ref] = self.steady_reference;
         let moved = |now: f64, reference: f64| !reference.is_finite() || (now - reference).abs() > tolerance(reference);
-        if moved(self.current_cost, current_ref) || moved(self.best_cost, best_ref) {
-            self.steady_reference = [self.current_cost, self.best_cost];
+        if moved(self.current_cost, current_ref) || moved(best_cost, best_ref) {
+            self.steady_reference = [self.current_cost, best_cost];
             self.steady_count = 0;
         } else {
             self.steady_count += 1;
@@ -243,8 +234,8 @@ impl Annealing {
         }
     }
 
-    fn report(&self, accepted: usize) -> StepReport {
-        StepReport { current: self.current_cost, best: self.best_cost, accepted, run: 0 }
+    fn report(&self, problem: &Problem<'_>, accepted: usize) -> StepReport {
+        StepReport { current: self.current_cost, best: problem.run_best().1, accepted, run: 0 }
     }
 }
 
@@ -255,6 +246,7 @@ impl Optimizer for Annealing {
     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng) {
         self.phase = Phase::Annealing;
         self.polish_metrics = None;
+        problem.begin_run();
         self.current = x0.to_vec();
         self.candidate = x0.to_vec();
         self.current_cost = self.evaluate_candidate(problem);
@@ -293,34 +285,35 @@ impl Optimizer for Annealing {
                     next_temperature: self.temperature,
                     local_step,
                 };
-                if let Some(finished) = self.finished() {
+                if let Some(finished) = self.finished(problem.run_best().1) {
                     self.phase = if self.config.polish && !problem.exhausted() {
                         let limit = problem.evaluations() + self.config.polish_budget;
                         let outer_limit =
                             problem.set_local_limit(Some(problem.local_limit().map_or(limit, |l| l.min(limit))));
                         let mut simplex = Box::new(SimplexConfig::default().simplex(self.dimension));
-                        simplex.start(problem, &self.best, rng);
+                        let best = problem.run_best().0.to_vec();
+                        simplex.start(problem, &best, rng);
                         Phase::Polishing { simplex, outer_limit, finished }
                     } else {
                         Phase::Done(finished)
                     };
                 }
-                self.report(accepted)
+                self.report(problem, accepted)
             }
             Phase::Polishing { simplex, outer_limit, finished } => {
+                let best_before = problem.run_best().1;
                 let report = simplex.step(problem, rng);
                 self.polish_metrics = Some(simplex.last_metrics().clone());
-                if report.best < self.best_cost {
-                    self.best_cost = report.best;
+                if report.best < best_before {
                     self.current_cost = report.best;
                 }
                 if simplex.termination().is_some() || problem.exhausted() {
                     problem.set_local_limit(*outer_limit);
                     self.phase = Phase::Done(finished.clone());
                 }
-                self.report(report.accepted)
+                self.report(problem, report.accepted)
             }
-            Phase::Done(_) => self.report(0),
+            Phase::Done(_) => self.report(problem, 0),
         }
     }
 
