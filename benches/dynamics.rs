@@ -16,7 +16,7 @@ fn dynamics(c: &mut Criterion) {
     let mut group = c.benchmark_group("excavator dynamics");
     group.bench_function("forward kinematics (pose)", |b| b.iter(|| excavator.arm.pose(black_box(&q)).tip));
     group.bench_function("inverse dynamics τ(q, q̇, q̈)", |b| {
-        b.iter(|| excavator.arm.inverse_dynamics(black_box(&q), &qd, &qdd, 1.0))
+        b.iter(|| excavator.arm.inverse_dynamics(black_box(&q), &qd, &qdd, 1.0));
     });
     group.bench_function("mass matrix M(q)", |b| b.iter(|| excavator.arm.mass_matrix(black_box(&q))));
     group.bench_function("LinkageModel::dynamics (M, V + G, G)", |b| b.iter(|| excavator.dynamics(black_box(&q), &qd)));

@@ -24,9 +24,9 @@ fn rollouts(c: &mut Criterion) {
     c.bench_function("toy rollout: initial point (11.5 s simulated)", |b| b.iter(|| evaluator.cost(black_box(&x0))));
     c.bench_function("toy rollout: optimized point (6.0 s simulated)", |b| b.iter(|| evaluator.cost(black_box(&best))));
     let vectors: Vec<[f64; 2]> =
-        (0..1000).map(|i| [(i as f64 * 0.618_034) % 1.0, (i as f64 * 0.414_214) % 1.0]).collect();
+        (0..1000).map(|i| [(f64::from(i) * 0.618_034) % 1.0, (f64::from(i) * 0.414_214) % 1.0]).collect();
     c.bench_function("1000 evaluations of spread-out vectors", |b| {
-        b.iter(|| vectors.iter().map(|v| evaluator.cost(black_box(v))).sum::<f64>())
+        b.iter(|| vectors.iter().map(|v| evaluator.cost(black_box(v))).sum::<f64>());
     });
     real_time_multiple(&mut evaluator, &x0);
 }
@@ -42,7 +42,7 @@ fn real_time_multiple(evaluator: &mut hexopt::core::Evaluator, v: &[f64]) {
     let wall = clock.elapsed().as_secs_f64();
     println!(
         "toy rollout: {:.0}x real time ({} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
-        runs as f64 * simulated / wall,
+        f64::from(runs) * simulated / wall,
         runs
     );
 }
@@ -81,7 +81,7 @@ fn hydraulic_rollout(c: &mut Criterion) {
         let wall = clock.elapsed().as_secs_f64();
         println!(
             "hydraulic rollout ({mode}): {:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
-            runs as f64 * simulated / wall
+            f64::from(runs) * simulated / wall
         );
     }
 }
@@ -97,7 +97,7 @@ fn full_run(c: &mut Criterion) {
                 .result
                 .best
                 .cost
-        })
+        });
     });
     group.finish();
 }

@@ -191,6 +191,7 @@ fn main() -> ExitCode {
     }
 }
 
+#[allow(clippy::needless_pass_by_value, reason = "a map_err adapter takes the error by value")]
 fn text_of(e: HexoptError) -> String {
     e.to_string()
 }
@@ -293,7 +294,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                     if r.reached { format!("{:.3} s", r.time_s) } else { "not reached".into() },
                     r.evaluations,
                     r.wall_s
-                )
+                );
             })
             .map_err(text)?;
             if let Some(law) = law {

@@ -141,12 +141,11 @@ impl Evaluator {
     /// The full record of search vector `v`, or of the direct command for `None`, with its
     /// rollout (tip path included), or the reason the simulation failed.
     pub fn evaluate_with_rollout(&mut self, v: Option<&[f64]>) -> (Evaluation, Result<Rollout, String>) {
-        let outcome = match v {
-            Some(v) => self.simulate(v),
-            None => {
-                let mut program = GoalProgram::new(&self.task.goal);
-                self.simulator.run(&mut self.machine, &mut program, &self.task).map(|_| ())
-            }
+        let outcome = if let Some(v) = v {
+            self.simulate(v)
+        } else {
+            let mut program = GoalProgram::new(&self.task.goal);
+            self.simulator.run(&mut self.machine, &mut program, &self.task).map(|_| ())
         };
         let rollout = match &outcome {
             Ok(()) => {
@@ -160,12 +159,11 @@ impl Evaluator {
 
     /// Simulates `v` and returns its rollout, tip path included.
     pub fn rollout(&mut self, v: Option<&[f64]>) -> Result<&Rollout, SimulationError> {
-        match v {
-            Some(v) => self.simulate(v)?,
-            None => {
-                let mut program = GoalProgram::new(&self.task.goal);
-                self.simulator.run(&mut self.machine, &mut program, &self.task)?;
-            }
+        if let Some(v) = v {
+            self.simulate(v)?;
+        } else {
+            let mut program = GoalProgram::new(&self.task.goal);
+            self.simulator.run(&mut self.machine, &mut program, &self.task)?;
         }
         self.simulator.compute_tip_path(&self.machine);
         Ok(self.simulator.rollout())

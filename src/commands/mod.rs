@@ -25,7 +25,7 @@ use hexopt_core::{HexoptError, Scenario};
 /// `results/<scenario name>` unless `out` says otherwise; created if missing.
 /// The output directory, created and checked writable before any work is done.
 fn output_dir(out: Option<&Path>, scenario: &Scenario) -> Result<PathBuf, HexoptError> {
-    let dir = out.map(Path::to_path_buf).unwrap_or_else(|| Path::new("results").join(scenario.name()));
+    let dir = out.map_or_else(|| Path::new("results").join(scenario.name()), Path::to_path_buf);
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
     let probe = dir.join(format!(".hexopt-write-check-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(|e| HexoptError::io(&dir, e))?;

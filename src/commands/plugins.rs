@@ -1,5 +1,7 @@
 //! `hexopt plugins`: every registered plugin, or one plugin's example table.
 
+use std::fmt::Write as _;
+
 use hexopt_core::registry;
 
 /// The listing of all plugins, or the description of the one called `name`.
@@ -9,9 +11,9 @@ pub fn plugins(name: Option<&str>) -> Result<String, String> {
         None => {
             let mut out = String::new();
             for kind in registry::PluginKind::ALL {
-                out.push_str(&format!("{} — [{}]\n", kind.trait_name(), kind.table()));
+                let _ = writeln!(out, "{} — [{}]", kind.trait_name(), kind.table());
                 for d in registry::plugins().into_iter().filter(|d| d.kind == kind) {
-                    out.push_str(&format!("  {:<24} {}\n", d.name, d.summary));
+                    let _ = writeln!(out, "  {:<24} {}", d.name, d.summary);
                 }
             }
             out.push_str("\n`hexopt plugins NAME` prints a plugin's example table with every option.\n");
@@ -45,14 +47,14 @@ pub fn plugins_markdown() -> String {
          lengths in metres.\n",
     );
     for kind in registry::PluginKind::ALL {
-        out.push_str(&format!("\n## {} — `[{}]`\n", kind.trait_name(), kind.table()));
+        let _ = write!(out, "\n## {} — `[{}]`\n", kind.trait_name(), kind.table());
         for d in registry::plugins().into_iter().filter(|d| d.kind == kind) {
             let header = if kind == registry::PluginKind::CostTerm {
                 "[[costs]]".to_string()
             } else {
                 format!("[{}]", kind.table())
             };
-            out.push_str(&format!("\n### `{}`\n\n{}.\n\n```toml\n{header}\n{}```\n", d.name, d.summary, d.example));
+            let _ = write!(out, "\n### `{}`\n\n{}.\n\n```toml\n{header}\n{}```\n", d.name, d.summary, d.example);
         }
     }
     out

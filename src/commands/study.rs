@@ -169,7 +169,10 @@ pub fn knot_study(
     let done: Vec<usize> = rows.iter().map(|r| r.knots).collect();
     for knots in (study.from..=study.to).filter(|k| !done.contains(k)) {
         let mut overrides = study.overrides.clone();
-        overrides.push(Override { key: format!("search.{key}"), value: toml::Value::Integer(knots as i64) });
+        overrides.push(Override {
+            key: format!("search.{key}"),
+            value: toml::Value::Integer(i64::try_from(knots).unwrap_or(i64::MAX)),
+        });
         let scenario = crate::load_scenario_with(&study.scenario, &overrides)?;
         let clock = Instant::now();
         let options = RunOptions { seed: study.seed, budget: study.budget };
@@ -231,7 +234,7 @@ mod tests {
 
     #[test]
     fn the_power_law_fit_recovers_an_exact_law() {
-        let points: Vec<(f64, f64)> = (1..=25).map(|l| (l as f64, 0.3 * (l as f64).powf(2.2))).collect();
+        let points: Vec<(f64, f64)> = (1..=25).map(|l| (f64::from(l), 0.3 * f64::from(l).powf(2.2))).collect();
         let law = PowerLaw::fit(&points).unwrap();
         assert!((law.exponent - 2.2).abs() < 1e-9 && (law.factor - 0.3).abs() < 1e-9, "{law:?}");
         assert!(PowerLaw::fit(&[(1.0, 2.0)]).is_none());

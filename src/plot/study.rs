@@ -34,7 +34,7 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
     }];
     if let Some(law) = law {
         let (lo, hi) = (rows.first().map_or(1.0, x), rows.last().map_or(1.0, x));
-        let points = (0..=100).map(|i| lo + (hi - lo) * i as f64 / 100.0).map(|l| (l, law.at(l))).collect();
+        let points = (0..=100).map(|i| lo + (hi - lo) * f64::from(i) / 100.0).map(|l| (l, law.at(l))).collect();
         series.push(Series {
             label: format!("fit {:.3} L^{:.2}", law.factor, law.exponent),
             points,

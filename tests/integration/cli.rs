@@ -47,7 +47,7 @@ fn run_writes_every_result_file() {
     assert!(run_default(1, 600, &dir).status.success());
     for file in hexopt::commands::OUTPUT_FILES.iter().filter(|f| **f != hexopt::commands::CHECKPOINT) {
         let path = dir.join(file);
-        assert!(path.metadata().map(|m| m.len() > 0).unwrap_or(false), "{file} missing");
+        assert!(path.metadata().is_ok_and(|m| m.len() > 0), "{file} missing");
     }
     assert!(!dir.join(hexopt::commands::CHECKPOINT).exists(), "a finished run removes its checkpoint");
     let result: serde_json::Value =
@@ -82,9 +82,9 @@ fn trajectory_csv_has_the_documented_columns() {
 
 #[test]
 fn eval_answers_each_line_in_order_with_the_libraries_cost() {
-    let vectors: Vec<[f64; 2]> = (0..50).map(|i| [(i as f64 * 0.37) % 1.0, (i as f64 * 0.11) % 1.0]).collect();
+    let vectors: Vec<[f64; 2]> = (0..50).map(|i| [(f64::from(i) * 0.37) % 1.0, (f64::from(i) * 0.11) % 1.0]).collect();
     let input: String =
-        vectors.iter().map(|v| format!("{} {}\n", v[0], v[1])).collect::<String>().replace("0.5 ", "0.5, ");
+        vectors.iter().fold(String::new(), |s, v| s + &format!("{} {}\n", v[0], v[1])).replace("0.5 ", "0.5, ");
     let out = eval_output(&[], &input);
     assert!(out.status.success());
     let costs: Vec<f64> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();

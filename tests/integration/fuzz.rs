@@ -87,7 +87,7 @@ fn number_spans(text: &str) -> Vec<(usize, usize)> {
             let mut i = eq + 1;
             while i < code.len() {
                 let c = bytes[i] as char;
-                let starts = c.is_ascii_digit() || (c == '-' && bytes.get(i + 1).is_some_and(|d| d.is_ascii_digit()));
+                let starts = c.is_ascii_digit() || (c == '-' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit));
                 let inside_word = i > 0 && (bytes[i - 1] as char).is_ascii_alphanumeric();
                 if starts && !inside_word && !code[eq..i].ends_with('"') {
                     let end = (i + 1..code.len())

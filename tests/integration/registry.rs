@@ -102,7 +102,7 @@ fn typetag_knows_no_plugin_without_a_descriptor() {
         let error = hexopt::scenario_from_toml(&text, std::path::Path::new("x.toml")).err().unwrap().to_string();
         let listed = error.split("expected one of ").nth(1).or_else(|| error.split("expected ").nth(1)).unwrap();
         let mut names: Vec<&str> = listed.split('`').skip(1).step_by(2).collect();
-        names.sort();
+        names.sort_unstable();
         assert_eq!(names, registry::names(kind), "{kind:?}: {error}");
     }
 }

@@ -57,8 +57,7 @@ fn the_shot_program_replayed_through_the_simulator_takes_the_time_the_bound_repo
     let steps = commands.len();
     let overrides: Vec<Override> = [
         format!(
-            "search={{ type = \"temporal\", steps = {steps}, step_length = {}, search_step_length = false }}",
-            interval
+            "search={{ type = \"temporal\", steps = {steps}, step_length = {interval}, search_step_length = false }}"
         ),
         "task.velocity_tolerance=1000.0".into(),
         "task.settle_time=0.0".into(),
@@ -94,7 +93,7 @@ fn deepest_penetration(scenario: &hexopt::core::Scenario, vector: Option<&[f64]>
         scenario.linkage.link_points(rollout.q_at(k), &mut points);
         for w in points.windows(2) {
             for i in 0..=100 {
-                let p: Point3<f64> = w[0] + (w[1] - w[0]) * (i as f64 / 100.0);
+                let p: Point3<f64> = w[0] + (w[1] - w[0]) * (f64::from(i) / 100.0);
                 for o in &scenario.task.obstacles {
                     deepest = deepest.max(-o.signed_distance(&p));
                 }

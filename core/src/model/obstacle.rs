@@ -116,8 +116,7 @@ impl Obstacle {
     /// The obstacle's name, or its shape when it has none.
     pub fn label(&self) -> &str {
         match self {
-            Obstacle::Box { name, .. } if !name.is_empty() => name,
-            Obstacle::Sphere { name, .. } if !name.is_empty() => name,
+            Obstacle::Box { name, .. } | Obstacle::Sphere { name, .. } if !name.is_empty() => name,
             Obstacle::Box { .. } => "box",
             Obstacle::Sphere { .. } => "sphere",
         }
@@ -262,7 +261,7 @@ mod tests {
         ) {
             let o = if sphere { Obstacle::Sphere { name: String::new(), center: [0.5, 0.0, -0.5], radius: 1.2 } } else { unit_box() };
             let (a, b) = (Point3::from(a), Point3::from(b));
-            let sampled = (0..=2000).map(|i| o.signed_distance(&(a + (b - a) * (i as f64 / 2000.0)))).fold(f64::INFINITY, f64::min);
+            let sampled = (0..=2000).map(|i| o.signed_distance(&(a + (b - a) * (f64::from(i) / 2000.0)))).fold(f64::INFINITY, f64::min);
             let found = o.segment_distance(&a, &b);
             prop_assert!(found <= sampled + 1e-9, "{found} > {sampled}");
             prop_assert!(found >= sampled - 5e-3 * (b - a).norm() - 1e-9, "{found} << {sampled}");

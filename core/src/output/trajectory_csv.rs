@@ -49,7 +49,7 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
                 let _ = write!(out, ",{:.3}", rollout.force[at]);
             }
         }
-        let tip = rollout.tip.get(k).map(|p| [p.x, p.y, p.z]).unwrap_or([f64::NAN; 3]);
+        let tip = rollout.tip.get(k).map_or([f64::NAN; 3], |p| [p.x, p.y, p.z]);
         let _ = write!(out, ",{:.6},{:.6},{:.6}", tip[0], tip[1], tip[2]);
         if rollout.channels.power {
             let _ = write!(out, ",{:.3}", rollout.power[k] / 1000.0);

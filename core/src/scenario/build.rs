@@ -145,7 +145,7 @@ impl Scenario {
     /// The first one gets the parts built when the scenario was checked; later ones build their
     /// own.
     pub fn evaluator(&self) -> Result<Evaluator, HexoptError> {
-        let built = self.built.lock().map(|mut b| b.take()).unwrap_or(None);
+        let built = self.built.lock().map_or(None, |mut b| b.take());
         let (machine, costs) = match built {
             Some(parts) => parts,
             None => (self.machine()?, self.cost_function()?),

@@ -25,7 +25,7 @@ pub fn parse(text: &str, file: &Path, overridden: bool) -> Result<ScenarioFile, 
         // key path says where; keep serde's own words.
         let message = if overridden || key != path { last_line(&message) } else { message };
         let key = if key == "." { "(top level)".to_string() } else { key };
-        let message = explain(&key, plain_types(&message));
+        let message = explain(&key, &plain_types(&message));
         HexoptError::Scenario { file: file.to_path_buf(), key, message }
     })
 }
@@ -123,7 +123,7 @@ fn plain_types(message: &str) -> String {
 
 /// Adds what is allowed to a serde message where serde does not say it: the registered plugin
 /// names for a table that picks a plugin but has no `type`.
-fn explain(key: &str, message: String) -> String {
+fn explain(key: &str, message: &str) -> String {
     let message = message.trim_end().to_string();
     if message.contains("missing field `type`") {
         if let Some(kind) = kind_of_table(key) {

@@ -121,7 +121,7 @@ impl Controller for Replay {
         let last = *self.times.last().unwrap_or(&0.0);
         let row = &self.spools[self.next * self.joints..(self.next + 1) * self.joints];
         if state.t > last + 1e-9 || state.t + 1e-9 < self.times[0] {
-            out.iter_mut().for_each(|o| *o = 0.0);
+            out.fill(0.0);
         } else {
             out.copy_from_slice(row);
         }

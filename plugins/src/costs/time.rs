@@ -60,15 +60,14 @@ pub struct TimeToGoal {
 
 impl CostTerm for TimeToGoal {
     fn evaluate(&self, rollout: &Rollout, _ctx: &CostContext<'_>) -> f64 {
-        match rollout.time_to_goal {
-            Some(t) => t,
-            None => {
-                let depth = rollout.collision.as_ref().map_or(0.0, |c| c.depth);
-                rollout.horizon
-                    + self.unreached_penalty
-                        * (rollout.final_goal_excess + rollout.program_metric(program_metrics::REMAINING))
-                    + self.collision_penalty * depth
-            }
+        if let Some(t) = rollout.time_to_goal {
+            t
+        } else {
+            let depth = rollout.collision.as_ref().map_or(0.0, |c| c.depth);
+            rollout.horizon
+                + self.unreached_penalty
+                    * (rollout.final_goal_excess + rollout.program_metric(program_metrics::REMAINING))
+                + self.collision_penalty * depth
         }
     }
 }

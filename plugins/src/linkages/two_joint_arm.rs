@@ -107,7 +107,7 @@ impl TwoJointArm {
     fn reach_over_stick_range(&self) -> [f64; 2] {
         let stick = &self.joints[1];
         (0..=1000)
-            .map(|i| self.reach(stick.from_unit(i as f64 / 1000.0)))
+            .map(|i| self.reach(stick.from_unit(f64::from(i) / 1000.0)))
             .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| [lo.min(r), hi.max(r)])
     }
 
@@ -190,7 +190,7 @@ impl LinkageModel for TwoJointArm {
         let swing = &self.joints[0];
         let (mut x, mut z) = ([f64::INFINITY, f64::NEG_INFINITY], [f64::INFINITY, f64::NEG_INFINITY]);
         for i in 0..=720 {
-            let s = swing.from_unit(i as f64 / 720.0);
+            let s = swing.from_unit(f64::from(i) / 720.0);
             for r in self.reach_range {
                 let (px, pz) = (r * s.cos(), -r * s.sin());
                 x = [x[0].min(px), x[1].max(px)];
@@ -259,7 +259,7 @@ mod tests {
             // No sampled reachable point is nearer than the one returned.
             for i in 0..=24 {
                 for k in 0..=12 {
-                    let q = [arm.joints()[0].from_unit(i as f64 / 24.0), arm.joints()[1].from_unit(k as f64 / 12.0)];
+                    let q = [arm.joints()[0].from_unit(f64::from(i) / 24.0), arm.joints()[1].from_unit(f64::from(k) / 12.0)];
                     let p = arm.tip(&q);
                     proptest::prop_assert!((p.x - x).hypot(p.z - z) >= ik.residual - 1e-6);
                 }

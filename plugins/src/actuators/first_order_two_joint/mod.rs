@@ -189,7 +189,7 @@ mod tests {
         config.model(TwoJointArmConfig::default().build().unwrap().joints())
     }
 
-    fn model(config: FirstOrderTwoJointConfig) -> (Box<dyn LinkageModel>, Box<dyn ActuatorModel>) {
+    fn model(config: &FirstOrderTwoJointConfig) -> (Box<dyn LinkageModel>, Box<dyn ActuatorModel>) {
         let linkage = TwoJointArmConfig::default().build().unwrap();
         let task = Task::positional(vec![0.0; 2], vec![0.0; 2], 0.01, 10.0);
         let ctx = BuildContext::new(linkage.as_ref(), "two_joint_arm", &task, 0.01, std::path::Path::new("."));
@@ -218,7 +218,7 @@ mod tests {
         // q(t) = q_cmd + (q0 − q_cmd)·exp(−t/τ) whatever the step.
         let config =
             FirstOrderTwoJointConfig { swing_tau_stick_out: 1.0, stick_tau_coupling: 0.0, ..Default::default() };
-        let (linkage, mut actuator) = model(config);
+        let (linkage, mut actuator) = model(&config);
         for dt in [0.001, 0.01, 0.1] {
             let mut state = MachineState::at_rest(&[0.0, (-90f64).to_radians()]);
             let cmd = [180f64.to_radians(), (-40f64).to_radians()];
@@ -235,7 +235,7 @@ mod tests {
 
     #[test]
     fn commanding_the_goal_at_once_takes_about_6_75_s() {
-        let (linkage, mut actuator) = model(FirstOrderTwoJointConfig::default());
+        let (linkage, mut actuator) = model(&FirstOrderTwoJointConfig::default());
         let mut state = MachineState::at_rest(&[0.0, (-90f64).to_radians()]);
         let dt = 0.001;
         let mut t = 0.0;

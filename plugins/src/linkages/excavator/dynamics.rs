@@ -91,7 +91,6 @@ impl Arm {
     /// acceleration of the five centres of mass.
     #[allow(clippy::type_complexity)]
     fn motion(
-        &self,
         pose: &Pose,
         qd: &[f64],
         qdd: &[f64],
@@ -137,7 +136,7 @@ impl Arm {
     }
 
     fn inverse_dynamics_at(&self, pose: &Pose, qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
-        let (omega, alpha, _, a_com) = self.motion(pose, qd, qdd);
+        let (omega, alpha, _, a_com) = Self::motion(pose, qd, qdd);
         let g = Vector3::new(0.0, -GRAVITY * gravity, 0.0);
         // Each body's force and moment about its centre of mass.
         let wrench: [(Vector3<f64>, Vector3<f64>); 5] = std::array::from_fn(|b| {
@@ -193,7 +192,7 @@ impl Arm {
     /// Kinetic energy from the bodies' own velocities, J (independent of the mass matrix).
     pub fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
         let pose = self.pose(q);
-        let (omega, _, v_com, _) = self.motion(&pose, qd, &[0.0; 4]);
+        let (omega, _, v_com, _) = Self::motion(&pose, qd, &[0.0; 4]);
         (0..5)
             .map(|b| {
                 let body = &self.bodies[b];

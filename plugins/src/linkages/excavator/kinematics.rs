@@ -59,7 +59,7 @@ fn angle_gap(a: f64, b: f64) -> f64 {
 fn wrap_into(a: f64, lo: f64, hi: f64, hint: f64) -> Option<f64> {
     let tau = std::f64::consts::TAU;
     (-2..=2)
-        .map(|k| a + k as f64 * tau)
+        .map(|k| a + f64::from(k) * tau)
         .filter(|v| *v >= lo - 1e-12 && *v <= hi + 1e-12)
         .min_by(|x, y| (x - hint).abs().total_cmp(&(y - hint).abs()))
 }

@@ -18,6 +18,7 @@ pub use dynamics::{Arm, Body};
 pub use geometry::{BucketLinkage, JointCylinder};
 pub use kinematics::TipOrientation;
 pub use parameters::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
+use parameters::{BOOM_WINDOW, BUCKET_WINDOW, STICK_WINDOW, joint_range};
 
 /// Configuration of the excavator linkage; the rest of the machine is in `parameters.rs`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -83,9 +84,6 @@ impl ExcavatorConfig {
             r.ok_or_else(|| {
                 BuildError::new("type", format!("the {name} cylinder's stroke does not map to a joint range"))
             })
-        };
-        use parameters::{
-            BOOM_STROKE, BOOM_WINDOW, BUCKET_STROKE, BUCKET_WINDOW, STICK_STROKE, STICK_WINDOW, joint_range,
         };
         let boom_range = range("boom", joint_range(|t| Some(boom.length(t).0), BOOM_STROKE, BOOM_WINDOW))?;
         let stick_range = range("stick", joint_range(|t| Some(stick.length(t).0), STICK_STROKE, STICK_WINDOW))?;

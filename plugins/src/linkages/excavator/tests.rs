@@ -31,7 +31,7 @@ fn joint_ranges_derived_from_the_strokes_match_the_data_sheet() {
     let ends = [length(k0), length(k1)];
     assert!((ends[0].min(ends[1]) - closed).abs() < 1e-6, "bucket cylinder at the range ends: {ends:?}");
     assert!((ends[0].max(ends[1]) - (closed + stroke)).abs() < 1e-6, "bucket cylinder at the range ends: {ends:?}");
-    let samples: Vec<f64> = (0..=200).map(|i| length(k0 + (k1 - k0) * i as f64 / 200.0)).collect();
+    let samples: Vec<f64> = (0..=200).map(|i| length(k0 + (k1 - k0) * f64::from(i) / 200.0)).collect();
     assert!(samples.iter().all(|l| l.is_finite()), "the four-bar closes across the range");
     let rising = samples[1] > samples[0];
     assert!(samples.windows(2).all(|w| (w[1] > w[0]) == rising), "the cylinder length is monotone in the angle");
@@ -70,7 +70,7 @@ fn the_mass_matrix_is_symmetric_positive_definite_over_the_whole_range() {
     let steps = 6;
     for i in 0..steps * steps * steps * steps {
         let u = [i % steps, (i / steps) % steps, (i / steps / steps) % steps, i / steps / steps / steps]
-            .map(|k| k as f64 / (steps - 1) as f64);
+            .map(|k| f64::from(k) / f64::from(steps - 1));
         let m = e.arm.mass_matrix(&at(&e, u));
         assert!((&m - m.transpose()).abs().max() < 1e-9);
         assert!(m.clone().cholesky().is_some(), "not positive definite at {u:?}: {m}");
