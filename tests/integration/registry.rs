@@ -22,6 +22,7 @@ const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::CostTerm, "energy"),
     (PluginKind::CostTerm, "obstacle"),
     (PluginKind::CostTerm, "kinematic_limit"),
+    (PluginKind::CostTerm, "peak_power"),
     (PluginKind::Optimizer, "simplex"),
     (PluginKind::Optimizer, "annealing"),
     (PluginKind::Optimizer, "restarts"),

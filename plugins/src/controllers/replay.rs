@@ -26,7 +26,7 @@ fn default_stroke() -> f64 {
 
 hexopt_core::plugin! {
     name: "replay",
-    summary: "Replays a recorded spool sequence open loop (t and <joint>_spool columns, mm)",
+    summary: "Replays a recorded spool sequence open loop (`t` and `<joint>_spool` columns, mm)",
     example: r#"type = "replay"
 commands = "commands/swing_stick.csv"   # path, relative to the scenario file
 stroke = 11.0               # mm: recorded spools must lie within it

@@ -3,4 +3,5 @@
 pub mod energy;
 pub mod kinematic_limit;
 pub mod obstacle;
+pub mod peak_power;
 pub mod time;
