@@ -4,6 +4,8 @@
 
 use serde::Serialize;
 
+use crate::error::BuildError;
+
 /// Which trait a plugin implements, and so where its table goes in a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -173,6 +175,16 @@ pub fn plugins() -> Vec<&'static PluginDescriptor> {
 /// The registered plugin names of one kind, sorted.
 pub fn names(kind: PluginKind) -> Vec<&'static str> {
     plugins().into_iter().filter(|d| d.kind == kind).map(|d| d.name).collect()
+}
+
+/// The optimizer registered as `name`, with every option at its default, built for a
+/// `dimension`-dimensional box: how one optimizer uses another (the annealing's polish) without
+/// reaching into its module.
+pub fn default_optimizer(name: &str, dimension: usize) -> Result<Box<dyn crate::traits::Optimizer>, BuildError> {
+    let table = format!("type = {name:?}");
+    let config: Box<dyn crate::traits::OptimizerConfig> =
+        toml::from_str(&table).map_err(|e| BuildError::new("type", format!("no optimizer `{name}`: {e}")))?;
+    config.build(dimension)
 }
 
 /// The descriptor of the plugin called `name`, if any.

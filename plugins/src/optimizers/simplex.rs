@@ -125,11 +125,6 @@ impl Simplex {
         (x_spread, f_spread)
     }
 
-    /// What the last iteration did.
-    pub fn last_metrics(&self) -> &SimplexMetrics {
-        &self.metrics
-    }
-
     fn report(&self, accepted: usize) -> StepReport {
         StepReport { current: self.costs[0], best: self.costs[0], accepted, run: 0 }
     }

@@ -11,14 +11,13 @@ mod schedule;
 use hexopt_core::Rng;
 use hexopt_core::error::BuildError;
 use hexopt_core::optimize::Problem;
+use hexopt_core::registry;
 use hexopt_core::traits::{Optimizer, OptimizerConfig, StepReport, Termination};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 pub use moves::MoveSet;
 pub use schedule::{hrsv_next_temperature, standard_deviation, white_start_temperature};
-
-use super::simplex::{Simplex, SimplexConfig, SimplexMetrics};
 
 /// Configuration of simulated annealing.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -50,7 +49,8 @@ pub struct AnnealingConfig {
     pub steady_tolerance: f64,
     /// Frozen when T falls below this fraction of T0.
     pub frozen_ratio: f64,
-    /// Finish with a downhill simplex from the best point.
+    /// Finish with a downhill simplex (the registered `simplex` at its defaults) from the best
+    /// point.
     pub polish: bool,
     /// Evaluations the polish may spend.
     pub polish_budget: usize,
@@ -79,9 +79,10 @@ impl Default for AnnealingConfig {
 }
 
 impl AnnealingConfig {
-    /// The run-time optimizer for `dimension` coordinates (unchecked; see `build`).
-    pub fn annealing(&self, dimension: usize) -> Annealing {
-        Annealing {
+    /// The run-time optimizer for `dimension` coordinates (values unchecked; see `build`).
+    pub fn annealing(&self, dimension: usize) -> Result<Annealing, BuildError> {
+        let polisher = if self.polish { Some(registry::default_optimizer("simplex", dimension)?) } else { None };
+        Ok(Annealing {
             config: self.clone(),
             dimension,
             temperature: 0.0,
@@ -94,8 +95,9 @@ impl AnnealingConfig {
             accepted_costs: Vec::new(),
             phase: Phase::Annealing,
             metrics: AnnealingMetrics::default(),
-            polish_metrics: None,
-        }
+            polisher,
+            polished: false,
+        })
     }
 }
 
@@ -136,7 +138,7 @@ polish_budget = 500           # evaluations the polish may spend
             if self.polish {
                 BuildError::check_count("polish_budget", self.polish_budget, dimension + 2)?;
             }
-            Ok(Box::new(self.annealing(dimension)))
+            Ok(Box::new(self.annealing(dimension)?))
         }
     }
 }
@@ -159,7 +161,7 @@ pub struct AnnealingMetrics {
 
 enum Phase {
     Annealing,
-    Polishing { simplex: Box<Simplex>, outer_limit: Option<usize>, finished: Termination },
+    Polishing { outer_limit: Option<usize>, finished: Termination },
     Done(Termination),
 }
 
@@ -177,7 +179,10 @@ pub struct Annealing {
     accepted_costs: Vec<f64>,
     phase: Phase,
     metrics: AnnealingMetrics,
-    polish_metrics: Option<SimplexMetrics>,
+    /// The optimizer of the final polish, where `polish` is on.
+    polisher: Option<Box<dyn Optimizer>>,
+    /// Whether the polish has begun in this run (its metrics are then the step's).
+    polished: bool,
 }
 
 impl Annealing {
@@ -245,7 +250,7 @@ impl Optimizer for Annealing {
     /// itself starts from `x0`.
     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng) {
         self.phase = Phase::Annealing;
-        self.polish_metrics = None;
+        self.polished = false;
         problem.begin_run();
         self.current = x0.to_vec();
         self.candidate = x0.to_vec();
@@ -286,28 +291,31 @@ impl Optimizer for Annealing {
                     local_step,
                 };
                 if let Some(finished) = self.finished(problem.run_best().1) {
-                    self.phase = if self.config.polish && !problem.exhausted() {
+                    self.phase = if let Some(polisher) = self.polisher.as_mut().filter(|_| !problem.exhausted()) {
                         let limit = problem.evaluations() + self.config.polish_budget;
                         let outer_limit =
                             problem.set_local_limit(Some(problem.local_limit().map_or(limit, |l| l.min(limit))));
-                        let mut simplex = Box::new(SimplexConfig::default().simplex(self.dimension));
                         let best = problem.run_best().0.to_vec();
-                        simplex.start(problem, &best, rng);
-                        Phase::Polishing { simplex, outer_limit, finished }
+                        polisher.start(problem, &best, rng);
+                        Phase::Polishing { outer_limit, finished }
                     } else {
                         Phase::Done(finished)
                     };
                 }
                 self.report(problem, accepted)
             }
-            Phase::Polishing { simplex, outer_limit, finished } => {
+            Phase::Polishing { outer_limit, finished } => {
+                let Some(polisher) = self.polisher.as_mut() else {
+                    self.phase = Phase::Done(finished.clone());
+                    return self.report(problem, 0);
+                };
                 let best_before = problem.run_best().1;
-                let report = simplex.step(problem, rng);
-                self.polish_metrics = Some(simplex.last_metrics().clone());
+                let report = polisher.step(problem, rng);
+                self.polished = true;
                 if report.best < best_before {
                     self.current_cost = report.best;
                 }
-                if simplex.termination().is_some() || problem.exhausted() {
+                if polisher.termination().is_some() || problem.exhausted() {
                     problem.set_local_limit(*outer_limit);
                     self.phase = Phase::Done(finished.clone());
                 }
@@ -324,10 +332,10 @@ impl Optimizer for Annealing {
         }
     }
 
-    /// The annealing metrics of the last temperature, or the simplex's during the polish.
+    /// The annealing metrics of the last temperature, or the polisher's during the polish.
     fn metrics(&self) -> Option<&dyn erased_serde::Serialize> {
-        match &self.polish_metrics {
-            Some(m) => Some(m),
+        match self.polisher.as_ref().filter(|_| self.polished) {
+            Some(polisher) => polisher.metrics(),
             None => Some(&self.metrics),
         }
     }
@@ -344,7 +352,7 @@ mod tests {
         let config = AnnealingConfig { moves: MoveSet::Local, polish: true, ..Default::default() };
         let found = (0..20)
             .filter(|&seed| {
-                let outcome = run(&mut config.annealing(2), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed);
+                let outcome = run(&mut config.annealing(2).unwrap(), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed);
                 outcome.best_f < 1e-3
             })
             .count();
@@ -357,7 +365,7 @@ mod tests {
         let config = AnnealingConfig { polish: true, ..Default::default() };
         let found = (0..20)
             .filter(|&seed| {
-                run(&mut config.annealing(2), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed).best_f < 1e-3
+                run(&mut config.annealing(2).unwrap(), &mut rastrigin_on_box, &[0.9, 0.1], 20_000, seed).best_f < 1e-3
             })
             .count();
         assert!(found >= 18, "global minimum found for {found} of 20 seeds");
@@ -366,11 +374,11 @@ mod tests {
     #[test]
     fn same_seed_same_result_bit_for_bit() {
         let config = AnnealingConfig::default();
-        let a = run(&mut config.annealing(3), &mut rastrigin_on_box, &[0.2; 3], 5_000, 7);
-        let b = run(&mut config.annealing(3), &mut rastrigin_on_box, &[0.2; 3], 5_000, 7);
+        let a = run(&mut config.annealing(3).unwrap(), &mut rastrigin_on_box, &[0.2; 3], 5_000, 7);
+        let b = run(&mut config.annealing(3).unwrap(), &mut rastrigin_on_box, &[0.2; 3], 5_000, 7);
         assert_eq!(a.best_f.to_bits(), b.best_f.to_bits());
         assert_eq!(a.best_x, b.best_x);
-        let c = run(&mut config.annealing(3), &mut rastrigin_on_box, &[0.2; 3], 5_000, 8);
+        let c = run(&mut config.annealing(3).unwrap(), &mut rastrigin_on_box, &[0.2; 3], 5_000, 8);
         assert_ne!(a.best_x, c.best_x, "another seed takes another path");
     }
 
@@ -382,7 +390,7 @@ mod tests {
             seen_best = seen_best.min(v);
             v
         };
-        let outcome = run(&mut AnnealingConfig::default().annealing(2), &mut f, &[0.5, 0.5], 1_000_000, 3);
+        let outcome = run(&mut AnnealingConfig::default().annealing(2).unwrap(), &mut f, &[0.5, 0.5], 1_000_000, 3);
         assert!(
             [Termination::finished("steady_state"), Termination::finished("frozen")].contains(&outcome.termination),
             "{:?}",
