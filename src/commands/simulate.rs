@@ -56,8 +56,8 @@ pub fn simulate(
         scenario.joints(),
         &[Motion { label, rollout: &rollout, style: Style::Solid }],
     )?;
-    if kind == hexopt_core::traits::CommandKind::Spool {
-        plot_actuators(&dir.join("actuators.svg"), scenario.joints(), &rollout)?;
+    if let Some(column) = kind.column() {
+        plot_actuators(&dir.join("actuators.svg"), scenario.joints(), &rollout, column)?;
     }
     Ok((evaluation, dir))
 }

@@ -3,15 +3,22 @@
 
 use std::path::Path;
 
+use hexopt_core::traits::CommandColumn;
 use hexopt_core::{HexoptError, Joint, Rollout};
 use plotters::prelude::*;
 
 use super::chart::{Panel, Series, Style, draw_panel, write_svg};
 
-/// Writes `path` for a rollout whose commands are spools and whose model reports actuator
-/// displacements; the swing's displacement (a motor angle) is left out of the length panel.
-pub fn plot_actuators(path: &Path, joints: &[Joint], rollout: &Rollout) -> Result<(), HexoptError> {
-    write_svg(path, (1440, 420), |root| draw_actuators(root, path, joints, rollout))
+/// Writes `path` for a rollout whose commands are not the position targets themselves (spools,
+/// written as `column` says), and, where the model reports them, the actuator displacements; the
+/// swing's displacement (a motor angle) is left out of the length panel.
+pub fn plot_actuators(
+    path: &Path,
+    joints: &[Joint],
+    rollout: &Rollout,
+    column: CommandColumn,
+) -> Result<(), HexoptError> {
+    write_svg(path, (1440, 420), |root| draw_actuators(root, path, joints, rollout, column))
 }
 
 fn draw_actuators(
@@ -19,6 +26,7 @@ fn draw_actuators(
     path: &Path,
     joints: &[Joint],
     rollout: &Rollout,
+    column: CommandColumn,
 ) -> Result<(), HexoptError> {
     let areas = root.split_evenly((1, 3));
     let series = |flat: &[f64], scale: &dyn Fn(&Joint, f64) -> f64, skip_motor: bool| -> Vec<Series> {
@@ -35,12 +43,8 @@ fn draw_actuators(
             .collect()
     };
     let panel = |title, y_label| Panel { title, x_label: "time (s)", y_label, log_y: false, legend_lower: false };
-    draw_panel(
-        &areas[0],
-        &panel("spool commands", "spool (mm)"),
-        &series(&rollout.command, &|_, v| v * 1000.0, false),
-        path,
-    )?;
+    let (title, y_label) = (format!("{} commands", column.suffix), format!("{} ({})", column.suffix, column.unit));
+    draw_panel(&areas[0], &panel(&title, &y_label), &series(&rollout.command, &|_, v| v * column.scale, false), path)?;
     draw_panel(
         &areas[1],
         &panel("joint velocities", "velocity (deg/s)"),
