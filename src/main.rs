@@ -108,6 +108,26 @@ enum Command {
         #[arg(long, default_value = "arm.svg")]
         out: PathBuf,
     },
+    /// Fit the learned actuator model's tables (`lwr`) to the analytic hydraulic model's motions
+    /// (or to recorded logs) and write them into a folder.
+    Train {
+        /// The scenario whose machine is trained: its linkage, and its hydraulic model (or the
+        /// default one) as the teacher.
+        scenario: PathBuf,
+        /// The folder for boom.json, bucket.json, stick.json and swing.json.
+        #[arg(long)]
+        out: PathBuf,
+        /// Train from recorded logs instead (CSV in hexopt's trajectory columns: t, and per
+        /// joint <joint>, <joint>_vel, <joint>_spool, <joint>_force).
+        #[arg(long = "from-log", value_name = "FILE.csv", num_args = 1..)]
+        from_log: Vec<PathBuf>,
+        /// Bucket payloads of the teacher's motions, kg (empty, half and full).
+        #[arg(long, value_delimiter = ',', default_value = "0,1000,2000")]
+        payloads: Vec<f64>,
+        /// Seed of the teacher's random poses [default: the scenario's].
+        #[arg(long)]
+        seed: Option<u64>,
+    },
     /// Check scenario files: parse, build every plugin, evaluate the initial point.
     Validate {
         /// The scenario files.
@@ -243,6 +263,30 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 "goal not reached".into()
             };
             println!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
+        }
+        Command::Train { scenario, out, from_log, payloads, seed } => {
+            let command = commands::TrainCommand {
+                scenario,
+                out: out.clone(),
+                logs: from_log,
+                payloads,
+                seed,
+                overrides: overrides.to_vec(),
+            };
+            let clock = std::time::Instant::now();
+            let tables = commands::train(&command).map_err(text)?;
+            for t in &tables {
+                println!(
+                    "{:<7} {:>5} samples  leave-one-out RMS {:.4} {} (output RMS {:.4}); grid vs regression {:.4}",
+                    t.table,
+                    t.samples.outputs.len(),
+                    t.leave_one_out_rms,
+                    t.output.unit,
+                    t.output_rms,
+                    t.grid_rms
+                );
+            }
+            println!("tables in {} ({:.1} s)", out.display(), clock.elapsed().as_secs_f64());
         }
         Command::Bound { scenario, resolution } => {
             let scenario = load(&scenario)?;

@@ -7,6 +7,7 @@ mod plugins;
 mod run;
 mod simulate;
 mod study;
+mod train;
 mod validate;
 
 pub use bound::bound;
@@ -16,6 +17,7 @@ pub use plugins::{plugins, plugins_markdown};
 pub use run::{CHECKPOINT, GRACEFUL, INTERRUPT, OUTPUT_FILES, RunCommand, run};
 pub use simulate::{SimulateCommand, simulate};
 pub use study::{KnotStudy, PowerLaw, STUDY_CHECKPOINT, StudyRow, knot_study};
+pub use train::{TrainCommand, read_log, train};
 pub use validate::validate;
 
 use std::path::{Path, PathBuf};

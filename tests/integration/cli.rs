@@ -198,7 +198,7 @@ fn dynamics_and_bound_refuse_models_that_lack_them_naming_the_model() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("expected 4 values (swing, boom, stick, bucket), got 2"));
     let out = hexopt().arg("bound").arg(scenarios_dir().join("excavator_swing_dump.toml")).output().unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("`ideal_joints` has no time-optimal limit"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`hydraulic` has no time-optimal limit"));
 }
 
 #[test]

@@ -89,8 +89,16 @@ fn every_shipped_model_pairs_forces_with_their_own_displacements() {
             check_pairs(&scenario, &r, &format!("{label} vector {i}"));
         }
         checked += 1;
+        // The learned model, where the scenario's machine is the hydraulic excavator.
+        if scenario.actuator.name == "hydraulic" {
+            let learned = load(&label, &[super::hydraulics::LEARNED]);
+            let mut evaluator = learned.evaluator().unwrap();
+            let direct = evaluator.rollout(None).unwrap().clone();
+            check_pairs(&learned, &direct, &format!("{label} learned, direct"));
+            checked += 1;
+        }
     }
-    assert!(checked >= 4, "scenarios with forces: {checked}");
+    assert!(checked >= 8, "scenarios with forces: {checked}");
 }
 
 #[test]

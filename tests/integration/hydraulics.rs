@@ -1,5 +1,5 @@
 //! The hydraulic model through whole simulations: the proposal's two coupling tests, in both
-//! modes, and the shipped tasks settling under the joint servos.
+//! modes and through the learned model, and the shipped tasks settling under the joint servos.
 
 use hexopt::core::scenario::Override;
 
@@ -9,12 +9,15 @@ use super::support::scenarios_dir;
 /// 2° from the target.
 const FULL_LEVER: &str = r#"machine.controller={ type = "spool_p", gain = [6.0, 6.0, 6.0, 6.0] }"#;
 
-/// Simulates commanding the goal at once at full lever in `mode` and returns the samples as
-/// (t, q, qd).
+/// The shipped learned tables, as a scenario's actuator table.
+pub const LEARNED: &str = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t" }"#;
+
+/// Simulates commanding the goal at once at full lever in `mode` (`steady_state` or `dynamic`
+/// hydraulics, or `lwr`, the learned model) and returns the samples as (t, q, qd).
 fn direct(name: &str, mode: &str) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let path = scenarios_dir().join(format!("{name}.toml"));
-    let overrides =
-        [Override::parse(&format!("machine.actuator.mode=\"{mode}\"")).unwrap(), Override::parse(FULL_LEVER).unwrap()];
+    let actuator = if mode == "lwr" { LEARNED.to_string() } else { format!("machine.actuator.mode=\"{mode}\"") };
+    let overrides = [Override::parse(&actuator).unwrap(), Override::parse(FULL_LEVER).unwrap()];
     let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
     let mut evaluator = scenario.evaluator().unwrap();
     let r = evaluator.rollout(None).unwrap().clone();
@@ -61,6 +64,7 @@ fn swing_speeds_up_once_the_stick_stops(mode: &str) {
 fn test_1_the_boom_waits_for_the_bucket() {
     boom_waits_for_the_bucket("steady_state");
     boom_waits_for_the_bucket("dynamic");
+    boom_waits_for_the_bucket("lwr");
 }
 
 #[test]

@@ -8,6 +8,7 @@ mod determinism;
 mod energy;
 mod fuzz;
 mod hydraulics;
+mod learned;
 mod registry;
 mod scenario_errors;
 mod scenario_matrix;

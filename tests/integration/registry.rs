@@ -11,6 +11,7 @@ const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::Actuator, "first_order_two_joint"),
     (PluginKind::Actuator, "ideal_joints"),
     (PluginKind::Actuator, "hydraulic"),
+    (PluginKind::Actuator, "lwr"),
     (PluginKind::Controller, "position_target"),
     (PluginKind::Controller, "spool_p"),
     (PluginKind::Controller, "joint_servo"),

@@ -120,6 +120,15 @@ pub trait LinkageModel: Send + Sync {
         None
     }
 
+    /// The inertia joint `j` sees at `q` with the other joints held: the diagonal M(q)ⱼⱼ of the
+    /// mass matrix (kg·m² for a revolute joint, kg for a prismatic one), or `None` for a
+    /// kinematics-only linkage. The default takes it from `dynamics`; a linkage with a cheaper
+    /// way (one inverse-dynamics pass) overrides it.
+    fn joint_inertia(&self, q: &[f64], j: usize) -> Option<f64> {
+        let zero = vec![0.0; q.len()];
+        self.dynamics(q, &zero).map(|d| d.mass[(j, j)])
+    }
+
     /// The actuator map x = C(θ) (proposal Eq. 5): each joint's actuator displacement (cylinder
     /// length, m, or motor angle, rad) into `length` and ∂C/∂θ into `dlength`. Returns `false`
     /// for a linkage without actuator geometry, and then leaves both untouched.

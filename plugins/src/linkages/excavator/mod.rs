@@ -190,6 +190,13 @@ impl LinkageModel for Excavator {
         Some(LinkageDynamics { mass, bias, gravity })
     }
 
+    /// One inverse-dynamics pass with a unit acceleration of joint `j` and no gravity.
+    fn joint_inertia(&self, q: &[f64], j: usize) -> Option<f64> {
+        let mut unit = [0.0; 4];
+        *unit.get_mut(j)? = 1.0;
+        Some(self.arm.inverse_dynamics(q, &[0.0; 4], &unit, 0.0)[j])
+    }
+
     fn actuator_geometry(&self, q: &[f64], length: &mut [f64], dlength: &mut [f64]) -> bool {
         let (l, d) = self.actuators(q);
         length.copy_from_slice(&l);

@@ -101,6 +101,18 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
+    fn each_joint_inertia_is_the_mass_matrix_diagonal(u in proptest::array::uniform4(0.0f64..1.0), payload in 0.0f64..2000.0) {
+        let e = machine(payload);
+        let q = at(&e, u);
+        let m = e.dynamics(&q, &[0.0; 4]).unwrap().mass;
+        for j in 0..4 {
+            let inertia = e.joint_inertia(&q, j).unwrap();
+            prop_assert!((inertia - m[(j, j)]).abs() <= 1e-9 * m[(j, j)].abs().max(1.0), "joint {}: {} vs {}", j, inertia, m[(j, j)]);
+        }
+        prop_assert!(e.joint_inertia(&q, 4).is_none());
+    }
+
+    #[test]
     fn kinetic_energy_from_the_bodies_is_half_qdot_m_qdot(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0)) {
         let e = machine(1000.0);
         let q = at(&e, u);

@@ -1,0 +1,119 @@
+//! A regular grid of a table's predictions with multilinear interpolation: the proposal's "table
+//! look-up" in front of the regression (Sec 6.3), so that a step costs a few dozen multiply-adds
+//! instead of a neighbour search and a least-squares fit.
+
+use serde::{Deserialize, Serialize};
+
+/// Values on the nodes of a regular grid, the first axis varying slowest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Grid {
+    /// Each axis's first node, spacing and node count.
+    pub axes: Vec<Axis>,
+    /// The values, one per node.
+    pub values: Vec<f32>,
+}
+
+/// One axis of a grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// The first node.
+    pub start: f64,
+    /// The distance between nodes.
+    pub step: f64,
+    /// The number of nodes (at least 2).
+    pub nodes: usize,
+}
+
+impl Axis {
+    /// `nodes` nodes from `lo` to `hi`.
+    pub fn spanning(lo: f64, hi: f64, nodes: usize) -> Axis {
+        let nodes = nodes.max(2);
+        Axis { start: lo, step: (hi - lo) / (nodes - 1) as f64, nodes }
+    }
+
+    /// The value of node `i`.
+    pub fn node(&self, i: usize) -> f64 {
+        self.start + self.step * i as f64
+    }
+
+    /// The cell holding `x` (clamped into the grid) and the fraction of the way through it.
+    fn locate(&self, x: f64) -> (usize, f64) {
+        let u = ((x - self.start) / self.step).clamp(0.0, (self.nodes - 1) as f64);
+        let cell = (u.floor() as usize).min(self.nodes - 2);
+        (cell, u - cell as f64)
+    }
+}
+
+impl Grid {
+    /// The grid over `axes` with `f` at every node.
+    pub fn tabulate(axes: Vec<Axis>, mut f: impl FnMut(&[f64]) -> f64) -> Grid {
+        let count: usize = axes.iter().map(|a| a.nodes).product();
+        let mut values = Vec::with_capacity(count);
+        let mut x = vec![0.0; axes.len()];
+        for index in 0..count {
+            let mut rest = index;
+            for d in (0..axes.len()).rev() {
+                x[d] = axes[d].node(rest % axes[d].nodes);
+                rest /= axes[d].nodes;
+            }
+            values.push(f(&x) as f32);
+        }
+        Grid { axes, values }
+    }
+
+    /// The interpolated value at `x` (clamped into the grid), and its slope along axis
+    /// `slope_axis` (0 when `x` lies outside the grid along it).
+    pub fn interpolate(&self, x: &[f64], slope_axis: usize) -> (f64, f64) {
+        let dims = self.axes.len();
+        let mut cells = [0usize; 8];
+        let mut fractions = [0.0; 8];
+        for d in 0..dims {
+            (cells[d], fractions[d]) = self.axes[d].locate(x[d]);
+        }
+        let (mut value, mut slope) = (0.0, 0.0);
+        for corner in 0..(1usize << dims) {
+            let (mut index, mut weight, mut slope_weight) = (0usize, 1.0, 1.0);
+            for d in 0..dims {
+                let up = (corner >> (dims - 1 - d)) & 1;
+                index = index * self.axes[d].nodes + cells[d] + up;
+                let w = if up == 1 { fractions[d] } else { 1.0 - fractions[d] };
+                weight *= w;
+                slope_weight *= if d == slope_axis { if up == 1 { 1.0 } else { -1.0 } } else { w };
+            }
+            let v = f64::from(self.values[index]);
+            value += weight * v;
+            slope += slope_weight * v;
+        }
+        let axis = &self.axes[slope_axis.min(dims - 1)];
+        let inside = x.get(slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
+        (value, if inside { slope / axis.step } else { 0.0 })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn a_multilinear_function_is_interpolated_exactly_with_its_slope(
+            x in proptest::collection::vec(-1.0f64..2.0, 3), c in proptest::collection::vec(-2.0f64..2.0, 4)
+        ) {
+            let f = |p: &[f64]| c[0] * p[0] + c[1] * p[1] * p[2] + c[2] * p[2] + c[3];
+            let axes = vec![Axis::spanning(-1.0, 2.0, 4), Axis::spanning(-1.0, 2.0, 7), Axis::spanning(-1.0, 2.0, 3)];
+            let grid = Grid::tabulate(axes, f);
+            let (v, slope) = grid.interpolate(&x, 1);
+            prop_assert!((v - f(&x)).abs() < 1e-5 * (1.0 + f(&x).abs()), "{} vs {}", v, f(&x));
+            prop_assert!((slope - c[1] * x[2]).abs() < 1e-5 * (1.0 + slope.abs()));
+        }
+    }
+
+    #[test]
+    fn outside_the_grid_the_nearest_face_holds() {
+        let grid = Grid::tabulate(vec![Axis::spanning(0.0, 1.0, 3)], |p| p[0] * 2.0);
+        assert!((grid.interpolate(&[5.0], 0).0 - 2.0).abs() < 1e-12);
+        assert!(grid.interpolate(&[5.0], 0).1.abs() < 1e-12);
+        assert!((grid.interpolate(&[-5.0], 0).0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,230 @@
+//! `lwr`: the actuator model learned by locally weighted regression from the analytic one (or from
+//! a real machine's logs), as the proposal built it (Sec 6.2): four tables, stepped in the serial
+//! scheme. Each step takes the actuator loads from the linkage (Step #1), looks up the cylinders'
+//! steady velocities and the swing's acceleration (Step #2), and integrates them (Step #3). The
+//! tables are files that `hexopt train` writes; a scenario names their folder relative to itself.
+
+mod grid;
+mod regression;
+mod table;
+mod training;
+
+use std::path::PathBuf;
+
+use hexopt_core::error::{BuildError, SimulationError};
+use hexopt_core::traits::{
+    ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, BuildContext, CommandKind,
+    StepResult,
+};
+use hexopt_core::{Joint, MachineState};
+use serde::{Deserialize, Serialize};
+
+pub use grid::{Axis, Grid};
+pub use regression::{MAX_INPUTS, Parameters, Regression, choose_parameters, rms};
+pub use table::{Channel, FORMAT, Features, Provenance, Samples, Table, TableKind, VERSION};
+pub use training::{MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples};
+
+/// How a table is read at run time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Lookup {
+    /// Multilinear interpolation on the precomputed grid (fast).
+    Grid,
+    /// The regression itself at every step: neighbours and a local fit (slow; for checking the
+    /// grid).
+    Regression,
+}
+
+/// Configuration of the learned model.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LwrConfig {
+    /// The folder of the four table files (`boom.json`, `bucket.json`, `stick.json`,
+    /// `swing.json`), relative to the scenario file.
+    pub tables: PathBuf,
+    /// Grid interpolation or the regression itself.
+    #[serde(default = "default_lookup")]
+    pub lookup: Lookup,
+}
+
+fn default_lookup() -> Lookup {
+    Lookup::Grid
+}
+
+hexopt_core::plugin! {
+    name: "lwr",
+    summary: "Actuators learned by locally weighted regression: the proposal's four tables, stepped in its serial scheme",
+    example: r#"type = "lwr"
+tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json (from `hexopt train`), relative to the scenario
+lookup = "grid"                   # "grid" (interpolated, fast) or "regression" (the local fit at every step)
+"#,
+    impl ActuatorConfig for LwrConfig {
+        fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
+            let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
+            if names != ["swing", "boom", "stick", "bucket"] {
+                return Err(BuildError::new(
+                    "type",
+                    format!(
+                        "the learned tables drive an excavator's swing, boom, stick and bucket; linkage `{}` has {}",
+                        ctx.linkage_name,
+                        names.join(", ")
+                    ),
+                ));
+            }
+            let folder = ctx.scenario_dir.join(&self.tables);
+            let mut lookups = Vec::with_capacity(4);
+            let mut speed_limit = [0.0; 4];
+            for kind in TableKind::ALL {
+                let path = folder.join(format!("{}.json", kind.name()));
+                let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
+                speed_limit[kind.joint()] = table.joint_speed_limit;
+                lookups.push(match self.lookup {
+                    Lookup::Grid => TableLookup::Grid(table.grid),
+                    Lookup::Regression => {
+                        let regression = table.regression();
+                        TableLookup::Regression(Box::new(regression))
+                    }
+                });
+            }
+            let swing_velocity_limit = match &lookups[3] {
+                TableLookup::Grid(g) => g.axes[4].start.abs().max(g.axes[4].node(g.axes[4].nodes - 1).abs()),
+                TableLookup::Regression(r) => r.inputs().fold(0.0_f64, |m, x| m.max(x[4].abs())),
+            };
+            Ok(Box::new(Lwr {
+                lookups,
+                joints: ctx.linkage.joints().to_vec(),
+                swing_velocity_limit: 1.5 * swing_velocity_limit,
+                speed_limit,
+                length: [0.0; 4],
+                dlength: [0.0; 4],
+                at: None,
+            }))
+        }
+    }
+}
+
+/// A table as the model reads it.
+enum TableLookup {
+    Grid(Grid),
+    Regression(Box<Regression>),
+}
+
+impl TableLookup {
+    /// The table's value at `x` and its slope along input `axis`.
+    fn value(&self, x: &[f64; 5], axis: usize) -> (f64, f64) {
+        match self {
+            TableLookup::Grid(g) => g.interpolate(x, axis),
+            TableLookup::Regression(r) => {
+                let h = 1e-3;
+                let (mut lo, mut hi) = (*x, *x);
+                lo[axis] -= h;
+                hi[axis] += h;
+                (r.predict(x), (r.predict(&hi) - r.predict(&lo)) / (2.0 * h))
+            }
+        }
+    }
+}
+
+/// The learned model at run time.
+pub struct Lwr {
+    lookups: Vec<TableLookup>,
+    joints: Vec<Joint>,
+    /// Beyond this swing speed the tables know nothing: 1.5 times the fastest in training, rad/s.
+    swing_velocity_limit: f64,
+    /// Each cylinder joint is held within the speed its table's training stayed within, rad/s.
+    speed_limit: [f64; 4],
+    length: [f64; 4],
+    dlength: [f64; 4],
+    /// The joint positions `length` and `dlength` belong to.
+    at: Option<[f64; 4]>,
+}
+
+impl Lwr {
+    fn geometry(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> bool {
+        let q4: [f64; 4] = std::array::from_fn(|j| q[j]);
+        if self.at == Some(q4) {
+            return true;
+        }
+        let ok = linkage.actuator_geometry(q, &mut self.length, &mut self.dlength);
+        self.at = ok.then_some(q4);
+        ok
+    }
+}
+
+impl ActuatorModel for Lwr {
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::Spool
+    }
+
+    fn channels(&self) -> ActuatorChannels {
+        ActuatorChannels { force: true, displacement: true, power: false }
+    }
+
+    fn reset(&mut self, _state: &MachineState) {}
+
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
+        let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
+        let loads = input.loads.ok_or_else(|| fail(state.t, "the linkage gives no actuator loads".into()))?;
+        let inertia = input
+            .linkage
+            .joint_inertia(&state.q, 0)
+            .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the swing's inertia".into()))?;
+        if !self.geometry(input.linkage, &state.q) {
+            return Err(fail(state.t, "the linkage has no actuator map".into()));
+        }
+        let features = Features {
+            spool: std::array::from_fn(|j| input.commands[j]),
+            force: std::array::from_fn(|j| loads[j]),
+            swing_inertia: inertia,
+            swing_velocity: state.qd[0],
+        };
+        let mut x = [0.0; 5];
+        for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
+            kind.inputs_of(&features, &mut x);
+            let j = kind.joint();
+            let velocity = self.lookups[table_index(kind)].value(&x, 0).0;
+            state.qd[j] = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
+        }
+        // The swing's acceleration falls steeply where its pump's flow runs out: the step is a
+        // linearised backward Euler on the table's own slope there, so it settles on the speed
+        // the flow allows instead of chattering about it.
+        TableKind::Swing.inputs_of(&features, &mut x);
+        let (acceleration, slope) = self.lookups[3].value(&x, 4);
+        let dt = input.dt;
+        let speed = state.qd[0];
+        let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
+        state.qd[0] = speed + dt * acceleration / damping;
+        let alpha = (state.qd[0] - speed) / dt;
+        if state.qd[0].abs() > self.swing_velocity_limit || !state.qd[0].is_finite() {
+            return Err(fail(
+                state.t,
+                format!(
+                    "the swing turned at {:.3} rad/s, beyond 1.5 times the fastest the tables were trained at: the learned \
+                     model has left its envelope",
+                    state.qd[0]
+                ),
+            ));
+        }
+        for j in 0..4 {
+            let joint = &self.joints[j];
+            if (state.q[j] >= joint.max && state.qd[j] > 0.0) || (state.q[j] <= joint.min && state.qd[j] < 0.0) {
+                state.qd[j] = 0.0;
+            }
+            state.q[j] = joint.clamp(state.q[j] + state.qd[j] * dt);
+        }
+        // Each actuator's own force: the cylinders' loads; the swing motor's torque, its load
+        // plus what accelerates the upper structure, in motor terms.
+        out.force.copy_from_slice(loads);
+        out.force[0] = loads[0] + inertia * alpha / self.dlength[0];
+        if !self.geometry(input.linkage, &state.q) {
+            return Err(fail(state.t, "the linkage has no actuator map".into()));
+        }
+        out.displacement.copy_from_slice(&self.length);
+        Ok(())
+    }
+}
+
+/// The position of table `kind` in `TableKind::ALL`.
+fn table_index(kind: TableKind) -> usize {
+    TableKind::ALL.iter().position(|k| *k == kind).unwrap_or(0)
+}

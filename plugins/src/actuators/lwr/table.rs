@@ -1,0 +1,257 @@
+//! The four learned tables (proposal Sec 6.2.1) and their file format.
+//!
+//! | table | inputs | output |
+//! | --- | --- | --- |
+//! | `boom` | boom spool, bucket spool, boom force, bucket force | boom cylinder velocity |
+//! | `bucket` | boom spool, bucket spool, boom force, bucket force | bucket cylinder velocity |
+//! | `stick` | swing spool, stick spool, swing inertia, stick force | stick cylinder velocity |
+//! | `swing` | swing spool, stick spool, stick force, swing inertia, swing velocity | swing acceleration |
+//!
+//! Spools are in joint terms (positive moves the joint positively), m; forces are the cylinders'
+//! loads, N; the swing inertia is the mass matrix's swing entry, kg·m².
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::grid::Grid;
+use super::regression::{Parameters, Regression};
+
+/// The file format's name, first in every table file.
+pub const FORMAT: &str = "hexopt-lwr-table";
+/// The format version this build reads and writes.
+pub const VERSION: u32 = 1;
+
+/// What a table predicts from, per time sample: spools and forces in joint order (swing, boom,
+/// stick, bucket).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Features {
+    /// Spool positions in joint terms, m.
+    pub spool: [f64; 4],
+    /// Actuator loads: the cylinders' forces, N (the swing's entry is not used).
+    pub force: [f64; 4],
+    /// The swing's inertia, kg·m².
+    pub swing_inertia: f64,
+    /// The swing's velocity, rad/s.
+    pub swing_velocity: f64,
+}
+
+/// The four tables, in file order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableKind {
+    /// Boom cylinder velocity.
+    Boom,
+    /// Bucket cylinder velocity.
+    Bucket,
+    /// Stick cylinder velocity.
+    Stick,
+    /// Swing acceleration.
+    Swing,
+}
+
+impl TableKind {
+    /// All four.
+    pub const ALL: [TableKind; 4] = [TableKind::Boom, TableKind::Bucket, TableKind::Stick, TableKind::Swing];
+
+    /// The table's name and file stem.
+    pub fn name(self) -> &'static str {
+        match self {
+            TableKind::Boom => "boom",
+            TableKind::Bucket => "bucket",
+            TableKind::Stick => "stick",
+            TableKind::Swing => "swing",
+        }
+    }
+
+    /// Its inputs: name and unit.
+    pub fn inputs(self) -> &'static [(&'static str, &'static str)] {
+        match self {
+            TableKind::Boom | TableKind::Bucket => {
+                &[("boom_spool", "m"), ("bucket_spool", "m"), ("boom_force", "N"), ("bucket_force", "N")]
+            }
+            TableKind::Stick => {
+                &[("swing_spool", "m"), ("stick_spool", "m"), ("swing_inertia", "kg m2"), ("stick_force", "N")]
+            }
+            TableKind::Swing => &[
+                ("swing_spool", "m"),
+                ("stick_spool", "m"),
+                ("stick_force", "N"),
+                ("swing_inertia", "kg m2"),
+                ("swing_velocity", "rad/s"),
+            ],
+        }
+    }
+
+    /// Its output: name and unit.
+    pub fn output(self) -> (&'static str, &'static str) {
+        match self {
+            TableKind::Boom => ("boom_cylinder_velocity", "m/s"),
+            TableKind::Bucket => ("bucket_cylinder_velocity", "m/s"),
+            TableKind::Stick => ("stick_cylinder_velocity", "m/s"),
+            TableKind::Swing => ("swing_acceleration", "rad/s2"),
+        }
+    }
+
+    /// The joint whose motion it predicts.
+    pub fn joint(self) -> usize {
+        match self {
+            TableKind::Swing => 0,
+            TableKind::Boom => 1,
+            TableKind::Stick => 2,
+            TableKind::Bucket => 3,
+        }
+    }
+
+    /// Its input vector for `f`, written into `x`.
+    pub fn inputs_of(self, f: &Features, x: &mut [f64; 5]) {
+        *x = match self {
+            TableKind::Boom | TableKind::Bucket => [f.spool[1], f.spool[3], f.force[1], f.force[3], 0.0],
+            TableKind::Stick => [f.spool[0], f.spool[2], f.swing_inertia, f.force[2], 0.0],
+            TableKind::Swing => [f.spool[0], f.spool[2], f.force[2], f.swing_inertia, f.swing_velocity],
+        };
+    }
+
+    /// Grid nodes along each input: spools every millimetre over the swing and boom tables'
+    /// ranges (every 2 mm for the stick spool in the five-input swing table), fewer along the
+    /// smooth load and inertia axes.
+    pub fn grid_nodes(self, range: [f64; 2], input: usize) -> usize {
+        let per_mm = |coarse: f64| ((range[1] - range[0]) * 1000.0 / coarse).round() as usize + 1;
+        match (self, input) {
+            (TableKind::Swing, 1) => per_mm(2.0).clamp(2, 40),
+            (_, 0 | 1) => per_mm(1.0).clamp(2, 40),
+            (TableKind::Swing, 4) => 13,
+            (TableKind::Swing, _) => 7,
+            _ => 17,
+        }
+    }
+}
+
+/// One input or output of a table as the file describes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Channel {
+    /// Its name.
+    pub name: String,
+    /// Its unit.
+    pub unit: String,
+    /// The least value in the training data.
+    pub min: f64,
+    /// The greatest value in the training data.
+    pub max: f64,
+}
+
+/// Where a table's training data came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// `analytic model` or `logs`.
+    pub source: String,
+    /// The name of the scenario whose machine was trained.
+    pub scenario: String,
+    /// The teacher's resolved `[machine.actuator]` table (for the analytic model), TOML.
+    pub teacher: String,
+    /// The log files' names (for logs).
+    pub logs: Vec<String>,
+    /// The payloads of the training motions, kg.
+    pub payloads: Vec<f64>,
+    /// The seed of the training motions' poses.
+    pub seed: u64,
+}
+
+/// The training samples, as stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Samples {
+    /// One row of inputs per sample.
+    pub inputs: Vec<Vec<f32>>,
+    /// One output per sample.
+    pub outputs: Vec<f32>,
+}
+
+/// A learned table file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Table {
+    /// Always `hexopt-lwr-table`.
+    pub format: String,
+    /// The format version.
+    pub version: u32,
+    /// `boom`, `bucket`, `stick` or `swing`.
+    pub table: String,
+    /// The inputs, with their ranges in the training data.
+    pub inputs: Vec<Channel>,
+    /// The output, with its range in the training data.
+    pub output: Channel,
+    /// The regression's parameters, chosen by leave-one-out cross-validation.
+    pub parameters: Parameters,
+    /// The leave-one-out RMS residual over every training point, in the output's unit.
+    pub leave_one_out_rms: f64,
+    /// The RMS of the output itself, for scale.
+    pub output_rms: f64,
+    /// The RMS difference between the grid's interpolation and the regression at the training
+    /// points, in the output's unit.
+    pub grid_rms: f64,
+    /// The joint's speed that 99 % of the training samples stay within, rad/s: the learned
+    /// model holds the joint to it, where the table's steady cylinder velocity over a small
+    /// lever (a linkage near its toggle) would otherwise ask for more than the teacher did.
+    pub joint_speed_limit: f64,
+    /// What it was trained from.
+    pub trained_from: Provenance,
+    /// The training samples.
+    pub samples: Samples,
+    /// The regression tabulated on a grid over the inputs' ranges.
+    pub grid: Grid,
+}
+
+impl Table {
+    /// The regression of the stored samples with the stored parameters.
+    pub fn regression(&self) -> Regression {
+        let inputs: Vec<Vec<f64>> =
+            self.samples.inputs.iter().map(|row| row.iter().map(|v| f64::from(*v)).collect()).collect();
+        let outputs: Vec<f64> = self.samples.outputs.iter().map(|v| f64::from(*v)).collect();
+        Regression::new(&inputs, &outputs, self.parameters.clone())
+    }
+
+    /// Reads and checks the table of `kind` from `path`.
+    pub fn read(path: &Path, kind: TableKind) -> Result<Table, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let table: Table =
+            serde_json::from_str(&text).map_err(|e| format!("{}: not a table file: {e}", path.display()))?;
+        let inputs: Vec<&str> = table.inputs.iter().map(|c| c.name.as_str()).collect();
+        let expected: Vec<&str> = kind.inputs().iter().map(|(n, _)| *n).collect();
+        let problem = if table.format != FORMAT {
+            Some(format!("format `{}`, expected `{FORMAT}`", table.format))
+        } else if table.version != VERSION {
+            Some(format!(
+                "format version {}, this build reads version {VERSION}: retrain with `hexopt train`",
+                table.version
+            ))
+        } else if table.table != kind.name() || inputs != expected {
+            Some(format!(
+                "holds table `{}` of inputs {inputs:?}, expected `{}` of {expected:?}",
+                table.table,
+                kind.name()
+            ))
+        } else if table.grid.axes.len() != expected.len()
+            || table.grid.values.len() != table.grid.axes.iter().map(|a| a.nodes).product::<usize>()
+            || table.grid.axes.iter().any(|a| a.nodes < 2 || !(a.step.is_finite() && a.step > 0.0))
+            || table.grid.values.iter().any(|v| !v.is_finite())
+            || !(table.joint_speed_limit.is_finite() && table.joint_speed_limit > 0.0)
+        {
+            Some("its grid is malformed".to_string())
+        } else if table.samples.inputs.len() != table.samples.outputs.len()
+            || table.samples.inputs.iter().any(|r| r.len() != expected.len())
+        {
+            Some("its samples are malformed".to_string())
+        } else {
+            None
+        };
+        match problem {
+            Some(p) => Err(format!("{}: {p}", path.display())),
+            None => Ok(table),
+        }
+    }
+
+    /// The file's text: compact JSON, the same bytes for the same table.
+    pub fn to_json(&self) -> Result<String, String> {
+        let mut text = serde_json::to_string(self).map_err(|e| format!("table `{}`: {e}", self.table))?;
+        text.push('\n');
+        Ok(text)
+    }
+}

@@ -1,0 +1,280 @@
+//! Training data and fitting: motions of a teacher model (the analytic hydraulics, slowly enough
+//! to stay near its steady state) or recorded logs, turned into each table's samples, and the
+//! tables fitted to them (proposal Sec 6.2.1, "Data Collection").
+
+use hexopt_core::MachineState;
+use hexopt_core::traits::{ActuatorModel, ActuatorOutput, ActuatorStep, LinkageModel};
+use rand::RngExt;
+
+use super::grid::{Axis, Grid};
+use super::regression::{Regression, choose_parameters, rms};
+use super::table::{Channel, Features, Provenance, Samples, Table, TableKind, VERSION};
+
+/// A recorded motion, in SI units and joint order (swing, boom, stick, bucket): row `k` holds the
+/// state at `t[k]`, the spool command applied from it and the actuator loads of the step that led
+/// to it (hexopt's trajectory CSV, row by row).
+#[derive(Debug, Clone, Default)]
+pub struct Trajectory {
+    /// Times, s.
+    pub t: Vec<f64>,
+    /// Joint positions, rad.
+    pub q: Vec<[f64; 4]>,
+    /// Joint velocities, rad/s.
+    pub qd: Vec<[f64; 4]>,
+    /// Spool commands in joint terms, m.
+    pub spool: Vec<[f64; 4]>,
+    /// Actuator loads (cylinder forces, N).
+    pub force: Vec<[f64; 4]>,
+}
+
+/// One sample for every table: the features of a step and what the machine did in it.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample {
+    /// The step's inputs.
+    pub features: Features,
+    /// Each cylinder's velocity at the end of the step, m/s (the swing's entry unused).
+    pub cylinder_velocity: [f64; 4],
+    /// The swing's acceleration over the step, rad/s².
+    pub swing_acceleration: f64,
+    /// Each joint's velocity at the end of the step, rad/s.
+    pub joint_velocity: [f64; 4],
+    /// Whether the cylinders had reached their steady velocities: the cylinder tables learn
+    /// only from such samples.
+    pub settled: bool,
+    /// Whether the swing table learns from it.
+    pub swing: bool,
+}
+
+impl Sample {
+    /// What table `kind` learns from this sample.
+    pub fn output(&self, kind: TableKind) -> f64 {
+        match kind {
+            TableKind::Swing => self.swing_acceleration,
+            _ => self.cylinder_velocity[kind.joint()],
+        }
+    }
+}
+
+/// The samples of a trajectory on `linkage`: the step from row k to row k + 1 with the command
+/// of row k, the loads and velocities of row k + 1. Steps that start or end within `margin`
+/// (rad) of a joint stop, where a stop rather than the hydraulics sets the velocity, are left out.
+pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f64) -> Vec<Sample> {
+    let joints = linkage.joints();
+    let near_stop = |q: &[f64; 4]| (1..4).any(|j| q[j] <= joints[j].min + margin || q[j] >= joints[j].max - margin);
+    let (mut length, mut dlength) = ([0.0; 4], [0.0; 4]);
+    let mut out = Vec::new();
+    for k in 0..trajectory.t.len().saturating_sub(1) {
+        let (q0, q1) = (&trajectory.q[k], &trajectory.q[k + 1]);
+        let dt = trajectory.t[k + 1] - trajectory.t[k];
+        if near_stop(q0) || near_stop(q1) || dt <= 0.0 {
+            continue;
+        }
+        let Some(swing_inertia) = linkage.joint_inertia(q0, 0) else { continue };
+        if !linkage.actuator_geometry(q1, &mut length, &mut dlength) {
+            continue;
+        }
+        let qd = &trajectory.qd[k + 1];
+        out.push(Sample {
+            features: Features {
+                spool: trajectory.spool[k],
+                force: trajectory.force[k + 1],
+                swing_inertia,
+                swing_velocity: trajectory.qd[k][0],
+            },
+            cylinder_velocity: std::array::from_fn(|j| dlength[j] * qd[j]),
+            joint_velocity: *qd,
+            swing_acceleration: (qd[0] - trajectory.qd[k][0]) / dt,
+            settled: true,
+            swing: true,
+        });
+    }
+    out
+}
+
+/// How the teacher is driven: each motion holds one pair of spools (the boom and bucket's, or
+/// the swing and stick's) for `steps` steps of `dt` at a random pose, from rest (the swing already
+/// turning at a random speed for the swing–stick pairs), `motions` motions for every spool pair
+/// at 1 mm over the stroke. The pose is held through the motion, as if it were made infinitely
+/// slowly, so that the cylinders reach the steady velocities the tables map while the swing
+/// runs through its acceleration. The swing table learns from the steps in `swing_steps`; the
+/// cylinder tables from the one step `settled`, when the cylinders have reached their steady
+/// velocities (one sample per motion: more from one pose would be near-duplicates, which
+/// leave-one-out cross-validation rewards with a kernel too narrow to generalise).
+#[derive(Debug, Clone)]
+pub struct MotionPlan {
+    /// Spool stroke each way, m.
+    pub stroke: f64,
+    /// Motions per spool pair and payload, each from its own pose.
+    pub motions: usize,
+    /// Steps per motion.
+    pub steps: usize,
+    /// Step length, s.
+    pub dt: f64,
+    /// The steps of each motion whose samples the swing table learns from.
+    pub swing_steps: Vec<usize>,
+    /// The step whose sample the cylinder tables learn from.
+    pub settled: usize,
+    /// The fastest the swing turns at the start of a swing–stick motion, rad/s.
+    pub swing_speed: f64,
+}
+
+impl Default for MotionPlan {
+    fn default() -> Self {
+        MotionPlan {
+            stroke: 0.011,
+            motions: 4,
+            steps: 60,
+            dt: 0.02,
+            swing_steps: vec![1, 6, 20],
+            settled: 59,
+            swing_speed: 1.2,
+        }
+    }
+}
+
+/// The teacher's motions on `linkage` (one payload): every boom–bucket and every swing–stick
+/// spool pair of `plan`, each from a random pose drawn with `rng`. Returns the kept samples of
+/// the boom–bucket motions (for the boom and bucket tables) and of the swing–stick motions (for
+/// the stick and swing tables).
+pub fn teacher_samples(
+    teacher: &mut dyn ActuatorModel,
+    linkage: &dyn LinkageModel,
+    plan: &MotionPlan,
+    rng: &mut hexopt_core::Rng,
+) -> Result<[Vec<Sample>; 2], String> {
+    let joints = linkage.joints();
+    let millimetres = (plan.stroke * 1000.0).round() as i64;
+    let mut by_pair = [Vec::new(), Vec::new()];
+    for (pair, samples) in [[1, 3], [0, 2]].into_iter().zip(&mut by_pair) {
+        for a in -millimetres..=millimetres {
+            for (b, _) in (-millimetres..=millimetres).flat_map(|b| (0..plan.motions).map(move |m| (b, m))) {
+                let mut spool = [0.0; 4];
+                spool[pair[0]] = a as f64 / 1000.0;
+                spool[pair[1]] = b as f64 / 1000.0;
+                let pose: Vec<f64> = joints
+                    .iter()
+                    .map(|j| {
+                        let margin = 0.1 * (j.max - j.min);
+                        j.min + margin + rng.random::<f64>() * (j.max - j.min - 2.0 * margin)
+                    })
+                    .collect();
+                let mut state = MachineState::at_rest(&pose);
+                if pair[0] == 0 {
+                    state.qd[0] = plan.swing_speed * (2.0 * rng.random::<f64>() - 1.0);
+                }
+                let trajectory = drive(teacher, linkage, state, spool, plan)?;
+                let kept = samples_of(&trajectory, linkage, 0.0);
+                samples.extend(
+                    kept.into_iter()
+                        .enumerate()
+                        .filter(|(i, _)| plan.swing_steps.contains(i) || *i == plan.settled)
+                        .map(|(i, s)| Sample { settled: i == plan.settled, swing: plan.swing_steps.contains(&i), ..s }),
+                );
+            }
+        }
+    }
+    Ok(by_pair)
+}
+
+/// The proposal's serial scheme (Sec 6.2.2) with the teacher as the actuator model: `spool`
+/// held for `plan.steps` steps from `state`, the pose held.
+fn drive(
+    teacher: &mut dyn ActuatorModel,
+    linkage: &dyn LinkageModel,
+    mut state: MachineState,
+    spool: [f64; 4],
+    plan: &MotionPlan,
+) -> Result<Trajectory, String> {
+    let n = linkage.joints().len();
+    let (mut loads, mut force, mut displacement) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    teacher.reset(&state);
+    linkage.actuator_loads(&state, &mut loads);
+    let pose = state.q.clone();
+    let mut trajectory = Trajectory::default();
+    let record = |t: &mut Trajectory, s: &MachineState, f: &[f64]| {
+        t.t.push(s.t);
+        t.q.push(std::array::from_fn(|j| s.q[j]));
+        t.qd.push(std::array::from_fn(|j| s.qd[j]));
+        t.spool.push(spool);
+        t.force.push(std::array::from_fn(|j| f[j]));
+    };
+    record(&mut trajectory, &state, &loads);
+    for k in 0..plan.steps {
+        linkage.actuator_loads(&state, &mut loads);
+        let input = ActuatorStep { commands: &spool, loads: Some(&loads), linkage, dt: plan.dt };
+        let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
+        teacher.step(&input, &mut state, &mut out).map_err(|e| e.to_string())?;
+        state.q.copy_from_slice(&pose);
+        state.t = (k + 1) as f64 * plan.dt;
+        record(&mut trajectory, &state, &loads);
+    }
+    Ok(trajectory)
+}
+
+/// The values of input `d` at fractions `at` of the sorted data.
+fn percentiles(inputs: &[Vec<f64>], d: usize, at: [f64; 2]) -> [f64; 2] {
+    let mut values: Vec<f64> = inputs.iter().map(|x| x[d]).collect();
+    values.sort_by(f64::total_cmp);
+    at.map(|f| values[((values.len() - 1) as f64 * f).round() as usize])
+}
+
+/// Table `kind` fitted to `samples`: the regression's parameters by leave-one-out
+/// cross-validation, then tabulated on the grid.
+pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) -> Result<Table, String> {
+    let samples: Vec<&Sample> =
+        samples.iter().filter(|s| if kind == TableKind::Swing { s.swing } else { s.settled }).collect();
+    if samples.len() < 50 {
+        return Err(format!("table `{}` has {} samples; it needs at least 50", kind.name(), samples.len()));
+    }
+    let dims = kind.inputs().len();
+    let mut x = [0.0; 5];
+    let mut inputs = Vec::with_capacity(samples.len());
+    let mut outputs = Vec::with_capacity(samples.len());
+    for s in &samples {
+        kind.inputs_of(&s.features, &mut x);
+        // Stored as the file stores them, so that a table read back predicts what it predicted.
+        inputs.push(x[..dims].iter().map(|v| f64::from(*v as f32)).collect::<Vec<f64>>());
+        outputs.push(f64::from(s.output(kind) as f32));
+    }
+    let neighbours = if dims == 5 { 60 } else { 40 };
+    let stride = (samples.len() / 1500).max(1);
+    let (parameters, leave_one_out_rms) = choose_parameters(&inputs, &outputs, neighbours, stride);
+    let regression = Regression::new(&inputs, &outputs, parameters.clone());
+    let range =
+        |d: usize| inputs.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], x| [lo.min(x[d]), hi.max(x[d])]);
+    // The grid spans the spools' whole stroke and the middle 98 % of the other inputs: a few
+    // extreme loads would otherwise stretch its cells over ground the machine rarely covers.
+    let axes: Vec<Axis> = (0..dims)
+        .map(|d| {
+            let r = if d < 2 { range(d) } else { percentiles(&inputs, d, [0.01, 0.99]) };
+            let hi = if r[1] > r[0] { r[1] } else { r[0] + 1.0 };
+            Axis::spanning(r[0], hi, kind.grid_nodes(r, d))
+        })
+        .collect();
+    let grid = Grid::tabulate(axes, |x| regression.predict(x));
+    let grid_rms = rms(&inputs.iter().map(|x| grid.interpolate(x, 0).0 - regression.predict(x)).collect::<Vec<_>>());
+    let channel =
+        |(name, unit): (&str, &str), [min, max]: [f64; 2]| Channel { name: name.into(), unit: unit.into(), min, max };
+    let output_range = outputs.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], y| [lo.min(*y), hi.max(*y)]);
+    let mut speeds: Vec<f64> = samples.iter().map(|s| s.joint_velocity[kind.joint()].abs()).collect();
+    speeds.sort_by(f64::total_cmp);
+    let joint_speed_limit = speeds[((speeds.len() - 1) as f64 * 0.99).round() as usize].max(1e-3);
+    Ok(Table {
+        format: super::table::FORMAT.into(),
+        version: VERSION,
+        table: kind.name().into(),
+        inputs: kind.inputs().iter().enumerate().map(|(d, &c)| channel(c, range(d))).collect(),
+        output: channel(kind.output(), output_range),
+        parameters,
+        leave_one_out_rms,
+        output_rms: rms(&outputs),
+        grid_rms,
+        joint_speed_limit,
+        trained_from,
+        samples: Samples {
+            inputs: inputs.iter().map(|x| x.iter().map(|v| *v as f32).collect()).collect(),
+            outputs: outputs.iter().map(|v| *v as f32).collect(),
+        },
+        grid,
+    })
+}

@@ -1,0 +1,192 @@
+//! `hexopt train`: fits the learned actuator model's four tables (the `lwr` plugin) to motions of
+//! the analytic hydraulic model, or to recorded logs, and writes them as table files.
+
+use std::path::{Path, PathBuf};
+
+use hexopt_core::output::write_text;
+use hexopt_core::scenario::Override;
+use hexopt_core::traits::LinkageModel;
+use hexopt_core::{HexoptError, Scenario, rng};
+use hexopt_plugins::actuators::lwr::{self, MotionPlan, Provenance, Sample, Table, TableKind, Trajectory};
+
+/// Options of `hexopt train`.
+#[derive(Debug, Clone)]
+pub struct TrainCommand {
+    /// The scenario whose machine is trained (its linkage; its actuator, when hydraulic, is the
+    /// teacher).
+    pub scenario: PathBuf,
+    /// The folder the four table files go to.
+    pub out: PathBuf,
+    /// Recorded logs to train from instead of the analytic model.
+    pub logs: Vec<PathBuf>,
+    /// The bucket payloads of the teacher's motions, kg.
+    pub payloads: Vec<f64>,
+    /// The seed of the motions' random poses [default: the scenario's].
+    pub seed: Option<u64>,
+    /// `--set` overrides of the scenario.
+    pub overrides: Vec<Override>,
+}
+
+/// Trains the four tables and writes them into `command.out`; returns them.
+pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
+    let base = crate::load_scenario_with(&command.scenario, &command.overrides)?;
+    let seed = command.seed.unwrap_or(base.file.seed);
+    // The scenario's name, not its path: the same scenario trained from anywhere gives the same
+    // bytes.
+    let scenario_name = base.name().to_string();
+    let (samples, provenance) = if command.logs.is_empty() {
+        let teacher = teacher_table(&base)?;
+        let mut samples = [Vec::new(), Vec::new()];
+        let mut generator = rng::seeded(seed);
+        for &payload in &command.payloads {
+            if !(payload.is_finite() && payload >= 0.0) {
+                return Err(HexoptError::Input(format!("--payloads: {payload} is not a mass >= 0 kg")));
+            }
+            let mut overrides = command.overrides.clone();
+            overrides.push(parse(&format!("machine.linkage.payload_mass={payload:?}"))?);
+            overrides.push(parse(&format!("machine.actuator={teacher}"))?);
+            let scenario = crate::load_scenario_with(&command.scenario, &overrides)?;
+            let mut machine = scenario.machine()?;
+            let found = lwr::teacher_samples(
+                machine.actuator.as_mut(),
+                machine.linkage.as_ref(),
+                &MotionPlan::default(),
+                &mut generator,
+            )
+            .map_err(|e| HexoptError::Input(format!("{scenario_name}: the teacher failed: {e}")))?;
+            for (all, new) in samples.iter_mut().zip(found) {
+                all.extend(new);
+            }
+        }
+        let provenance = Provenance {
+            source: "analytic model".into(),
+            scenario: scenario_name,
+            teacher,
+            logs: Vec::new(),
+            payloads: command.payloads.clone(),
+            seed,
+        };
+        (samples, provenance)
+    } else {
+        let mut samples = Vec::new();
+        for log in &command.logs {
+            let trajectory = read_log(log, base.linkage.as_ref())?;
+            samples.extend(lwr::samples_of(&trajectory, base.linkage.as_ref(), 0.02));
+        }
+        let samples = [samples.clone(), samples];
+        let provenance = Provenance {
+            source: "logs".into(),
+            scenario: scenario_name,
+            teacher: String::new(),
+            logs: command
+                .logs
+                .iter()
+                .map(|p| p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned()))
+                .collect(),
+            payloads: Vec::new(),
+            seed,
+        };
+        (samples, provenance)
+    };
+    fit_and_write(&samples, &provenance, &command.out)
+}
+
+fn parse(text: &str) -> Result<Override, HexoptError> {
+    Override::parse(text).map_err(|e| HexoptError::Input(e.to_string()))
+}
+
+/// The teacher's `[machine.actuator]` table: the scenario's own hydraulic model in steady-state
+/// mode, or the default hydraulic model when the scenario has another.
+fn teacher_table(scenario: &Scenario) -> Result<String, HexoptError> {
+    let fail = |message: String| HexoptError::Output { what: "the teacher's table".into(), message };
+    let own = toml::Value::try_from(&scenario.file.machine.actuator).map_err(|e| fail(e.to_string()))?;
+    let mut table = match own.get("type").and_then(toml::Value::as_str) {
+        Some("hydraulic") => own.as_table().cloned().unwrap_or_default(),
+        _ => toml::Table::from_iter([("type".to_string(), toml::Value::String("hydraulic".into()))]),
+    };
+    table.insert("mode".into(), toml::Value::String("steady_state".into()));
+    Ok(toml::Value::Table(table).to_string())
+}
+
+/// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
+/// swing's) and writes it.
+fn fit_and_write(samples: &[Vec<Sample>; 2], provenance: &Provenance, out: &Path) -> Result<Vec<Table>, HexoptError> {
+    std::fs::create_dir_all(out).map_err(|e| HexoptError::io(out, e))?;
+    let mut tables = Vec::new();
+    for kind in TableKind::ALL {
+        let own = &samples[usize::from(matches!(kind, TableKind::Stick | TableKind::Swing))];
+        let table = lwr::fit_table(kind, own, provenance.clone()).map_err(HexoptError::Input)?;
+        let text = table.to_json().map_err(|message| HexoptError::Output { what: kind.name().into(), message })?;
+        write_text(&out.join(format!("{}.json", kind.name())), &text)?;
+        tables.push(table);
+    }
+    Ok(tables)
+}
+
+/// A trajectory from a CSV log in hexopt's trajectory columns: `t` (s), and per joint `<joint>`
+/// (deg), `<joint>_vel` (deg/s), `<joint>_spool` (mm) and `<joint>_force` (N); other columns
+/// are ignored.
+pub fn read_log(path: &Path, linkage: &dyn LinkageModel) -> Result<Trajectory, HexoptError> {
+    let text = std::fs::read_to_string(path).map_err(|e| HexoptError::io(path, e))?;
+    let fail = |line: usize, message: String| HexoptError::Input(format!("{}: line {line}: {message}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').map(str::trim).collect();
+    let column = |name: &str| {
+        header.iter().position(|h| *h == name).ok_or_else(|| {
+            fail(1, format!("no `{name}` column; a log needs t and, per joint, <joint>, <joint>_vel, <joint>_spool, <joint>_force"))
+        })
+    };
+    let joints = linkage.joints();
+    if joints.len() != 4 {
+        return Err(HexoptError::Input(format!("{}: the learned model needs a four-joint excavator", path.display())));
+    }
+    let t = column("t")?;
+    let mut columns = Vec::new();
+    for j in joints {
+        let name = &j.name;
+        columns.push([
+            column(name)?,
+            column(&format!("{name}_vel"))?,
+            column(&format!("{name}_spool"))?,
+            column(&format!("{name}_force"))?,
+        ]);
+    }
+    let mut trajectory = Trajectory::default();
+    for (i, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let number = i + 2;
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let value = |c: usize| -> Result<f64, HexoptError> {
+            let cell = cells
+                .get(c)
+                .ok_or_else(|| fail(number, format!("{} cells, the header has {}", cells.len(), header.len())))?;
+            cell.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| fail(number, format!("`{cell}` in column `{}` is not a finite number", header[c])))
+        };
+        let time = value(t)?;
+        if trajectory.t.last().is_some_and(|last| time <= *last) {
+            return Err(fail(number, format!("t = {time} does not come after the row before")));
+        }
+        trajectory.t.push(time);
+        let mut row = [[0.0; 4]; 4];
+        for (j, joint) in joints.iter().enumerate() {
+            let [q, qd, spool, force] = columns[j];
+            row[0][j] = joint.from_display(value(q)?);
+            row[1][j] = joint.from_display(value(qd)?);
+            row[2][j] = value(spool)? / 1000.0;
+            row[3][j] = value(force)?;
+        }
+        trajectory.q.push(row[0]);
+        trajectory.qd.push(row[1]);
+        trajectory.spool.push(row[2]);
+        trajectory.force.push(row[3]);
+    }
+    if trajectory.t.len() < 2 {
+        return Err(HexoptError::Input(format!("{}: a log needs at least two rows", path.display())));
+    }
+    Ok(trajectory)
+}

@@ -1,0 +1,111 @@
+//! The learned actuator model (`lwr`) and `hexopt train`: the shipped tables are what training
+//! writes, table files are checked, logs train a model, and the learned machine moves like the
+//! analytic one it was trained from.
+
+use hexopt::commands::{TrainCommand, train};
+use hexopt::core::scenario::Override;
+
+use super::hydraulics::LEARNED;
+use super::support::{scenarios_dir, temp_dir};
+
+fn command(out: &std::path::Path) -> TrainCommand {
+    TrainCommand {
+        scenario: scenarios_dir().join("coupling_swing_stick.toml"),
+        out: out.to_path_buf(),
+        logs: Vec::new(),
+        payloads: vec![0.0, 1000.0, 2000.0],
+        seed: None,
+        overrides: Vec::new(),
+    }
+}
+
+#[test]
+fn the_shipped_tables_are_the_bytes_training_writes_for_their_scenario_and_seed() {
+    let out = temp_dir("train");
+    let tables = train(&command(&out)).unwrap();
+    let shipped = scenarios_dir().join("tables/excavator_25t");
+    for t in &tables {
+        let file = format!("{}.json", t.table);
+        let fresh = std::fs::read(out.join(&file)).unwrap();
+        let kept = std::fs::read(shipped.join(&file)).unwrap();
+        assert!(
+            fresh == kept,
+            "scenarios/tables/excavator_25t/{file} is stale: run `hexopt train scenarios/coupling_swing_stick.toml --out scenarios/tables/excavator_25t`"
+        );
+        // The proposal's tables held 5,500 to 6,400 points; leave-one-out errors well below the
+        // outputs' own spread.
+        assert!(t.samples.outputs.len() >= 5500, "{}: {} samples", t.table, t.samples.outputs.len());
+        assert!(
+            t.leave_one_out_rms < 0.2 * t.output_rms,
+            "{}: LOO {} vs {}",
+            t.table,
+            t.leave_one_out_rms,
+            t.output_rms
+        );
+    }
+}
+
+#[test]
+fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
+    let dir = temp_dir("bad-tables");
+    let shipped = scenarios_dir().join("tables/excavator_25t");
+    for name in ["boom", "bucket", "stick", "swing"] {
+        std::fs::copy(shipped.join(format!("{name}.json")), dir.join(format!("{name}.json"))).unwrap();
+    }
+    let scenario = scenarios_dir().join("coupling_swing_stick.toml");
+    let with_tables = |folder: &std::path::Path| {
+        let set = format!("machine.actuator={{ type = \"lwr\", tables = {:?} }}", folder.display().to_string());
+        hexopt::load_scenario_with(&scenario, &[Override::parse(&set).unwrap()]).err().map(|e| e.to_string())
+    };
+    assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
+    let swing = dir.join("swing.json");
+    let text = std::fs::read_to_string(&swing).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":1", "\"version\":99", 1)).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
+    std::fs::copy(shipped.join("boom.json"), &swing).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("holds table `boom`") && e.contains("expected `swing`"), "{e}");
+    let e = with_tables(&dir.join("missing")).unwrap();
+    assert!(e.contains("machine.actuator.tables") && e.contains("boom.json"), "{e}");
+}
+
+#[test]
+fn logs_in_the_trajectory_columns_train_a_model_that_runs() {
+    // A log of the analytic machine: the coupling test's direct command through the hydraulics.
+    let logged = temp_dir("log-run");
+    let scenario = hexopt::load_scenario(&scenarios_dir().join("coupling_swing_stick.toml")).unwrap();
+    let simulate = hexopt::commands::SimulateCommand { direct: true, out: Some(logged.clone()), ..Default::default() };
+    hexopt::commands::simulate(&scenario, &simulate).unwrap();
+    let out = temp_dir("from-log");
+    let tables = train(&TrainCommand { logs: vec![logged.join("trajectory.csv")], ..command(&out) }).unwrap();
+    assert!(tables.iter().all(|t| t.trained_from.source == "logs" && t.trained_from.logs == ["trajectory.csv"]));
+    let set = format!("machine.actuator={{ type = \"lwr\", tables = {:?} }}", out.display().to_string());
+    let learned = hexopt::load_scenario_with(
+        &scenarios_dir().join("coupling_swing_stick.toml"),
+        &[Override::parse(&set).unwrap()],
+    )
+    .unwrap();
+    let e = learned.evaluator().unwrap().evaluate_direct();
+    assert!(e.failure.is_none(), "{e:?}");
+    // A log without a needed column is refused with the file and the column.
+    let bad = logged.join("bad.csv");
+    std::fs::write(&bad, "t,swing\n0,0\n").unwrap();
+    let e = train(&TrainCommand { logs: vec![bad], ..command(&out) }).unwrap_err().to_string();
+    assert!(e.contains("bad.csv") && e.contains("no `swing_vel` column"), "{e}");
+}
+
+#[test]
+fn the_learned_machine_runs_the_coupling_tasks_to_rest_near_the_analytic_times() {
+    for (name, analytic) in [("coupling_boom_bucket", 6.6), ("coupling_swing_stick", 9.1)] {
+        let path = scenarios_dir().join(format!("{name}.toml"));
+        let learned = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap()]).unwrap();
+        let e = learned.evaluator().unwrap().evaluate_direct();
+        assert!(e.reached, "{name}: {e:?}");
+        assert!(
+            (e.time_s - analytic).abs() < 0.15 * analytic,
+            "{name}: learned {} s vs analytic {analytic} s",
+            e.time_s
+        );
+    }
+}
