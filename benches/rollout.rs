@@ -61,29 +61,87 @@ fn obstacle_checks(c: &mut Criterion) {
     group.finish();
 }
 
-/// The hydraulic model in both modes: one rollout of the swing–stick coupling test (its direct
-/// command), and its speed against real time.
-fn hydraulic_rollout(c: &mut Criterion) {
+/// The three actuator models of the complete machine on one task: the swing–stick coupling test's
+/// direct command under the joint servos, through the learned tables, the analytic hydraulics in
+/// steady state and in dynamic mode. Each model's speed against real time, and the learned
+/// model's speed-up over the other two, measured in this one run.
+fn machine_models(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/coupling_swing_stick.toml");
-    for (mode, runs) in [("steady_state", 50), ("dynamic", 5)] {
-        let set = Override::parse(&format!("machine.actuator.mode=\"{mode}\"")).unwrap();
-        let scenario = hexopt::load_scenario_with(&path, &[set]).unwrap();
+    let models = [
+        ("lwr", r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t" }"#, 500),
+        ("steady_state", r#"machine.actuator.mode="steady_state""#, 50),
+        ("dynamic", r#"machine.actuator.mode="dynamic""#, 3),
+    ];
+    let mut real_time = Vec::new();
+    for (name, set, runs) in models {
+        let scenario = hexopt::load_scenario_with(&path, &[Override::parse(set).unwrap()]).unwrap();
         let mut evaluator = scenario.evaluator().unwrap();
-        let simulated = evaluator.evaluate_direct().time_s;
-        let mut group = c.benchmark_group("hydraulic rollout, swing and stick together");
+        let simulated = evaluator.rollout(None).unwrap().t.last().copied().unwrap_or(0.0);
+        let mut group = c.benchmark_group("machine model rollout, swing and stick together");
         group.sample_size(10);
-        group.bench_function(mode, |b| b.iter(|| black_box(evaluator.rollout(None).unwrap().len())));
+        group.bench_function(name, |b| b.iter(|| black_box(evaluator.rollout(None).unwrap().len())));
         group.finish();
         let clock = Instant::now();
         for _ in 0..runs {
             black_box(evaluator.rollout(None).unwrap().len());
         }
         let wall = clock.elapsed().as_secs_f64();
+        let multiple = f64::from(runs) * simulated / wall;
         println!(
-            "hydraulic rollout ({mode}): {:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
-            f64::from(runs) * simulated / wall
+            "machine model {name}: {multiple:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s, {:.1} us a step)",
+            1e6 * wall / f64::from(runs) / (simulated / scenario.file.machine.time_step)
         );
+        real_time.push(multiple);
     }
+    println!(
+        "machine model lwr: {:.1}x faster than steady_state, {:.0}x faster than dynamic",
+        real_time[0] / real_time[1],
+        real_time[0] / real_time[2]
+    );
+    // The parts: one actuator step of each model alone, and the linkage loads every model needs.
+    let mut per_step = Vec::new();
+    for (name, set, _) in models {
+        let scenario = hexopt::load_scenario_with(&path, &[Override::parse(set).unwrap()]).unwrap();
+        let mut machine = scenario.machine().unwrap();
+        let start = hexopt::core::MachineState::at_rest(&scenario.task.start);
+        let mut loads = vec![0.0; 4];
+        machine.linkage.actuator_loads(&start, &mut loads);
+        let commands = [0.011, 0.0, 0.011, 0.0];
+        let (mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4]);
+        let steps = if name == "dynamic" { 200 } else { 20_000 };
+        let clock = Instant::now();
+        for _ in 0..steps {
+            let mut state = start.clone();
+            let input = hexopt::core::traits::ActuatorStep {
+                commands: &commands,
+                loads: Some(&loads),
+                linkage: machine.linkage.as_ref(),
+                dt: scenario.file.machine.time_step,
+            };
+            let mut out = hexopt::core::traits::ActuatorOutput { force: &mut force, displacement: &mut displacement };
+            machine.actuator.step(&input, &mut state, &mut out).unwrap();
+            black_box(&state);
+        }
+        per_step.push(clock.elapsed().as_secs_f64() / f64::from(steps));
+    }
+    let scenario = hexopt::load_scenario(&path).unwrap();
+    let start = hexopt::core::MachineState::at_rest(&scenario.task.start);
+    let mut loads = vec![0.0; 4];
+    let clock = Instant::now();
+    for _ in 0..20_000 {
+        scenario.linkage.actuator_loads(black_box(&start), &mut loads);
+        black_box(&loads);
+    }
+    let linkage = clock.elapsed().as_secs_f64() / 20_000.0;
+    println!(
+        "actuator step alone: lwr {:.2} us, steady_state {:.2} us ({:.1}x), dynamic {:.1} us ({:.0}x); linkage loads {:.2} us a step",
+        1e6 * per_step[0],
+        1e6 * per_step[1],
+        per_step[1] / per_step[0],
+        1e6 * per_step[2],
+        per_step[2] / per_step[0],
+        1e6 * linkage
+    );
 }
 
 fn full_run(c: &mut Criterion) {
@@ -102,5 +160,5 @@ fn full_run(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rollouts, obstacle_checks, hydraulic_rollout, full_run);
+criterion_group!(benches, rollouts, obstacle_checks, machine_models, full_run);
 criterion_main!(benches);

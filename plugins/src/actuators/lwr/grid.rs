@@ -63,30 +63,51 @@ impl Grid {
 
     /// The interpolated value at `x` (clamped into the grid), and its slope along axis
     /// `slope_axis` (0 when `x` lies outside the grid along it).
+    ///
+    /// The cell's 2^d corner values are gathered, then halved one axis at a time by linear
+    /// interpolation, the slope's axis last: its two remaining values give the value and the
+    /// slope.
     pub fn interpolate(&self, x: &[f64], slope_axis: usize) -> (f64, f64) {
         let dims = self.axes.len();
-        let mut cells = [0usize; 8];
-        let mut fractions = [0.0; 8];
+        let slope_axis = slope_axis.min(dims - 1);
+        // The axes in reduction order: every other axis, then the slope's.
+        let mut order = [0usize; 8];
+        let mut n = 0;
+        for d in (0..dims).filter(|&d| d != slope_axis).chain(std::iter::once(slope_axis)) {
+            order[n] = d;
+            n += 1;
+        }
+        let mut stride = [0usize; 8];
+        let mut step = 1;
+        for d in (0..dims).rev() {
+            stride[d] = step;
+            step *= self.axes[d].nodes;
+        }
+        let (mut base, mut fraction) = (0usize, [0.0; 8]);
         for d in 0..dims {
-            (cells[d], fractions[d]) = self.axes[d].locate(x[d]);
+            let (cell, f) = self.axes[d].locate(x[d]);
+            base += cell * stride[d];
+            fraction[d] = f;
         }
-        let (mut value, mut slope) = (0.0, 0.0);
-        for corner in 0..(1usize << dims) {
-            let (mut index, mut weight, mut slope_weight) = (0usize, 1.0, 1.0);
-            for d in 0..dims {
-                let up = (corner >> (dims - 1 - d)) & 1;
-                index = index * self.axes[d].nodes + cells[d] + up;
-                let w = if up == 1 { fractions[d] } else { 1.0 - fractions[d] };
-                weight *= w;
-                slope_weight *= if d == slope_axis { if up == 1 { 1.0 } else { -1.0 } } else { w };
+        // Corner bit i stands for axis order[i]: the first axis reduced is bit 0.
+        let mut corners = [0.0f64; 32];
+        for (c, corner) in corners.iter_mut().enumerate().take(1 << dims) {
+            let offset: usize = (0..dims).filter(|i| (c >> i) & 1 == 1).map(|i| stride[order[i]]).sum();
+            *corner = f64::from(self.values[base + offset]);
+        }
+        let mut len = 1 << dims;
+        for &d in &order[..dims - 1] {
+            len /= 2;
+            let f = fraction[d];
+            for k in 0..len {
+                corners[k] = corners[2 * k] + f * (corners[2 * k + 1] - corners[2 * k]);
             }
-            let v = f64::from(self.values[index]);
-            value += weight * v;
-            slope += slope_weight * v;
         }
-        let axis = &self.axes[slope_axis.min(dims - 1)];
+        let (v0, v1) = (corners[0], corners[1]);
+        let axis = &self.axes[slope_axis];
+        let value = v0 + fraction[slope_axis] * (v1 - v0);
         let inside = x.get(slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
-        (value, if inside { slope / axis.step } else { 0.0 })
+        (value, if inside { (v1 - v0) / axis.step } else { 0.0 })
     }
 }
 

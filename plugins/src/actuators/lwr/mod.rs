@@ -98,6 +98,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 length: [0.0; 4],
                 dlength: [0.0; 4],
                 at: None,
+                inertia: None,
             }))
         }
     }
@@ -137,9 +138,26 @@ pub struct Lwr {
     dlength: [f64; 4],
     /// The joint positions `length` and `dlength` belong to.
     at: Option<[f64; 4]>,
+    /// The swing's inertia and the boom, stick and bucket angles it was computed at: it does not
+    /// depend on the swing angle and changes by a fraction of a percent over 0.01 rad of the
+    /// others, so it is recomputed only when one of them has moved that far.
+    inertia: Option<(f64, [f64; 3])>,
 }
 
 impl Lwr {
+    /// The swing's inertia at `q`, within 0.01 rad of the arm's angles.
+    fn swing_inertia(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> Option<f64> {
+        let arm = [q[1], q[2], q[3]];
+        if let Some((inertia, at)) = self.inertia {
+            if arm.iter().zip(&at).all(|(a, b)| (a - b).abs() < 0.01) {
+                return Some(inertia);
+            }
+        }
+        let inertia = linkage.joint_inertia(q, 0)?;
+        self.inertia = Some((inertia, arm));
+        Some(inertia)
+    }
+
     fn geometry(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> bool {
         let q4: [f64; 4] = std::array::from_fn(|j| q[j]);
         if self.at == Some(q4) {
@@ -165,9 +183,8 @@ impl ActuatorModel for Lwr {
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
         let loads = input.loads.ok_or_else(|| fail(state.t, "the linkage gives no actuator loads".into()))?;
-        let inertia = input
-            .linkage
-            .joint_inertia(&state.q, 0)
+        let inertia = self
+            .swing_inertia(input.linkage, &state.q)
             .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the swing's inertia".into()))?;
         if !self.geometry(input.linkage, &state.q) {
             return Err(fail(state.t, "the linkage has no actuator map".into()));
