@@ -74,10 +74,12 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
             let folder = ctx.scenario_dir.join(&self.tables);
             let mut lookups = Vec::with_capacity(4);
             let mut speed_limit = [0.0; 4];
+            let mut response_time = [0.0; 4];
             for kind in TableKind::ALL {
                 let path = folder.join(format!("{}.json", kind.name()));
                 let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
                 speed_limit[kind.joint()] = table.joint_speed_limit;
+                response_time[kind.joint()] = table.response_time;
                 lookups.push(match self.lookup {
                     Lookup::Grid => TableLookup::Grid(table.grid),
                     Lookup::Regression => {
@@ -95,6 +97,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 joints: ctx.linkage.joints().to_vec(),
                 swing_velocity_limit: 1.5 * swing_velocity_limit,
                 speed_limit,
+                response_time,
                 length: [0.0; 4],
                 dlength: [0.0; 4],
                 at: None,
@@ -134,6 +137,8 @@ pub struct Lwr {
     swing_velocity_limit: f64,
     /// Each cylinder joint is held within the speed its table's training stayed within, rad/s.
     speed_limit: [f64; 4],
+    /// Each cylinder's first-order lag toward its table's steady velocity, s.
+    response_time: [f64; 4],
     length: [f64; 4],
     dlength: [f64; 4],
     /// The joint positions `length` and `dlength` belong to.
@@ -200,7 +205,10 @@ impl ActuatorModel for Lwr {
             kind.inputs_of(&features, &mut x);
             let j = kind.joint();
             let velocity = self.lookups[table_index(kind)].value(&x, 0).0;
-            state.qd[j] = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
+            let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
+            let tau = self.response_time[j];
+            let share = if tau > 0.0 { 1.0 - (-input.dt / tau).exp() } else { 1.0 };
+            state.qd[j] += share * (steady - state.qd[j]);
         }
         // The swing's acceleration falls steeply where its pump's flow runs out: the step is a
         // linearised backward Euler on the table's own slope there, so it settles on the speed

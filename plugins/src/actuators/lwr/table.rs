@@ -191,6 +191,11 @@ pub struct Table {
     /// model holds the joint to it, where the table's steady cylinder velocity over a small
     /// lever (a linkage near its toggle) would otherwise ask for more than the teacher did.
     pub joint_speed_limit: f64,
+    /// The median time the teacher's cylinder took to reach 63 % of a new steady velocity from
+    /// rest, s: the learned model's cylinders follow the table's steady velocity with this first-
+    /// order lag, as the teacher's link inertia makes them (0 for the swing, whose table is its
+    /// acceleration, and for tables trained from logs).
+    pub response_time: f64,
     /// What it was trained from.
     pub trained_from: Provenance,
     /// The training samples.
@@ -233,6 +238,7 @@ impl Table {
             || table.grid.axes.iter().any(|a| a.nodes < 2 || !(a.step.is_finite() && a.step > 0.0))
             || table.grid.values.iter().any(|v| !v.is_finite())
             || !(table.joint_speed_limit.is_finite() && table.joint_speed_limit > 0.0)
+            || !(table.response_time.is_finite() && (0.0..=10.0).contains(&table.response_time))
         {
             Some("its grid is malformed".to_string())
         } else if table.samples.inputs.len() != table.samples.outputs.len()

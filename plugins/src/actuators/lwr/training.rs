@@ -43,6 +43,9 @@ pub struct Sample {
     pub settled: bool,
     /// Whether the swing table learns from it.
     pub swing: bool,
+    /// For a settled sample of the teacher: the time each cylinder took to reach 63 % of its
+    /// steady velocity from rest, s (`None` where it did not move, and for logs).
+    pub response_time: [Option<f64>; 4],
 }
 
 impl Sample {
@@ -86,6 +89,7 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
             swing_acceleration: (qd[0] - trajectory.qd[k][0]) / dt,
             settled: true,
             swing: true,
+            response_time: [None; 4],
         });
     }
     out
@@ -163,7 +167,10 @@ pub fn teacher_samples(
                     state.qd[0] = plan.swing_speed * (2.0 * rng.random::<f64>() - 1.0);
                 }
                 let trajectory = drive(teacher, linkage, state, spool, plan)?;
-                let kept = samples_of(&trajectory, linkage, 0.0);
+                let mut kept = samples_of(&trajectory, linkage, 0.0);
+                if let Some(last) = kept.get_mut(plan.settled) {
+                    last.response_time = response_times(&trajectory.qd, plan.settled, plan.dt);
+                }
                 samples.extend(
                     kept.into_iter()
                         .enumerate()
@@ -174,6 +181,19 @@ pub fn teacher_samples(
         }
     }
     Ok(by_pair)
+}
+
+/// The time each joint's velocity took to reach 63 % of its velocity at row `settled` + 1 (one
+/// time constant of a first-order response), s; `None` for a joint that hardly moved.
+fn response_times(qd: &[[f64; 4]], settled: usize, dt: f64) -> [Option<f64>; 4] {
+    std::array::from_fn(|j| {
+        let last = qd.get(settled + 1)?[j];
+        if last.abs() < 1e-3 {
+            return None;
+        }
+        let k = qd.iter().position(|v| v[j] * last.signum() >= 0.63 * last.abs())?;
+        Some(k as f64 * dt)
+    })
 }
 
 /// The proposal's serial scheme (Sec 6.2.2) with the teacher as the actuator model: `spool`
@@ -256,6 +276,9 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
     let channel =
         |(name, unit): (&str, &str), [min, max]: [f64; 2]| Channel { name: name.into(), unit: unit.into(), min, max };
     let output_range = outputs.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], y| [lo.min(*y), hi.max(*y)]);
+    let mut times: Vec<f64> = samples.iter().filter_map(|s| s.response_time[kind.joint()]).collect();
+    times.sort_by(f64::total_cmp);
+    let response_time = if kind == TableKind::Swing { 0.0 } else { times.get(times.len() / 2).copied().unwrap_or(0.0) };
     let mut speeds: Vec<f64> = samples.iter().map(|s| s.joint_velocity[kind.joint()].abs()).collect();
     speeds.sort_by(f64::total_cmp);
     let joint_speed_limit = speeds[((speeds.len() - 1) as f64 * 0.99).round() as usize].max(1e-3);
@@ -270,6 +293,7 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
         output_rms: rms(&outputs),
         grid_rms,
         joint_speed_limit,
+        response_time,
         trained_from,
         samples: Samples {
             inputs: inputs.iter().map(|x| x.iter().map(|v| *v as f32).collect()).collect(),
