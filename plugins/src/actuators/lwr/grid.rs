@@ -72,10 +72,8 @@ impl Grid {
         let slope_axis = slope_axis.min(dims - 1);
         // The axes in reduction order: every other axis, then the slope's.
         let mut order = [0usize; 8];
-        let mut n = 0;
-        for d in (0..dims).filter(|&d| d != slope_axis).chain(std::iter::once(slope_axis)) {
+        for (n, d) in (0..dims).filter(|&d| d != slope_axis).chain(std::iter::once(slope_axis)).enumerate() {
             order[n] = d;
-            n += 1;
         }
         let mut stride = [0usize; 8];
         let mut step = 1;
