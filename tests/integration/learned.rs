@@ -109,3 +109,27 @@ fn the_learned_machine_runs_the_coupling_tasks_to_rest_near_the_analytic_times()
         );
     }
 }
+
+#[test]
+fn a_motion_optimized_through_the_learned_model_is_still_better_replayed_through_the_dynamic_mode() {
+    use hexopt::core::optimize::History;
+    use hexopt::core::run::{RunOptions, optimize};
+    let path = scenarios_dir().join("excavator_swing_dump.toml");
+    let learned = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap()]).unwrap();
+    let run = optimize(&learned, RunOptions::default(), &mut History::default()).unwrap().result;
+    assert!(run.best.reached && run.best.time_s < run.direct.time_s, "{:?}", run.best);
+    let set = Override::parse(r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#).unwrap();
+    let reference = hexopt::load_scenario_with(&path, &[set]).unwrap();
+    let mut evaluator = reference.evaluator().unwrap();
+    let best = evaluator.evaluate(&run.best.vector);
+    let initial = evaluator.evaluate(&run.initial.vector);
+    let direct = evaluator.evaluate_direct();
+    assert!(best.reached, "{best:?}");
+    assert!(
+        best.time_s < initial.time_s && best.time_s < direct.time_s,
+        "through the dynamic mode: optimized {} s, initial {} s, direct {} s",
+        best.time_s,
+        initial.time_s,
+        direct.time_s
+    );
+}
