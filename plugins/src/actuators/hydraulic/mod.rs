@@ -108,17 +108,7 @@ transition = 10000.0       # Pa: the orifice law turns linear below this drop
 "#,
     impl ActuatorConfig for HydraulicConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
-            let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
-            if names != ["swing", "boom", "stick", "bucket"] {
-                return Err(BuildError::new(
-                    "type",
-                    format!(
-                        "the hydraulic model drives an excavator's swing, boom, stick and bucket; linkage `{}` has {}",
-                        ctx.linkage_name,
-                        names.join(", ")
-                    ),
-                ));
-            }
+            super::require_excavator(ctx, "the hydraulic model")?;
             // Ranges a real machine of any size can have: engines of 1 kW to 10 MW, pumps up to
             // 6000 L/min, reliefs from 1 to 100 MPa, valves of up to a spool of 0.1 m and 0.01 m²
             // openings, mineral oils and water glycols (500–2000 kg/m³).

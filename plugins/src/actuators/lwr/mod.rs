@@ -60,17 +60,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
 "#,
     impl ActuatorConfig for LwrConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
-            let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
-            if names != ["swing", "boom", "stick", "bucket"] {
-                return Err(BuildError::new(
-                    "type",
-                    format!(
-                        "the learned tables drive an excavator's swing, boom, stick and bucket; linkage `{}` has {}",
-                        ctx.linkage_name,
-                        names.join(", ")
-                    ),
-                ));
-            }
+            super::require_excavator(ctx, "the learned model")?;
             let folder = ctx.scenario_dir.join(&self.tables);
             let mut lookups = Vec::with_capacity(4);
             let mut speed_limit = [0.0; 4];
