@@ -128,6 +128,25 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Replay a recorded spool sequence through a model and through a reference model of the same
+    /// machine, and write how far the model's tip strays (comparison.csv, joint_tip_errors.svg,
+    /// tip_error.svg).
+    Compare {
+        /// The scenario (its machine).
+        scenario: PathBuf,
+        /// The spool sequence: a CSV with `t` (s) and `<joint>_spool` (mm) columns.
+        #[arg(long, value_name = "FILE.csv")]
+        commands: PathBuf,
+        /// The model's [machine.actuator] table as inline TOML [default: the scenario's].
+        #[arg(long)]
+        model: Option<String>,
+        /// The reference's [machine.actuator] table as inline TOML.
+        #[arg(long, default_value = r#"{ type = "hydraulic", mode = "dynamic" }"#)]
+        reference: String,
+        /// Output directory [default: results/<scenario name>/compare].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Check scenario files: parse, build every plugin, evaluate the initial point.
     Validate {
         /// The scenario files.
@@ -287,6 +306,25 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 );
             }
             println!("tables in {} ({:.1} s)", out.display(), clock.elapsed().as_secs_f64());
+        }
+        Command::Compare { scenario, commands: file, model, reference, out } => {
+            let command = commands::CompareCommand {
+                scenario,
+                commands: file,
+                model,
+                reference,
+                out,
+                overrides: overrides.to_vec(),
+            };
+            let c = commands::compare(&command).map_err(text)?;
+            println!(
+                "tip error: mean {:.3} m ({:.1}% of the mean distance from the boom foot), worst {:.3} m (at worst {:.1}% of that sample's distance); in {}",
+                c.mean_error,
+                100.0 * c.mean_relative,
+                c.worst_error,
+                100.0 * c.worst_relative,
+                c.dir.display()
+            );
         }
         Command::Bound { scenario, resolution } => {
             let scenario = load(&scenario)?;

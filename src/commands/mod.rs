@@ -1,6 +1,7 @@
 //! The commands of the `hexopt` binary (the command-line contract the README and the book's output reference state).
 
 mod bound;
+mod compare;
 mod dynamics;
 mod eval;
 mod plugins;
@@ -11,6 +12,7 @@ mod train;
 mod validate;
 
 pub use bound::bound;
+pub use compare::{CompareCommand, Comparison, compare};
 pub use dynamics::{DynamicsReport, dynamics, parse_joint_values};
 pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};

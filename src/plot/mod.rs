@@ -4,6 +4,7 @@
 mod actuators;
 mod arm;
 mod chart;
+mod comparison;
 mod history;
 mod paths;
 mod study;
@@ -11,6 +12,7 @@ mod study;
 pub use actuators::plot_actuators;
 pub use arm::plot_arm;
 pub use chart::{Series, Style};
+pub use comparison::plot_comparison;
 pub use history::plot_history;
 pub use paths::{Motion, plot_joint_paths};
 pub use study::plot_knot_study;

@@ -133,3 +133,31 @@ fn a_motion_optimized_through_the_learned_model_is_still_better_replayed_through
         direct.time_s
     );
 }
+
+#[test]
+fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_error() {
+    use hexopt::commands::{CompareCommand, compare};
+    let out = temp_dir("compare");
+    let command = |model: &str| CompareCommand {
+        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+        commands: scenarios_dir().join("commands/loading_cycles.csv"),
+        model: Some(model.to_string()),
+        reference: r#"{ type = "hydraulic" }"#.to_string(),
+        out: Some(out.clone()),
+        overrides: Vec::new(),
+    };
+    // A model against itself: no error anywhere.
+    let same = compare(&command(r#"{ type = "hydraulic" }"#)).unwrap();
+    assert!(same.worst_error == 0.0 && same.mean_relative == 0.0, "{same:?}");
+    // The learned model: the error is measured, against a reach of metres.
+    let learned = compare(&command(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#)).unwrap();
+    assert!(learned.mean_error > 0.0 && learned.mean_error.is_finite() && learned.worst_error >= learned.mean_error);
+    let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("t,swing_reference,swing_model,swing_tip_error") && header.ends_with("tip_error,reach"));
+    // Three cycles of 11.5 s at 20 ms steps.
+    assert!(csv.lines().count() > 1700, "{} rows", csv.lines().count());
+    for plot in ["joint_tip_errors.svg", "tip_error.svg"] {
+        assert!(std::fs::metadata(out.join(plot)).unwrap().len() > 1000, "{plot}");
+    }
+}

@@ -1,0 +1,133 @@
+//! `hexopt compare`: one recorded spool sequence replayed open loop through a model and through a
+//! reference model of the same machine (by default the dynamic hydraulics, the stand-in for a
+//! testbed), and how far the model's tip strays from the reference's (the proposal's Tests #3,
+//! Fig. 14–19).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use hexopt_core::output::write_text;
+use hexopt_core::scenario::Override;
+use hexopt_core::{HexoptError, Rollout, Scenario};
+
+use crate::plot::plot_comparison;
+
+/// Options of `hexopt compare`.
+#[derive(Debug, Clone)]
+pub struct CompareCommand {
+    /// The scenario (its machine; the actuator is replaced by `model` and `reference`).
+    pub scenario: PathBuf,
+    /// The spool sequence, as `hexopt simulate --commands` reads it.
+    pub commands: PathBuf,
+    /// The model's `[machine.actuator]` table, inline TOML; the scenario's own when `None`.
+    pub model: Option<String>,
+    /// The reference's `[machine.actuator]` table, inline TOML.
+    pub reference: String,
+    /// Output directory (default `results/<scenario name>/compare`).
+    pub out: Option<PathBuf>,
+    /// `--set` overrides of the scenario.
+    pub overrides: Vec<Override>,
+}
+
+/// What `hexopt compare` measured: the tip error against the tip's distance from the boom foot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// Mean tip error, m.
+    pub mean_error: f64,
+    /// Worst tip error, m.
+    pub worst_error: f64,
+    /// Mean tip error over the mean distance from the boom foot.
+    pub mean_relative: f64,
+    /// The worst over the samples of the tip error over that sample's distance from the boom foot.
+    pub worst_relative: f64,
+    /// The directory written.
+    pub dir: PathBuf,
+}
+
+/// Replays `command.commands` through both models and writes `comparison.csv`,
+/// `joint_tip_errors.svg` and `tip_error.svg`.
+pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
+    let file = std::path::absolute(&command.commands).map_err(|e| HexoptError::io(&command.commands, e))?;
+    let duration = last_time(&file)?;
+    let replay = |actuator: Option<&str>| -> Result<(Scenario, Rollout), HexoptError> {
+        let mut overrides = command.overrides.clone();
+        let parse = |s: &str| Override::parse(s).map_err(|e| HexoptError::Input(e.to_string()));
+        overrides.push(parse(&format!(
+            "machine.controller={{ type = \"replay\", commands = {} }}",
+            toml::Value::String(file.display().to_string())
+        ))?);
+        overrides.push(parse(&format!("task.horizon={duration:?}"))?);
+        if let Some(table) = actuator {
+            overrides.push(parse(&format!("machine.actuator={table}"))?);
+        }
+        let scenario = crate::load_scenario_with(&command.scenario, &overrides)?;
+        let mut evaluator = scenario.evaluator()?;
+        let rollout = evaluator
+            .rollout(None)
+            .map_err(|e| HexoptError::Input(format!("{}: the replay failed: {e}", command.scenario.display())))?
+            .clone();
+        Ok((scenario, rollout))
+    };
+    let (scenario, model) = replay(command.model.as_deref())?;
+    let (_, reference) = replay(Some(&command.reference))?;
+    let dir = match &command.out {
+        Some(d) => super::output_dir(Some(d), &scenario)?,
+        None => super::output_dir(Some(&Path::new("results").join(scenario.name()).join("compare")), &scenario)?,
+    };
+    let joints = scenario.joints();
+    let samples = model.len().min(reference.len());
+    let mut points = Vec::new();
+    let (mut total, mut reach) = (Vec::with_capacity(samples), Vec::with_capacity(samples));
+    let mut contributions: Vec<(String, Vec<f64>)> = joints.iter().map(|j| (j.name.clone(), Vec::new())).collect();
+    let mut csv = String::from("t");
+    for j in joints {
+        let _ = write!(csv, ",{0}_reference,{0}_model,{0}_tip_error", j.name);
+    }
+    csv.push_str(",tip_error,reach\n");
+    for k in 0..samples {
+        let (qm, qr) = (model.q_at(k), reference.q_at(k));
+        let (tip_m, tip_r) = (scenario.linkage.tip(qm), scenario.linkage.tip(qr));
+        scenario.linkage.link_points(qr, &mut points);
+        // The boom foot: the second joint's pivot, the third link point.
+        let foot = points.get(2).copied().unwrap_or(points[0]);
+        let _ = write!(csv, "{:.4}", reference.t[k]);
+        for (j, joint) in joints.iter().enumerate() {
+            // The joint's error mapped to the tip through the reference's Jacobian column.
+            let h = 1e-6;
+            let mut ahead = qr.to_vec();
+            ahead[j] += h;
+            let column = (scenario.linkage.tip(&ahead) - tip_r) / h;
+            let contribution = (column * (qm[j] - qr[j])).norm();
+            contributions[j].1.push(contribution);
+            let _ = write!(csv, ",{:.6},{:.6},{contribution:.6}", joint.to_display(qr[j]), joint.to_display(qm[j]));
+        }
+        let error = (tip_m - tip_r).norm();
+        let distance = (tip_r - foot).norm();
+        let _ = writeln!(csv, ",{error:.6},{distance:.6}");
+        total.push(error);
+        reach.push(distance);
+    }
+    write_text(&dir.join("comparison.csv"), &csv)?;
+    plot_comparison(&dir, &reference.t[..samples], &contributions, &total, &reach)?;
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let worst_relative = total.iter().zip(&reach).map(|(e, r)| e / r.max(1e-9)).fold(0.0, f64::max);
+    Ok(Comparison {
+        mean_error: mean(&total),
+        worst_error: total.iter().copied().fold(0.0, f64::max),
+        mean_relative: mean(&total) / mean(&reach).max(1e-9),
+        worst_relative,
+        dir,
+    })
+}
+
+/// The last `t` of a command file.
+fn last_time(file: &Path) -> Result<f64, HexoptError> {
+    let text = std::fs::read_to_string(file).map_err(|e| HexoptError::io(file, e))?;
+    text.lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .and_then(|l| l.split(',').next())
+        .and_then(|t| t.trim().parse::<f64>().ok())
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .ok_or_else(|| HexoptError::Input(format!("{}: its last row has no time t > 0", file.display())))
+}
