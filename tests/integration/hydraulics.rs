@@ -151,7 +151,7 @@ fn an_overrunning_bucket_speeds_up_as_its_inertia_allows_in_both_modes_alike() {
 
 #[test]
 fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_without_swing_overshoot() {
-    for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump"] {
+    for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump", "excavator_truck_loading"] {
         for mode in ["steady_state", "dynamic"] {
             let path = scenarios_dir().join(format!("{name}.toml"));
             let overrides: Vec<Override> = [
@@ -166,7 +166,11 @@ fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_wit
             let task = scenario.task.clone();
             let mut evaluator = scenario.evaluator().unwrap();
             let r = evaluator.rollout(None).unwrap().clone();
-            assert!(r.reached, "{name} {mode}: not settled");
+            // Settled at the goal: reached, or, where the straight motion runs through an
+            // obstacle of the task (the truck, in dynamic mode), at rest there all the same.
+            let last = r.len() - 1;
+            let at_rest = task.settle_ratio(r.q_at(last), &r.qd[last * r.joints..(last + 1) * r.joints]) <= 1.0;
+            assert!(r.reached || (r.collision.is_some() && at_rest), "{name} {mode}: not settled");
             // The swing never passes its goal by more than the goal tolerance.
             let direction = (task.goal[0] - task.start[0]).signum();
             let overshoot = (0..r.len()).map(|k| (r.q[k * r.joints] - task.goal[0]) * direction).fold(0.0, f64::max);

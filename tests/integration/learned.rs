@@ -96,8 +96,14 @@ fn logs_in_the_trajectory_columns_train_a_model_that_runs() {
 }
 
 #[test]
-fn the_learned_machine_runs_the_coupling_tasks_to_rest_near_the_analytic_times() {
-    for (name, analytic) in [("coupling_boom_bucket", 6.6), ("coupling_swing_stick", 9.1)] {
+fn the_learned_machine_brings_every_excavator_task_to_rest_near_the_analytic_time() {
+    // The steady-state analytic times of the direct commands under the joint servos.
+    for (name, analytic) in [
+        ("coupling_boom_bucket", 6.6),
+        ("coupling_swing_stick", 9.1),
+        ("excavator_swing_dump", 8.63),
+        ("excavator_truck_loading", 8.63),
+    ] {
         let path = scenarios_dir().join(format!("{name}.toml"));
         let learned = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap()]).unwrap();
         let e = learned.evaluator().unwrap().evaluate_direct();
