@@ -128,7 +128,10 @@ proptest::proptest! {
         let joint = Joint { name: "x".into(), kind: JointKind::Prismatic, min: -5.0, max: 5.0 };
         let mut machine =
             Machine::new(Arc::new(Slider(vec![joint])), Box::new(Spring { omega, zeta }), Box::new(PassThrough)).unwrap();
-        let task = Task { velocity_tolerance: vec![0.05], settle_time: hold, horizon: 30.0, ..task() };
+        // Long enough for the slowest of them to ring down below the velocity tolerance: the
+        // envelope ω·e^(−ζωt) falls to 0.05 after ln(ω/0.05)/(ζω) (37 s for ζ = 0.05, ω = 2).
+        let horizon = 10.0 + 2.0 * (omega / 0.05).ln() / (zeta * omega);
+        let task = Task { velocity_tolerance: vec![0.05], settle_time: hold, horizon, ..task() };
         let mut sim = Simulator::new(1, dt);
         let r = sim.run(&mut machine, &mut GoalProgram::new(&[1.0]), &task).unwrap();
         proptest::prop_assert!(r.reached);
