@@ -261,15 +261,8 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
         Command::Simulate { scenario, vector, direct, commands: recorded, out } => {
             let (scenario, direct) = match recorded {
                 Some(file) => {
-                    // The replay controller in place of the scenario's, with the file as given
-                    // on the command line (absolute, so it is not read relative to the scenario).
-                    let file = std::path::absolute(&file).map_err(|e| format!("--commands {}: {e}", file.display()))?;
-                    let controller = format!(
-                        "machine.controller={{ type = \"replay\", commands = {} }}",
-                        toml::Value::String(file.display().to_string())
-                    );
                     let mut all = overrides.to_vec();
-                    all.push(Override::parse(&controller).map_err(text)?);
+                    all.push(commands::replay_override(&file).map_err(|e| format!("--commands: {e}"))?);
                     (hexopt::load_scenario_with(&scenario, &all).map_err(text)?, true)
                 }
                 None => (load(&scenario)?, direct),

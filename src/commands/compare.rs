@@ -47,15 +47,11 @@ pub struct Comparison {
 /// Replays `command.commands` through both models and writes `comparison.csv`,
 /// `joint_tip_errors.svg` and `tip_error.svg`.
 pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
-    let file = std::path::absolute(&command.commands).map_err(|e| HexoptError::io(&command.commands, e))?;
-    let duration = last_time(&file)?;
+    let duration = last_time(&command.commands)?;
     let replay = |actuator: Option<&str>| -> Result<(Scenario, Rollout), HexoptError> {
         let mut overrides = command.overrides.clone();
         let parse = |s: &str| Override::parse(s).map_err(|e| HexoptError::Input(e.to_string()));
-        overrides.push(parse(&format!(
-            "machine.controller={{ type = \"replay\", commands = {} }}",
-            toml::Value::String(file.display().to_string())
-        ))?);
+        overrides.push(super::replay_override(&command.commands)?);
         overrides.push(parse(&format!("task.horizon={duration:?}"))?);
         if let Some(table) = actuator {
             overrides.push(parse(&format!("machine.actuator={table}"))?);
@@ -70,10 +66,8 @@ pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
     };
     let (scenario, model) = replay(command.model.as_deref())?;
     let (_, reference) = replay(Some(&command.reference))?;
-    let dir = match &command.out {
-        Some(d) => super::output_dir(Some(d), &scenario)?,
-        None => super::output_dir(Some(&Path::new("results").join(scenario.name()).join("compare")), &scenario)?,
-    };
+    let default = Path::new("results").join(scenario.name()).join("compare");
+    let dir = super::output_dir(Some(command.out.as_deref().unwrap_or(&default)), &scenario)?;
     let joints = scenario.joints();
     let samples = model.len().min(reference.len());
     let mut points = Vec::new();

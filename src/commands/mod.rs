@@ -28,6 +28,18 @@ use hexopt_core::{HexoptError, Scenario};
 
 /// `results/<scenario name>` unless `out` says otherwise; created if missing.
 /// The output directory, created and checked writable before any work is done.
+/// The `--set` override that drives the machine open loop with the spool sequence in `file` (the
+/// replay controller in place of the scenario's); the path is made absolute, so that it is not
+/// read relative to the scenario.
+pub fn replay_override(file: &Path) -> Result<hexopt_core::scenario::Override, HexoptError> {
+    let file = std::path::absolute(file).map_err(|e| HexoptError::io(file, e))?;
+    let text = format!(
+        "machine.controller={{ type = \"replay\", commands = {} }}",
+        toml::Value::String(file.display().to_string())
+    );
+    hexopt_core::scenario::Override::parse(&text).map_err(|e| HexoptError::Input(e.to_string()))
+}
+
 fn output_dir(out: Option<&Path>, scenario: &Scenario) -> Result<PathBuf, HexoptError> {
     let dir = out.map_or_else(|| Path::new("results").join(scenario.name()), Path::to_path_buf);
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;

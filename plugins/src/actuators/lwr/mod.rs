@@ -70,15 +70,16 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
                 speed_limit[kind.joint()] = table.joint_speed_limit;
                 response_time[kind.joint()] = table.response_time;
-                lookups.push(match self.lookup {
+                let lookup = match self.lookup {
                     Lookup::Grid => TableLookup::Grid(table.grid),
-                    Lookup::Regression => {
-                        let regression = table.regression();
-                        TableLookup::Regression(Box::new(regression))
-                    }
-                });
+                    Lookup::Regression => TableLookup::Regression(Box::new(table.regression())),
+                };
+                lookups.push((kind.joint(), lookup));
             }
-            let swing_velocity_limit = match &lookups[3] {
+            // In the order of the joints the tables move, so that a joint indexes its table.
+            lookups.sort_by_key(|(joint, _)| *joint);
+            let lookups: Vec<TableLookup> = lookups.into_iter().map(|(_, lookup)| lookup).collect();
+            let swing_velocity_limit = match &lookups[TableKind::Swing.joint()] {
                 TableLookup::Grid(g) => g.axes[4].start.abs().max(g.axes[4].node(g.axes[4].nodes - 1).abs()),
                 TableLookup::Regression(r) => r.inputs().fold(0.0_f64, |m, x| m.max(x[4].abs())),
             };
@@ -121,6 +122,7 @@ impl TableLookup {
 
 /// The learned model at run time.
 pub struct Lwr {
+    /// The tables, by the joint each moves.
     lookups: Vec<TableLookup>,
     joints: Vec<Joint>,
     /// Beyond this swing speed the tables know nothing: 1.5 times the fastest in training, rad/s.
@@ -194,7 +196,7 @@ impl ActuatorModel for Lwr {
         for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
             kind.inputs_of(&features, &mut x);
             let j = kind.joint();
-            let velocity = self.lookups[table_index(kind)].value(&x, 0).0;
+            let velocity = self.lookups[j].value(&x, 0).0;
             let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
             let tau = self.response_time[j];
             let share = if tau > 0.0 { 1.0 - (-input.dt / tau).exp() } else { 1.0 };
@@ -204,7 +206,7 @@ impl ActuatorModel for Lwr {
         // linearised backward Euler on the table's own slope there, so it settles on the speed
         // the flow allows instead of chattering about it.
         TableKind::Swing.inputs_of(&features, &mut x);
-        let (acceleration, slope) = self.lookups[3].value(&x, 4);
+        let (acceleration, slope) = self.lookups[TableKind::Swing.joint()].value(&x, 4);
         let dt = input.dt;
         let speed = state.qd[0];
         let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
@@ -237,9 +239,4 @@ impl ActuatorModel for Lwr {
         out.displacement.copy_from_slice(&self.length);
         Ok(())
     }
-}
-
-/// The position of table `kind` in `TableKind::ALL`.
-fn table_index(kind: TableKind) -> usize {
-    TableKind::ALL.iter().position(|k| *k == kind).unwrap_or(0)
 }
