@@ -53,6 +53,9 @@ fn an_unknown_plugin_type_lists_the_registered_names() {
     );
     let e = error_for("type = \"joint_knots\"", "type = \"joint_knot\"");
     assert_mentions(&e, &["at `search.type`", "`joint_knots`"]);
+    // A choice among names inside a plugin's table names its own key.
+    let e = error_for("polish = true", "polish = true\nmoves = \"lokal\"");
+    assert_mentions(&e, &["at `optimizer.inner.moves`", "unknown variant `lokal`", "`uniform`", "`local`"]);
 }
 
 #[test]

@@ -55,7 +55,11 @@ fn locate(root: &toml::Table, path: &str, message: &str) -> Option<String> {
     let found = if message.starts_with("unknown field") {
         quoted.and_then(|field| find(table, &|k, _| k == field))
     } else if message.starts_with("unknown variant") {
-        quoted.and_then(|name| find(table, &|k, v| k == "type" && v.as_str() == Some(name)))
+        // A plugin's `type`, or else any choice-of-names value (`moves = "lokal"`).
+        quoted.and_then(|name| {
+            find(table, &|k, v| k == "type" && v.as_str() == Some(name))
+                .or_else(|| find(table, &|_, v| v.as_str() == Some(name)))
+        })
     } else if let Some(rest) =
         message.strip_prefix("invalid type: ").or_else(|| message.strip_prefix("invalid value: "))
     {
