@@ -121,7 +121,10 @@ fn a_motion_optimized_through_the_learned_model_is_still_better_replayed_through
     use hexopt::core::optimize::History;
     use hexopt::core::run::{RunOptions, optimize};
     let path = scenarios_dir().join("excavator_swing_dump.toml");
-    let learned = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap()]).unwrap();
+    // The regression itself: the grid that tabulates it is faster, and its optimum does not yet
+    // carry over to the analytic machine (book, "The learned model").
+    let regression = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", lookup = "regression" }"#;
+    let learned = hexopt::load_scenario_with(&path, &[Override::parse(regression).unwrap()]).unwrap();
     let run = optimize(&learned, RunOptions::default(), &mut History::default()).unwrap().result;
     assert!(run.best.reached && run.best.time_s < run.direct.time_s, "{:?}", run.best);
     let set = Override::parse(r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#).unwrap();

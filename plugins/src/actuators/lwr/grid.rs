@@ -13,32 +13,71 @@ pub struct Grid {
     pub values: Vec<f32>,
 }
 
-/// One axis of a grid.
+/// One axis of a grid: nodes evenly spaced in the axis's coordinate `u` (see [`Warp`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
-    /// The first node.
+    /// The first node, in `u`.
     pub start: f64,
-    /// The distance between nodes.
+    /// The distance between nodes, in `u`.
     pub step: f64,
     /// The number of nodes (at least 2).
     pub nodes: usize,
+    /// How the input maps to `u`.
+    #[serde(default)]
+    pub warp: Warp,
+}
+
+/// How an input maps to the coordinate its axis spaces evenly.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Warp {
+    /// `u = x`: even spacing.
+    #[default]
+    Linear,
+    /// `u = sign(x)·√|x|`: nodes crowd towards 0, for an input whose output steps at 0 (the
+    /// swing's torque changes sign with its speed when the motor brakes), with a node at 0 when
+    /// the axis is symmetric about it with an odd number of nodes.
+    SquareRoot,
+}
+
+impl Warp {
+    fn forward(self, x: f64) -> f64 {
+        match self {
+            Warp::Linear => x,
+            Warp::SquareRoot => x.signum() * x.abs().sqrt(),
+        }
+    }
+
+    fn inverse(self, u: f64) -> f64 {
+        match self {
+            Warp::Linear => u,
+            Warp::SquareRoot => u.signum() * u * u,
+        }
+    }
 }
 
 impl Axis {
-    /// `nodes` nodes from `lo` to `hi`.
+    /// `nodes` nodes from `lo` to `hi`, evenly spaced.
     pub fn spanning(lo: f64, hi: f64, nodes: usize) -> Axis {
+        Axis::warped(lo, hi, nodes, Warp::Linear)
+    }
+
+    /// `nodes` nodes from `lo` to `hi`, evenly spaced in `warp`'s coordinate.
+    pub fn warped(lo: f64, hi: f64, nodes: usize, warp: Warp) -> Axis {
         let nodes = nodes.max(2);
-        Axis { start: lo, step: (hi - lo) / (nodes - 1) as f64, nodes }
+        let (a, b) = (warp.forward(lo), warp.forward(hi));
+        Axis { start: a, step: (b - a) / (nodes - 1) as f64, nodes, warp }
     }
 
     /// The value of node `i`.
     pub fn node(&self, i: usize) -> f64 {
-        self.start + self.step * i as f64
+        self.warp.inverse(self.start + self.step * i as f64)
     }
 
-    /// The cell holding `x` (clamped into the grid) and the fraction of the way through it.
+    /// The cell holding `x` (clamped into the grid) and the fraction of the way through it,
+    /// in `u`.
     fn locate(&self, x: f64) -> (usize, f64) {
-        let u = ((x - self.start) / self.step).clamp(0.0, (self.nodes - 1) as f64);
+        let u = ((self.warp.forward(x) - self.start) / self.step).clamp(0.0, (self.nodes - 1) as f64);
         let cell = (u.floor() as usize).min(self.nodes - 2);
         (cell, u - cell as f64)
     }
@@ -62,7 +101,8 @@ impl Grid {
     }
 
     /// The interpolated value at `x` (clamped into the grid), and its slope along axis
-    /// `slope_axis` (0 when `x` lies outside the grid along it).
+    /// `slope_axis` across the cell holding `x` (0 when `x` lies outside the grid along it).
+    /// The interpolation is linear in each axis's coordinate `u`.
     ///
     /// The cell's 2^d corner values are gathered, then halved one axis at a time by linear
     /// interpolation, the slope's axis last: its two remaining values give the value and the
@@ -81,11 +121,14 @@ impl Grid {
             stride[d] = step;
             step *= self.axes[d].nodes;
         }
-        let (mut base, mut fraction) = (0usize, [0.0; 8]);
+        let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; 8], 0);
         for d in 0..dims {
             let (cell, f) = self.axes[d].locate(x[d]);
             base += cell * stride[d];
             fraction[d] = f;
+            if d == slope_axis {
+                slope_cell = cell;
+            }
         }
         // Corner bit i stands for axis order[i]: the first axis reduced is bit 0.
         let mut corners = [0.0f64; 32];
@@ -105,7 +148,8 @@ impl Grid {
         let axis = &self.axes[slope_axis];
         let value = v0 + fraction[slope_axis] * (v1 - v0);
         let inside = x.get(slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
-        (value, if inside { (v1 - v0) / axis.step } else { 0.0 })
+        let width = axis.node(slope_cell + 1) - axis.node(slope_cell);
+        (value, if inside { (v1 - v0) / width } else { 0.0 })
     }
 }
 
@@ -125,6 +169,24 @@ mod tests {
             let (v, slope) = grid.interpolate(&x, 1);
             prop_assert!((v - f(&x)).abs() < 1e-5 * (1.0 + f(&x).abs()), "{} vs {}", v, f(&x));
             prop_assert!((slope - c[1] * x[2]).abs() < 1e-5 * (1.0 + slope.abs()));
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn a_square_root_axis_hits_its_nodes_and_crowds_them_towards_zero(
+            half in 0.1f64..3.0, pairs in 2usize..12, v in proptest::collection::vec(-1.0f64..1.0, 25)
+        ) {
+            let nodes = 2 * pairs + 1;
+            let axis = Axis::warped(-half, half, nodes, Warp::SquareRoot);
+            prop_assert!(axis.node(pairs).abs() < 1e-12 * half, "a node at 0");
+            let widths: Vec<f64> = (0..nodes - 1).map(|i| axis.node(i + 1) - axis.node(i)).collect();
+            prop_assert!(widths[pairs] < widths[nodes - 2], "finer at 0 than at the end");
+            let grid = Grid { axes: vec![axis.clone()], values: v[..nodes].iter().map(|x| *x as f32).collect() };
+            for i in 0..nodes {
+                let (value, _) = grid.interpolate(&[axis.node(i)], 0);
+                prop_assert!((value - f64::from(grid.values[i])).abs() < 1e-5);
+            }
         }
     }
 

@@ -19,7 +19,7 @@ use hexopt_core::traits::{
 use hexopt_core::{Joint, MachineState};
 use serde::{Deserialize, Serialize};
 
-pub use grid::{Axis, Grid};
+pub use grid::{Axis, Grid, Warp};
 pub use regression::{Parameters, Regression};
 pub use table::{Channel, FORMAT, Features, Provenance, Samples, Table, TableKind, VERSION};
 pub use training::{MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples};

@@ -12,6 +12,9 @@ use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
+/// The least 1 − hᵢᵢ for which the closed-form leave-one-out residual is used.
+const SELF_FIT: f64 = 1e-3;
+
 /// The most inputs a table has (the swing table's five); smaller tables pad with zeros.
 pub const MAX_INPUTS: usize = 5;
 const COLUMNS: usize = MAX_INPUTS + 1;
@@ -69,15 +72,18 @@ impl Regression {
     /// The prediction at `x`.
     pub fn predict(&self, x: &[f64]) -> f64 {
         let query: [f64; MAX_INPUTS] = std::array::from_fn(|i| if i < self.dims { x[i] } else { 0.0 });
-        self.fit(&scale(&query, &self.parameters.scales)).0
+        self.fit(&scale(&query, &self.parameters.scales), None).0
     }
 
-    /// The local fit at the scaled point `z`: its intercept (the prediction) and the hat
-    /// matrix's diagonal element of a training point at `z` itself, weight 1.
-    fn fit(&self, z: &[f64; MAX_INPUTS]) -> (f64, f64) {
+    /// The local fit at the scaled point `z`, without training point `without` if given: its
+    /// intercept (the prediction) and the hat matrix's diagonal element of a training point at
+    /// `z` itself, weight 1.
+    fn fit(&self, z: &[f64; MAX_INPUTS], without: Option<usize>) -> (f64, f64) {
         let p = &self.parameters;
-        let k = NonZero::new(p.neighbours.clamp(1, self.len().max(1))).unwrap_or(NonZero::<usize>::MIN);
-        let neighbours = self.tree.nearest_n::<SquaredEuclidean>(z, k);
+        let wanted = p.neighbours + usize::from(without.is_some());
+        let k = NonZero::new(wanted.clamp(1, self.len().max(1))).unwrap_or(NonZero::<usize>::MIN);
+        let mut neighbours = self.tree.nearest_n::<SquaredEuclidean>(z, k);
+        neighbours.retain(|n| Some(n.item as usize) != without);
         let mut a = SMatrix::<f64, COLUMNS, COLUMNS>::zeros();
         let mut b = SVector::<f64, COLUMNS>::zeros();
         let columns = self.dims + 1;
@@ -122,14 +128,19 @@ impl Regression {
     }
 
     /// The leave-one-out residual of each training point in `sample` (indices): its residual
-    /// from the fit at its own inputs, divided by 1 − hᵢᵢ.
+    /// from the fit at its own inputs, divided by 1 − hᵢᵢ. Where the point all but makes its own
+    /// fit (1 − hᵢᵢ below [`SELF_FIT`]: a kernel too narrow to reach its neighbours), that
+    /// quotient is 0/0 in floating point, and the fit is made again without the point.
     pub fn leave_one_out(&self, sample: &[usize]) -> Vec<f64> {
         sample
             .iter()
             .map(|&i| {
-                let (prediction, hat) = self.fit(&self.scaled[i]);
-                let leverage = (1.0 - hat).max(1e-6);
-                (self.outputs[i] - prediction) / leverage
+                let (prediction, hat) = self.fit(&self.scaled[i], None);
+                if 1.0 - hat >= SELF_FIT {
+                    (self.outputs[i] - prediction) / (1.0 - hat)
+                } else {
+                    self.outputs[i] - self.fit(&self.scaled[i], Some(i)).0
+                }
             })
             .collect()
     }

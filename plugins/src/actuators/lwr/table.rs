@@ -14,7 +14,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::grid::Grid;
+use super::grid::{Grid, Warp};
 use super::regression::{Parameters, Regression};
 
 /// The file format's name, first in every table file.
@@ -111,6 +111,12 @@ impl TableKind {
         };
     }
 
+    /// How the grid spaces input `input`: the swing velocity's nodes crowd towards 0, where a
+    /// braking motor's torque changes sign.
+    pub fn grid_warp(self, input: usize) -> Warp {
+        if self == TableKind::Swing && input == 4 { Warp::SquareRoot } else { Warp::Linear }
+    }
+
     /// Grid nodes along each input: spools every millimetre over the swing and boom tables'
     /// ranges (every 2 mm for the stick spool in the five-input swing table), fewer along the
     /// smooth load and inertia axes.
@@ -119,7 +125,7 @@ impl TableKind {
         match (self, input) {
             (TableKind::Swing, 1) => per_mm(2.0).clamp(2, 40),
             (_, 0 | 1) => per_mm(1.0).clamp(2, 40),
-            (TableKind::Swing, 4) => 13,
+            (TableKind::Swing, 4) => 25,
             (TableKind::Swing, _) => 7,
             _ => 17,
         }

@@ -6,7 +6,7 @@ use hexopt_core::MachineState;
 use hexopt_core::traits::{ActuatorModel, ActuatorOutput, ActuatorStep, LinkageModel};
 use rand::RngExt;
 
-use super::grid::{Axis, Grid};
+use super::grid::{Axis, Grid, Warp};
 use super::regression::{Regression, choose_parameters, rms};
 use super::table::{Channel, Features, Provenance, Samples, Table, TableKind, VERSION};
 
@@ -152,9 +152,15 @@ pub fn teacher_samples(
     for (pair, samples) in [[1, 3], [0, 2]].into_iter().zip(&mut by_pair) {
         for a in -millimetres..=millimetres {
             for (b, _) in (-millimetres..=millimetres).flat_map(|b| (0..plan.motions).map(move |m| (b, m))) {
+                // Each motion's spools somewhere in their millimetre cell, not on its centre:
+                // samples on a lattice would share their spools with the motions from other
+                // poses, and leave-one-out cross-validation would never see a spool it was not
+                // fitted to (and reward a kernel too narrow to reach the next millimetre).
                 let mut spool = [0.0; 4];
-                spool[pair[0]] = a as f64 / 1000.0;
-                spool[pair[1]] = b as f64 / 1000.0;
+                for (joint, mm) in [(pair[0], a), (pair[1], b)] {
+                    let within = mm as f64 + rng.random::<f64>() - 0.5;
+                    spool[joint] = (within / 1000.0).clamp(-plan.stroke, plan.stroke);
+                }
                 let pose: Vec<f64> = joints
                     .iter()
                     .map(|j| {
@@ -268,7 +274,14 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
         .map(|d| {
             let r = if d < 2 { range(d) } else { percentiles(&inputs, d, [0.01, 0.99]) };
             let hi = if r[1] > r[0] { r[1] } else { r[0] + 1.0 };
-            Axis::spanning(r[0], hi, kind.grid_nodes(r, d))
+            match kind.grid_warp(d) {
+                // Symmetric about 0 with an odd node count, so that 0 is a node.
+                Warp::SquareRoot => {
+                    let half = r[0].abs().max(hi.abs());
+                    Axis::warped(-half, half, kind.grid_nodes(r, d) | 1, Warp::SquareRoot)
+                }
+                Warp::Linear => Axis::spanning(r[0], hi, kind.grid_nodes(r, d)),
+            }
         })
         .collect();
     let grid = Grid::tabulate(axes, |x| regression.predict(x));
