@@ -255,6 +255,20 @@ mod tests {
     }
 
     #[test]
+    fn a_kernel_too_narrow_to_reach_any_neighbour_is_not_scored_as_perfect() {
+        // Distinct points of a smooth function: a kernel that sees only the point itself would
+        // make the closed form 0/0; leaving the point out must cost what the nearest neighbour
+        // gets wrong.
+        let inputs: Vec<Vec<f64>> = (0..100).map(|k| vec![f64::from(k) / 99.0]).collect();
+        let outputs: Vec<f64> = inputs.iter().map(|p| (6.0 * p[0]).sin()).collect();
+        let narrow = Parameters { bandwidth: 1e-6, ..parameters(1) };
+        let loo = Regression::new(&inputs, &outputs, narrow).leave_one_out_rms(&(1..99).collect::<Vec<_>>());
+        assert!(loo > 0.02, "leave-one-out RMS {loo} with a kernel that reaches no neighbour");
+        let (p, _) = choose_parameters(&inputs, &outputs, 30, 1);
+        assert!(p.bandwidth > 1e-3, "cross-validation chose width {}", p.bandwidth);
+    }
+
+    #[test]
     fn cross_validation_prefers_a_narrow_kernel_for_a_kinked_function_and_ignores_a_useless_input() {
         // y = |x0 − 0.5| with a second input that does not matter.
         let inputs: Vec<Vec<f64>> =
