@@ -194,6 +194,41 @@ enum Study {
         /// directory; the knot counts it finished are kept.
         #[arg(long)]
         resume: bool,
+        /// Run only shard I of N (knot counts I, I + N, …): writes `knot_study.shard-I-of-N.json`,
+        /// which `hexopt study merge` combines with the other shards'.
+        #[arg(long, value_name = "I/N", value_parser = commands::Shard::parse)]
+        shard: Option<commands::Shard>,
+    },
+    /// Optimize for each value of one scenario key (a design parameter): the optimal cycle time
+    /// and engine energy against it (CSV, JSON and two SVG plots).
+    Design {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// The scenario key to vary, as `--set` takes it (`machine.actuator.power.engine_power`).
+        #[arg(long)]
+        param: String,
+        /// Its values, comma-separated TOML values (`90e3,125e3,160e3`).
+        #[arg(long)]
+        values: String,
+        /// Seed of every optimization.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Evaluation budget of every optimization.
+        #[arg(long)]
+        budget: Option<usize>,
+        /// Output directory [default: results/<scenario name>/design_study].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Run only shard I of N (values I, I + N, …): writes `design_study.shard-I-of-N.json`,
+        /// which `hexopt study merge` combines with the other shards'.
+        #[arg(long, value_name = "I/N", value_parser = commands::Shard::parse)]
+        shard: Option<commands::Shard>,
+    },
+    /// Combine the shard files of the studies in a directory into the files an unsharded study
+    /// writes.
+    Merge {
+        /// The study's output directory, holding every shard's file.
+        dir: PathBuf,
     },
 }
 
@@ -359,8 +394,47 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 return Err(format!("{failed} of {} scenario files are invalid", scenarios.len()));
             }
         }
-        Command::Study { study: Study::Knots { scenario, from, to, seed, budget, out, resume } } => {
-            let study = KnotStudy { scenario, overrides: overrides.to_vec(), from, to, seed, budget, out, resume };
+        Command::Study { study: Study::Design { scenario, param, values, seed, budget, out, shard } } => {
+            let values = commands::parse_values(&values).map_err(text)?;
+            let study = commands::DesignStudy {
+                scenario,
+                overrides: overrides.to_vec(),
+                param,
+                values,
+                seed,
+                budget,
+                out,
+                shard,
+            };
+            let (_, dir) = commands::design_study(&study, |r| {
+                eprintln!(
+                    "{} = {}: best {:.4} ({}), {} evaluations",
+                    study.param,
+                    r.value,
+                    r.cost,
+                    if r.reached { format!("{:.3} s", r.time_s) } else { "not reached".into() },
+                    r.evaluations
+                );
+            })
+            .map_err(text)?;
+            match shard {
+                Some(s) => println!(
+                    "shard {}/{} in {}; `hexopt study merge {}` once every shard is done",
+                    s.index,
+                    s.count,
+                    dir.display(),
+                    dir.display()
+                ),
+                None => println!("study in {}", dir.display()),
+            }
+        }
+        Command::Study { study: Study::Merge { dir } } => {
+            let merged = commands::merge_studies(&dir).map_err(text)?;
+            println!("merged {} in {}", merged.join(", "), dir.display());
+        }
+        Command::Study { study: Study::Knots { scenario, from, to, seed, budget, out, resume, shard } } => {
+            let study =
+                KnotStudy { scenario, overrides: overrides.to_vec(), from, to, seed, budget, out, resume, shard };
             let (_, law, dir) = commands::knot_study(&study, |r| {
                 eprintln!(
                     "knots {:>3}: best {:.4} ({}), {} evaluations in {:.2} s",

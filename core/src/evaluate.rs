@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SimulationError;
 use crate::model::{Collision, Task};
-use crate::simulate::{GoalProgram, Machine, Rollout, Simulator};
+use crate::simulate::{Machine, Rollout, Simulator, direct_program, operator_program};
 use crate::traits::{CommandProgram, CostContext, CostTerm, SearchSpace};
 
 /// One cost term as the cost function holds it: its name, its weight λ and the term.
@@ -71,6 +71,36 @@ pub struct Evaluation {
     pub failure: Option<String>,
     /// The first contact with an obstacle of the task, when a link entered one.
     pub collision: Option<Collision>,
+    /// What the machine spent, where its actuator model reports it: `engine_energy_kJ` (the
+    /// engine's power integrated up to the goal), `fuel_g` (at [`SPECIFIC_FUEL_CONSUMPTION`])
+    /// and the peak of each pressure channel (`peak_<channel>`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub machine: BTreeMap<String, f64>,
+}
+
+/// The diesel engine's specific fuel consumption the reports convert engine energy at, g/kWh (a
+/// typical figure for a modern excavator engine near its rated point).
+pub const SPECIFIC_FUEL_CONSUMPTION: f64 = 220.0;
+
+/// The machine figures of `rollout` (see [`Evaluation::machine`]), up to the time to goal.
+fn machine_figures(rollout: &Rollout) -> BTreeMap<String, f64> {
+    let mut figures = BTreeMap::new();
+    let end = rollout.time_to_goal.unwrap_or(f64::INFINITY);
+    let within = |k: usize| rollout.t[k] <= end;
+    if rollout.channels.power && rollout.power.len() == rollout.len() {
+        let joules: f64 = (1..rollout.len())
+            .filter(|&k| within(k))
+            .map(|k| 0.5 * (rollout.power[k] + rollout.power[k - 1]) * (rollout.t[k] - rollout.t[k - 1]))
+            .sum();
+        figures.insert("engine_energy_kJ".to_string(), joules / 1e3);
+        figures.insert("fuel_g".to_string(), joules / 3.6e6 * SPECIFIC_FUEL_CONSUMPTION);
+    }
+    let width = rollout.extra_names.len();
+    for (c, name) in rollout.extra_names.iter().enumerate().filter(|(_, n)| n.contains("pressure")) {
+        let peak = (0..rollout.len()).filter(|&k| within(k)).map(|k| rollout.extras[k * width + c]).fold(0.0, f64::max);
+        figures.insert(format!("peak_{name}"), peak);
+    }
+    figures
 }
 
 /// Evaluates search vectors of one scenario, reusing its buffers.
@@ -133,9 +163,17 @@ impl Evaluator {
 
     /// The full record of commanding the goal at once (no knots): the baseline.
     pub fn evaluate_direct(&mut self) -> Evaluation {
-        let mut program = GoalProgram::new(&self.task.goal);
-        let outcome = self.simulator.run(&mut self.machine, &mut program, &self.task).map(|_| ());
+        let mut program = direct_program(&self.task);
+        let outcome = self.simulator.run(&mut self.machine, program.as_mut(), &self.task).map(|_| ());
         self.record(Vec::new(), outcome)
+    }
+
+    /// The full record of the task's operator strategy, with its rollout (tip path included),
+    /// or `None` when the task has none.
+    pub fn evaluate_operator_with_rollout(&mut self) -> Option<(Evaluation, Result<Rollout, String>)> {
+        let mut program = operator_program(&self.task)?;
+        let outcome = self.simulator.run(&mut self.machine, program.as_mut(), &self.task).map(|_| ());
+        Some(self.finish(Vec::new(), outcome))
     }
 
     /// The full record of search vector `v`, or of the direct command for `None`, with its
@@ -144,9 +182,18 @@ impl Evaluator {
         let outcome = if let Some(v) = v {
             self.simulate(v)
         } else {
-            let mut program = GoalProgram::new(&self.task.goal);
-            self.simulator.run(&mut self.machine, &mut program, &self.task).map(|_| ())
+            let mut program = direct_program(&self.task);
+            self.simulator.run(&mut self.machine, program.as_mut(), &self.task).map(|_| ())
         };
+        self.finish(v.map(<[f64]>::to_vec).unwrap_or_default(), outcome)
+    }
+
+    /// The record of the rollout just simulated, with the rollout (tip path included).
+    fn finish(
+        &mut self,
+        vector: Vec<f64>,
+        outcome: Result<(), SimulationError>,
+    ) -> (Evaluation, Result<Rollout, String>) {
         let rollout = match &outcome {
             Ok(()) => {
                 self.simulator.compute_tip_path(&self.machine);
@@ -154,7 +201,7 @@ impl Evaluator {
             }
             Err(e) => Err(e.to_string()),
         };
-        (self.record(v.map(<[f64]>::to_vec).unwrap_or_default(), outcome), rollout)
+        (self.record(vector, outcome), rollout)
     }
 
     /// Simulates `v` and returns its rollout, tip path included.
@@ -162,8 +209,8 @@ impl Evaluator {
         if let Some(v) = v {
             self.simulate(v)?;
         } else {
-            let mut program = GoalProgram::new(&self.task.goal);
-            self.simulator.run(&mut self.machine, &mut program, &self.task)?;
+            let mut program = direct_program(&self.task);
+            self.simulator.run(&mut self.machine, program.as_mut(), &self.task)?;
         }
         self.simulator.compute_tip_path(&self.machine);
         Ok(self.simulator.rollout())
@@ -193,6 +240,7 @@ impl Evaluator {
                     terms: self.costs.terms(rollout, &ctx),
                     failure: None,
                     collision: rollout.collision.clone(),
+                    machine: machine_figures(rollout),
                 }
             }
             Err(e) => {
@@ -206,6 +254,7 @@ impl Evaluator {
                     terms: BTreeMap::new(),
                     failure: Some(reason),
                     collision: None,
+                    machine: BTreeMap::new(),
                 }
             }
         }

@@ -2,10 +2,12 @@
 
 mod bound;
 mod compare;
+mod design_study;
 mod dynamics;
 mod eval;
 mod plugins;
 mod run;
+mod shard;
 mod simulate;
 mod study;
 mod train;
@@ -13,12 +15,18 @@ mod validate;
 
 pub use bound::bound;
 pub use compare::{CompareCommand, Comparison, compare};
+pub use design_study::{
+    DESIGN_STUDY, DesignRow, DesignSettings, DesignStudy, design_study, parse_values, write_design_outputs,
+};
 pub use dynamics::{DynamicsReport, dynamics, parse_joint_values};
 pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};
 pub use run::{CHECKPOINT, GRACEFUL, INTERRUPT, OUTPUT_FILES, RunCommand, run};
+pub use shard::{Shard, ShardFile, gather, shard_files, write_shard};
 pub use simulate::{SimulateCommand, simulate};
-pub use study::{KnotStudy, PowerLaw, STUDY_CHECKPOINT, StudyRow, knot_study};
+pub use study::{
+    KNOT_STUDY, KnotStudy, PowerLaw, STUDY_CHECKPOINT, StudyRow, knot_study, merge_studies, write_knot_outputs,
+};
 pub use train::{TrainCommand, read_log, train};
 pub use validate::validate;
 

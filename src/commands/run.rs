@@ -124,9 +124,16 @@ fn write_outputs(
     let label = |name: &str, e: &hexopt_core::Evaluation| {
         if e.reached { format!("{name} ({:.2} s)", e.time_s) } else { format!("{name} (not reached)") }
     };
-    let labels =
-        [label("optimized", &result.best), label("initial", &result.initial), label("goal at once", &result.direct)];
-    let styles = [Style::Solid, Style::Dashed, Style::Dashed];
+    let mut labels = vec![
+        label("optimized", &result.best),
+        label("initial", &result.initial),
+        label("goal at once", &result.direct),
+    ];
+    let mut styles = vec![Style::Solid, Style::Dashed, Style::Dashed];
+    if let Some(operator) = &result.operator {
+        labels.push(label("operator", operator));
+        styles.push(Style::Dashed);
+    }
     let motions: Vec<Motion<'_>> = simulated
         .iter()
         .zip(labels)
@@ -153,12 +160,31 @@ fn print_summary(result: &RunResult, dir: &Path) {
     };
     println!("{}: {} with seed {}", result.scenario, result.optimizer, result.seed);
     line("goal at once", &result.direct);
+    if let Some(operator) = &result.operator {
+        line("operator", operator);
+    }
     line("initial", &result.initial);
     line("best", &result.best);
-    if result.direct.reached && result.best.reached {
-        let gain = 100.0 * (1.0 - result.best.time_s / result.direct.time_s);
-        let (amount, word) = if gain >= 0.0 { (gain, "sooner") } else { (-gain, "later") };
-        println!("  best reaches the goal {amount:.1}% {word} than commanding it at once");
+    let against = |name: &str, other: &hexopt_core::Evaluation| {
+        if other.reached && result.best.reached {
+            let gain = 100.0 * (1.0 - result.best.time_s / other.time_s);
+            let (amount, word) = if gain >= 0.0 { (gain, "sooner") } else { (-gain, "later") };
+            println!("  best reaches the goal {amount:.1}% {word} than {name}");
+        }
+    };
+    against("commanding it at once", &result.direct);
+    if let Some(operator) = &result.operator {
+        against("the operator", operator);
+    }
+    let energy = |e: &hexopt_core::Evaluation| e.machine.get("engine_energy_kJ").copied();
+    if let (Some(best), Some(direct)) = (energy(&result.best), energy(&result.direct)) {
+        let operator =
+            result.operator.as_ref().and_then(energy).map(|e| format!(", operator {e:.0} kJ")).unwrap_or_default();
+        println!(
+            "  engine energy: best {best:.0} kJ ({:.0} g of fuel at {} g/kWh), goal at once {direct:.0} kJ{operator}",
+            best / 3600.0 * hexopt_core::evaluate::SPECIFIC_FUEL_CONSUMPTION,
+            hexopt_core::evaluate::SPECIFIC_FUEL_CONSUMPTION
+        );
     }
     if let Some(limit) = &result.time_optimal {
         println!(

@@ -14,6 +14,8 @@ use hexopt_core::traits::Termination;
 use hexopt_core::{HexoptError, Scenario};
 use serde::{Deserialize, Serialize};
 
+use super::shard::{Shard, gather, shard_files, write_shard};
+use super::{DESIGN_STUDY, DesignRow, DesignSettings, write_design_outputs};
 use crate::plot::plot_knot_study;
 
 /// Options of `hexopt study knots`.
@@ -35,7 +37,12 @@ pub struct KnotStudy {
     pub out: Option<PathBuf>,
     /// Continue an interrupted study in the output directory from its checkpoint.
     pub resume: bool,
+    /// Run only this shard of the knot counts.
+    pub shard: Option<Shard>,
 }
+
+/// The study's kind, as its files name it.
+pub const KNOT_STUDY: &str = "knot_study";
 
 /// The study's checkpoint in its directory: its settings and the rows finished so far.
 pub const STUDY_CHECKPOINT: &str = "study_checkpoint.json";
@@ -149,7 +156,10 @@ pub fn knot_study(
     let dir = study.out.clone().unwrap_or_else(|| Path::new("results").join(base.name()).join("knot_study"));
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
     super::GRACEFUL.store(true, Ordering::Relaxed);
-    let checkpoint = dir.join(STUDY_CHECKPOINT);
+    let checkpoint = dir.join(match study.shard {
+        Some(s) => format!("{}.{STUDY_CHECKPOINT}", s.file_name(KNOT_STUDY).trim_end_matches(".json")),
+        None => STUDY_CHECKPOINT.to_string(),
+    });
     let mut rows = if study.resume {
         let text = std::fs::read_to_string(&checkpoint).map_err(|e| HexoptError::io(&checkpoint, e))?;
         let saved: StudyCheckpoint = serde_json::from_str(&text)
@@ -167,7 +177,8 @@ pub fn knot_study(
     };
     let mut interrupted = false;
     let done: Vec<usize> = rows.iter().map(|r| r.knots).collect();
-    for knots in (study.from..=study.to).filter(|k| !done.contains(k)) {
+    let mine = |k: &usize| study.shard.is_none_or(|s| s.takes(k - study.from));
+    for knots in (study.from..=study.to).filter(|k| mine(k) && !done.contains(k)) {
         let mut overrides = study.overrides.clone();
         overrides.push(Override {
             key: format!("search.{key}"),
@@ -199,12 +210,39 @@ pub fn knot_study(
         let saved = StudyCheckpoint { settings: study.settings(), rows: rows.clone() };
         write_text(&checkpoint, &serde_json::to_string(&saved).unwrap_or_default())?;
     }
+    if let Some(shard) = study.shard {
+        if !interrupted {
+            let named = serde_json::json!({ "scenario": base.name(), "settings": study.settings() }).to_string();
+            let indexed = rows.iter().map(|r| (r.knots - study.from, r.clone())).collect();
+            write_shard(&dir, KNOT_STUDY, &named, shard, indexed)?;
+            if checkpoint.exists() {
+                std::fs::remove_file(&checkpoint).map_err(|e| HexoptError::io(&checkpoint, e))?;
+            }
+        }
+        return Ok((rows, None, dir));
+    }
+    let law = write_knot_outputs(base.name(), &rows, interrupted, &dir)?;
+    // Complete: the checkpoint is kept only for an interrupted study, to resume it.
+    if !interrupted && checkpoint.exists() {
+        std::fs::remove_file(&checkpoint).map_err(|e| HexoptError::io(&checkpoint, e))?;
+    }
+    Ok((rows, law, dir))
+}
+
+/// Writes `knot_study.csv`, `knot_study.json`, `optimum_vs_knots.svg` and `time_vs_knots.svg` of
+/// `rows` into `dir`; returns the computation time's fitted power law.
+pub fn write_knot_outputs(
+    scenario: &str,
+    rows: &[StudyRow],
+    interrupted: bool,
+    dir: &Path,
+) -> Result<Option<PowerLaw>, HexoptError> {
     let law = PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.wall_s)).collect::<Vec<_>>());
     // Evaluations are the machine-independent measure of the same growth.
     let evaluations_law =
         PowerLaw::fit(&rows.iter().map(|r| (r.knots as f64, r.evaluations as f64)).collect::<Vec<_>>());
     let mut csv = String::from("knots,dimension,cost,time_s,reached,evaluations,wall_s,termination\n");
-    for r in &rows {
+    for r in rows {
         let _ = writeln!(
             csv,
             "{},{},{},{},{},{},{:.4},{}",
@@ -213,19 +251,52 @@ pub fn knot_study(
     }
     write_text(&dir.join("knot_study.csv"), &csv)?;
     let json = serde_json::json!({
-        "scenario": base.name(),
+        "scenario": scenario,
         "rows": rows,
         "time_power_law": law,
         "evaluations_power_law": evaluations_law,
         "interrupted": interrupted,
     });
     write_text(&dir.join("knot_study.json"), &serde_json::to_string_pretty(&json).unwrap_or_default())?;
-    plot_knot_study(&rows, law, &dir)?;
-    // Complete: the checkpoint is kept only for an interrupted study, to resume it.
-    if !interrupted && checkpoint.exists() {
-        std::fs::remove_file(&checkpoint).map_err(|e| HexoptError::io(&checkpoint, e))?;
+    plot_knot_study(rows, law, dir)?;
+    Ok(law)
+}
+
+/// `hexopt study merge DIR`: combines the shard files of each study in `dir` into the files the
+/// unsharded study writes; returns the studies merged.
+pub fn merge_studies(dir: &Path) -> Result<Vec<String>, HexoptError> {
+    let files = shard_files(dir)?;
+    if files.is_empty() {
+        return Err(HexoptError::Input(format!(
+            "{}: no shard files (`<study>.shard-I-of-N.json`) to merge",
+            dir.display()
+        )));
     }
-    Ok((rows, law, dir))
+    let mut merged = Vec::new();
+    for study in [KNOT_STUDY, DESIGN_STUDY] {
+        let paths: Vec<PathBuf> = files.iter().filter(|(s, _)| s == study).map(|(_, p)| p.clone()).collect();
+        if paths.is_empty() {
+            continue;
+        }
+        if study == KNOT_STUDY {
+            let (settings, rows) = gather::<StudyRow>(study, &paths)?;
+            let named: serde_json::Value = serde_json::from_str(&settings).unwrap_or_default();
+            write_knot_outputs(named["scenario"].as_str().unwrap_or_default(), &rows, false, dir)?;
+        } else {
+            let (settings, rows) = gather::<DesignRow>(study, &paths)?;
+            let settings: DesignSettings = serde_json::from_str(&settings)
+                .map_err(|e| HexoptError::Input(format!("{}: unreadable study settings: {e}", dir.display())))?;
+            write_design_outputs(&settings, &rows, dir)?;
+        }
+        merged.push(study.to_string());
+    }
+    if merged.is_empty() {
+        return Err(HexoptError::Input(format!(
+            "{}: the shard files there are of no study hexopt knows",
+            dir.display()
+        )));
+    }
+    Ok(merged)
 }
 
 #[cfg(test)]

@@ -15,4 +15,4 @@ pub use chart::{Series, Style};
 pub use comparison::plot_comparison;
 pub use history::plot_history;
 pub use paths::{Motion, plot_joint_paths};
-pub use study::plot_knot_study;
+pub use study::{plot_design_study, plot_knot_study};

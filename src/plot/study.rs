@@ -6,7 +6,7 @@ use std::path::Path;
 use hexopt_core::HexoptError;
 
 use super::chart::{Panel, Series, Style, single_chart};
-use crate::commands::{PowerLaw, StudyRow};
+use crate::commands::{DesignRow, PowerLaw, StudyRow};
 
 /// Writes `optimum_vs_knots.svg` and `time_vs_knots.svg` into `dir`.
 pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> Result<(), HexoptError> {
@@ -50,4 +50,42 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
         legend_lower: false,
     };
     single_chart(&dir.join("time_vs_knots.svg"), &panel, &series)
+}
+
+/// Writes `design_time.svg` (the optimal cycle time against the parameter) and, where the model
+/// reports engine power, `design_energy.svg` (its engine energy) into `dir`; runs that did not
+/// reach the goal are a series of their own.
+pub fn plot_design_study(param: &str, rows: &[DesignRow], dir: &Path) -> Result<(), HexoptError> {
+    // A value that is not a number is plotted at its place in the study.
+    let x = |i: usize, r: &DesignRow| r.value.parse::<f64>().unwrap_or(i as f64);
+    let split = |y: &dyn Fn(&DesignRow) -> Option<f64>, label: &str| -> Vec<Series> {
+        let reached: Vec<(f64, f64)> =
+            rows.iter().enumerate().filter(|(_, r)| r.reached).filter_map(|(i, r)| Some((x(i, r), y(r)?))).collect();
+        let unreached: Vec<(f64, f64)> =
+            rows.iter().enumerate().filter(|(_, r)| !r.reached).filter_map(|(i, r)| Some((x(i, r), y(r)?))).collect();
+        let mut series = vec![Series { label: label.into(), points: reached, color: 0, style: Style::Solid }];
+        if !unreached.is_empty() {
+            series.push(Series { label: "goal not reached".into(), points: unreached, color: 1, style: Style::Dashed });
+        }
+        series
+    };
+    let panel = Panel {
+        title: "Optimal cycle time against the design",
+        x_label: param,
+        y_label: "time (s)",
+        log_y: false,
+        legend_lower: false,
+    };
+    single_chart(&dir.join("design_time.svg"), &panel, &split(&|r| Some(r.time_s), "optimal cycle time"))?;
+    if rows.iter().any(|r| r.engine_energy_kj.is_some()) {
+        let panel = Panel {
+            title: "Engine energy of the optimal cycle",
+            x_label: param,
+            y_label: "engine energy (kJ)",
+            log_y: false,
+            legend_lower: false,
+        };
+        single_chart(&dir.join("design_energy.svg"), &panel, &split(&|r| r.engine_energy_kj, "engine energy"))?;
+    }
+    Ok(())
 }

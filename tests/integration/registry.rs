@@ -24,6 +24,7 @@ const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::CostTerm, "obstacle"),
     (PluginKind::CostTerm, "kinematic_limit"),
     (PluginKind::CostTerm, "peak_power"),
+    (PluginKind::CostTerm, "spillage"),
     (PluginKind::Optimizer, "simplex"),
     (PluginKind::Optimizer, "annealing"),
     (PluginKind::Optimizer, "restarts"),

@@ -10,4 +10,4 @@ pub use collision::{Collision, deepest_contact};
 pub use joint::{Joint, JointKind};
 pub use obstacle::Obstacle;
 pub use state::MachineState;
-pub use task::Task;
+pub use task::{OperatorStrategy, Segment, Task};

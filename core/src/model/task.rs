@@ -1,4 +1,5 @@
-//! The task: where the machine starts, where it must go, and how close counts as there.
+//! The task: where the machine starts, where it must go (in one move or through segments), and
+//! how close counts as there.
 
 use super::{Joint, Obstacle};
 
@@ -21,6 +22,45 @@ pub struct Task {
     pub horizon: f64,
     /// Fixed obstacles in the workspace.
     pub obstacles: Vec<Obstacle>,
+    /// The task's segments in order, the last ending at `goal`; empty for a point-to-point task
+    /// (one segment, loaded as the linkage is).
+    pub segments: Vec<Segment>,
+    /// The skilled operator's strategy the optimized motion is measured against, if given (for
+    /// a multi-segment task, each segment's own or this one).
+    pub operator: Option<OperatorStrategy>,
+}
+
+/// One segment of a multi-segment task (the loading cycle's move to the truck, the dump, the
+/// return): its goal, how close the machine must come to it before the next segment starts, and
+/// whether the bucket carries the load during it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Its name, for coordinate names and reports.
+    pub name: String,
+    /// Its goal joint positions, SI.
+    pub goal: Vec<f64>,
+    /// Per joint: the next segment starts once every joint is this close to the goal (SI), at any
+    /// speed, so that segments overlap; the last segment's goal is reached at rest within the
+    /// task's goal tolerance instead.
+    pub pass_tolerance: Vec<f64>,
+    /// Whether the bucket carries the load (the linkage's payload) during the segment.
+    pub loaded: bool,
+    /// Whether the segment is a fixed manoeuvre (its goal commanded at once, no search
+    /// coordinates) rather than searched.
+    pub fixed: bool,
+    /// The operator's strategy in this segment, where it differs from the task's.
+    pub operator: Option<OperatorStrategy>,
+}
+
+/// The rules of a skilled operator's motion (the proposal's "expert" benchmark): the levers go
+/// in stages, the first stage's joints at once, each later stage's once every joint of the stage
+/// before has covered `follow_at` of its travel; a joint in no stage goes with the first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperatorStrategy {
+    /// The joints of each stage, by index.
+    pub stages: Vec<Vec<usize>>,
+    /// The share of a stage's travel after which the next stage's levers go, 0 to 1.
+    pub follow_at: f64,
 }
 
 impl Task {
@@ -37,7 +77,21 @@ impl Task {
             settle_time: 0.0,
             horizon,
             obstacles: Vec::new(),
+            segments: Vec::new(),
+            operator: None,
         }
+    }
+
+    /// Whether the bucket carries the load in segment `segment` (always, for a point-to-point
+    /// task).
+    pub fn loaded_in(&self, segment: usize) -> bool {
+        self.segments.get(segment).is_none_or(|s| s.loaded)
+    }
+
+    /// Whether any segment runs with the bucket empty, so that the machine needs its linkage
+    /// without the payload.
+    pub fn has_unloaded_segment(&self) -> bool {
+        self.segments.iter().any(|s| !s.loaded)
     }
 
     /// The largest joint error or speed relative to its tolerance: `<= 1` means every joint is

@@ -62,8 +62,11 @@ pub struct RunResult {
     pub initial: Evaluation,
     /// The best point found.
     pub best: Evaluation,
-    /// Commanding the goal at once, with no knots.
+    /// Commanding the goal at once, with no knots (each segment's goal in turn).
     pub direct: Evaluation,
+    /// The task's operator strategy (`[task.operator]`), where it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub operator: Option<Evaluation>,
     /// One record per optimizer step.
     pub history: Vec<StepRecord>,
     /// The task's time-optimal limit, where it was computed (`hexopt run --bound`): a proven
@@ -171,6 +174,7 @@ pub fn optimize_with(
     let (initial, initial_rollout) = evaluator.evaluate_with_rollout(Some(&x0));
     let (best, best_rollout) = evaluator.evaluate_with_rollout(Some(&outcome.best_x));
     let (direct, direct_rollout) = evaluator.evaluate_with_rollout(None);
+    let operator = evaluator.evaluate_operator_with_rollout();
     let result = RunResult {
         scenario: scenario.name().to_string(),
         optimizer: scenario.file.optimizer.label(),
@@ -185,9 +189,13 @@ pub fn optimize_with(
         initial,
         best,
         direct,
+        operator: operator.as_ref().map(|(e, _)| e.clone()),
         history: history.records,
         time_optimal: None,
     };
-    let rollouts = vec![("best", best_rollout), ("initial", initial_rollout), ("direct", direct_rollout)];
+    let mut rollouts = vec![("best", best_rollout), ("initial", initial_rollout), ("direct", direct_rollout)];
+    if let Some((_, rollout)) = operator {
+        rollouts.push(("operator", rollout));
+    }
     Ok(RunOutput { result, outcome, rollouts })
 }

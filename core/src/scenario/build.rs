@@ -8,8 +8,8 @@ use super::overrides::{self, Override};
 use super::{ScenarioFile, load};
 use crate::error::{BuildError, HexoptError};
 use crate::evaluate::{CostFunction, Evaluator, Weighted};
-use crate::model::{Joint, Task, deepest_contact};
-use crate::simulate::Machine;
+use crate::model::{Joint, OperatorStrategy, Segment, Task, deepest_contact};
+use crate::simulate::{Machine, SegmentedSpace};
 use crate::traits::{ActuatorInfo, BuildContext, LinkageModel, Optimizer, SearchSpace, TimeLimit};
 
 /// A scenario ready to run.
@@ -88,9 +88,9 @@ impl Scenario {
             command_kind: actuator.command_kind(),
         };
         let ctx = ctx.with_actuator(&info);
-        let search: Arc<dyn SearchSpace> = Arc::from(file.search.build(&ctx).map_err(|e| e.within("search"))?);
+        let search = build_search(&file, &ctx)?;
         let controller = file.machine.controller.build(&ctx).map_err(|e| e.within("machine.controller"))?;
-        let machine = Machine::new(linkage.clone(), actuator, controller)?;
+        let machine = with_unloaded(&file, &task, Machine::new(linkage.clone(), actuator, controller)?)?;
         let costs = build_costs(&file, &ctx)?;
         file.optimizer.build(search.dimension()).map_err(|e| e.within("optimizer"))?;
         Ok(Scenario {
@@ -126,7 +126,8 @@ impl Scenario {
         let actuator = self.file.machine.actuator.build(&ctx).map_err(|e| self.error(e.within("machine.actuator")))?;
         let controller =
             self.file.machine.controller.build(&ctx).map_err(|e| self.error(e.within("machine.controller")))?;
-        Machine::new(self.linkage.clone(), actuator, controller).map_err(|e| self.error(e))
+        let machine = Machine::new(self.linkage.clone(), actuator, controller).map_err(|e| self.error(e))?;
+        with_unloaded(&self.file, &self.task, machine).map_err(|e| self.error(e))
     }
 
     /// The weighted cost terms.
@@ -202,6 +203,44 @@ impl Scenario {
         table.insert("seed".into(), toml::Value::Integer(i64::try_from(seed).map_err(|e| fail(e.to_string()))?));
         table.insert("budget".into(), toml::Value::Integer(i64::try_from(budget).map_err(|e| fail(e.to_string()))?));
         toml::to_string(&table).map_err(|e| fail(e.to_string()))
+    }
+}
+
+/// The scenario's search space: its `[search]` built for the task, or for a multi-segment task
+/// once for each searched segment (from the previous segment's goal to its own), side by side.
+fn build_search(file: &ScenarioFile, ctx: &BuildContext<'_>) -> Result<Arc<dyn SearchSpace>, BuildError> {
+    let task = ctx.task;
+    if task.segments.is_empty() {
+        return Ok(Arc::from(file.search.build(ctx).map_err(|e| e.within("search"))?));
+    }
+    let mut spaces = Vec::with_capacity(task.segments.len());
+    for (i, segment) in task.segments.iter().enumerate() {
+        if segment.fixed {
+            spaces.push(None);
+            continue;
+        }
+        let sub = SegmentedSpace::segment_task(task, i);
+        let sub_ctx = BuildContext { task: &sub, ..*ctx };
+        let space = file.search.build(&sub_ctx).map_err(|e| {
+            BuildError::new(e.key.clone(), format!("{} (for segment `{}`)", e.message, segment.name)).within("search")
+        })?;
+        spaces.push(Some(Arc::from(space)));
+    }
+    Ok(Arc::new(SegmentedSpace::new(task, spaces)))
+}
+
+/// `machine` with the linkage emptied of its payload for the task's unloaded segments, where the
+/// task has any and the linkage carries a payload.
+fn with_unloaded(file: &ScenarioFile, task: &Task, machine: Machine) -> Result<Machine, BuildError> {
+    if !task.has_unloaded_segment() {
+        return Ok(machine);
+    }
+    match file.machine.linkage.without_payload() {
+        Some(config) => {
+            let unloaded: Arc<dyn LinkageModel> = Arc::from(config.build().map_err(|e| e.within("machine.linkage"))?);
+            Ok(machine.with_unloaded(unloaded))
+        }
+        None => Ok(machine),
     }
 }
 
@@ -295,13 +334,29 @@ fn task_in_si(file: &ScenarioFile, linkage: &dyn LinkageModel) -> Result<Task, B
             .collect()
     };
     let start = to_si("task.start", &t.start)?;
-    let goal = to_si("task.goal", &t.goal)?;
+    let segments = segments_in_si(t, joints, &to_si)?;
+    let goal = match (t.goal.is_empty(), segments.last()) {
+        (false, None) => to_si("task.goal", &t.goal)?,
+        (true, Some(last)) => last.goal.clone(),
+        (true, None) => return Err(BuildError::new("task.goal", "is missing: give the goal, or [[task.segments]]")),
+        (false, Some(_)) => {
+            return Err(BuildError::new(
+                "task.goal",
+                "is given with [[task.segments]]: the last segment's goal is the task's; remove one",
+            ));
+        }
+    };
+    let operator = t.operator.as_ref().map(|o| operator_in_si(o, "task.operator", &names)).transpose()?;
     let goal_tolerance = joints.iter().map(|j| j.from_display(t.goal_tolerance)).collect();
     for (i, obstacle) in t.obstacles.iter().enumerate() {
         obstacle.check().map_err(|m| BuildError::new(format!("task.obstacles[{i}]"), m))?;
     }
     let mut points = Vec::new();
-    for (key, q) in [("task.start", &start), ("task.goal", &goal)] {
+    let segment_keys: Vec<String> = (0..segments.len()).map(|i| format!("task.segments[{i}].goal")).collect();
+    let poses = std::iter::once(("task.start", &start))
+        .chain(segments.iter().zip(&segment_keys).map(|(s, k)| (k.as_str(), &s.goal)))
+        .chain(segments.is_empty().then_some(("task.goal", &goal)));
+    for (key, q) in poses {
         linkage.link_points(q, &mut points);
         if let Some((depth, o, link)) = deepest_contact(&points, &t.obstacles) {
             return Err(BuildError::new(
@@ -323,7 +378,89 @@ fn task_in_si(file: &ScenarioFile, linkage: &dyn LinkageModel) -> Result<Task, B
         settle_time: t.settle_time,
         horizon: t.horizon,
         obstacles: t.obstacles.clone(),
+        segments,
+        operator,
     })
+}
+
+/// Display units to SI for the values at a key, checked against the joint limits.
+type ToSi<'a> = dyn Fn(&str, &[f64]) -> Result<Vec<f64>, BuildError> + 'a;
+
+/// `[[task.segments]]` in SI units, checked: names unique identifiers, goals inside the joint
+/// limits, pass tolerances positive.
+fn segments_in_si(
+    t: &super::TaskSection,
+    joints: &[Joint],
+    to_si: &ToSi<'_>,
+) -> Result<Vec<Segment>, BuildError> {
+    let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
+    let mut segments: Vec<Segment> = Vec::with_capacity(t.segments.len());
+    for (i, s) in t.segments.iter().enumerate() {
+        let key = |field: &str| format!("task.segments[{i}].{field}");
+        if s.name.is_empty() || !s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(BuildError::new(
+                key("name"),
+                format!("`{}` is not a name: use letters, digits and `_`", s.name),
+            ));
+        }
+        if segments.iter().any(|other| other.name == s.name) {
+            return Err(BuildError::new(key("name"), format!("`{}` names two segments", s.name)));
+        }
+        BuildError::check_positive(&key("pass_tolerance"), s.pass_tolerance)?;
+        BuildError::check_range(&key("pass_tolerance"), s.pass_tolerance, 0.0, 90.0)?;
+        segments.push(Segment {
+            name: s.name.clone(),
+            goal: to_si(&key("goal"), &s.goal)?,
+            pass_tolerance: joints.iter().map(|j| j.from_display(s.pass_tolerance)).collect(),
+            loaded: s.loaded,
+            fixed: s.fixed,
+            operator: s.operator.as_ref().map(|o| operator_in_si(o, &key("operator"), &names)).transpose()?,
+        });
+    }
+    if segments.len() == 1 {
+        return Err(BuildError::new(
+            "task.segments",
+            "has one segment: give a point-to-point task its `goal`, or give two segments or more",
+        ));
+    }
+    if !segments.is_empty() && segments.iter().all(|s| s.fixed) {
+        return Err(BuildError::new("task.segments", "are all `fixed`: at least one must be searched"));
+    }
+    Ok(segments)
+}
+
+/// An operator table (at `key`) with joint indices, checked: stages not empty, each joint in one
+/// stage at most.
+fn operator_in_si(
+    o: &super::schema::OperatorSection,
+    key: &str,
+    names: &[&str],
+) -> Result<OperatorStrategy, BuildError> {
+    BuildError::check_range(&format!("{key}.follow_at"), o.follow_at, 0.0, 1.0)?;
+    let stages_key = format!("{key}.stages");
+    if o.stages.is_empty() || o.stages.iter().any(Vec::is_empty) {
+        return Err(BuildError::new(
+            stages_key,
+            "needs stages of one joint or more: `[[\"boom\"], [\"swing\", \"stick\"]]`",
+        ));
+    }
+    let mut seen = Vec::new();
+    let mut stages = Vec::with_capacity(o.stages.len());
+    for stage in &o.stages {
+        let mut joints = Vec::with_capacity(stage.len());
+        for name in stage {
+            let j = names.iter().position(|n| n == name).ok_or_else(|| {
+                BuildError::new(&stages_key, format!("`{name}` is not a joint; the joints are {}", names.join(", ")))
+            })?;
+            if seen.contains(&j) {
+                return Err(BuildError::new(&stages_key, format!("names joint `{name}` twice")));
+            }
+            seen.push(j);
+            joints.push(j);
+        }
+        stages.push(joints);
+    }
+    Ok(OperatorStrategy { stages, follow_at: o.follow_at })
 }
 
 /// A limit shown without the noise of a degree–radian round trip.

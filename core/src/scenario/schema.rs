@@ -61,7 +61,9 @@ pub struct MachineSection {
 pub struct TaskSection {
     /// Start position of each joint, display units; the machine starts at rest.
     pub start: Vec<f64>,
-    /// Goal position of each joint, display units.
+    /// Goal position of each joint, display units (with `[[task.segments]]`, the last
+    /// segment's goal instead).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub goal: Vec<f64>,
     /// The machine is at the goal when every joint is within this distance of it (display
     /// units) and the final target is active.
@@ -80,6 +82,47 @@ pub struct TaskSection {
     /// Fixed obstacles (`[[task.obstacles]]` with `shape = "box"` or `"sphere"`), m.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// The segments of a multi-segment task (`[[task.segments]]`), in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<SegmentSection>,
+    /// A skilled operator's strategy to measure the optimized motion against (`[task.operator]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub operator: Option<OperatorSection>,
+}
+
+/// `[[task.segments]]`: one segment of a multi-segment task, in display units.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSection {
+    /// Its name (letters, digits, `_`), unique in the task.
+    pub name: String,
+    /// Its goal position of each joint, display units.
+    pub goal: Vec<f64>,
+    /// The next segment starts once every joint is this close to the goal, display units, at any
+    /// speed (unused for the last segment, which ends at rest within `task.goal_tolerance`).
+    #[serde(default = "default_pass_tolerance")]
+    pub pass_tolerance: f64,
+    /// Whether the bucket carries the load (the linkage's payload) during the segment.
+    #[serde(default)]
+    pub loaded: bool,
+    /// A fixed manoeuvre: its goal commanded at once, with no search coordinates.
+    #[serde(default)]
+    pub fixed: bool,
+    /// The operator's strategy in this segment, where it differs from `[task.operator]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub operator: Option<OperatorSection>,
+}
+
+/// `[task.operator]`: the rules of a skilled operator's motion.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatorSection {
+    /// The joints whose levers go together, stage by stage, by name (`[["boom"], ["swing",
+    /// "stick"], ["bucket"]]`); a joint in no stage goes with the first.
+    pub stages: Vec<Vec<String>>,
+    /// Each stage's levers go once every joint of the stage before has covered this share of its
+    /// travel.
+    pub follow_at: f64,
 }
 
 fn default_budget() -> usize {
@@ -90,6 +133,9 @@ fn default_failure_cost() -> f64 {
 }
 fn default_time_step() -> f64 {
     0.01
+}
+fn default_pass_tolerance() -> f64 {
+    10.0
 }
 fn default_goal_tolerance() -> f64 {
     2.0

@@ -13,6 +13,9 @@ pub struct Machine {
     pub actuator: Box<dyn ActuatorModel>,
     /// The low-level controllers.
     pub controller: Box<dyn Controller>,
+    /// The linkage without its payload, for a task's segments that run empty (`None`: the same
+    /// linkage throughout).
+    pub unloaded: Option<Arc<dyn LinkageModel>>,
 }
 
 impl Machine {
@@ -33,7 +36,18 @@ impl Machine {
                 ),
             ));
         }
-        Ok(Machine { linkage, actuator, controller })
+        Ok(Machine { linkage, actuator, controller, unloaded: None })
+    }
+
+    /// The machine with `unloaded` as its linkage in the segments that run empty.
+    #[must_use]
+    pub fn with_unloaded(self, unloaded: Arc<dyn LinkageModel>) -> Self {
+        Machine { unloaded: Some(unloaded), ..self }
+    }
+
+    /// The linkage of a segment that is `loaded` or not.
+    pub fn linkage_for(&self, loaded: bool) -> &Arc<dyn LinkageModel> {
+        if loaded { &self.linkage } else { self.unloaded.as_ref().unwrap_or(&self.linkage) }
     }
 
     /// The number of joints.

@@ -2,12 +2,16 @@
 
 mod goal_program;
 mod machine;
+mod operator;
 mod rollout;
+mod segments;
 mod simulator;
 
-pub use goal_program::GoalProgram;
+pub use goal_program::{GoalProgram, direct_program};
 pub use machine::Machine;
+pub use operator::{OperatorProgram, operator_program};
 pub use rollout::Rollout;
+pub use segments::{SegmentedProgram, SegmentedSpace};
 pub use simulator::Simulator;
 
 #[cfg(test)]

@@ -21,6 +21,8 @@ pub struct Rollout {
     pub target: Vec<f64>,
     /// Controller outputs (position targets or spool positions, SI).
     pub command: Vec<f64>,
+    /// The task segment active at each sample (0 throughout for a point-to-point task).
+    pub segment: Vec<usize>,
     /// Actuator forces where `channels.force`: each actuator's own (cylinder N, motor N·m),
     /// paired with `displacement`.
     pub force: Vec<f64>,
@@ -98,6 +100,7 @@ impl Rollout {
         ] {
             v.clear();
         }
+        self.segment.clear();
         self.tip.clear();
         self.links.clear();
         self.link_count = 0;

@@ -54,8 +54,9 @@ impl Simulator {
         program: &mut dyn CommandProgram,
         task: &Task,
     ) -> Result<&Rollout, SimulationError> {
-        let linkage = machine.linkage.clone();
-        let joints = linkage.joints();
+        let mut loaded = task.loaded_in(0);
+        let mut linkage = machine.linkage_for(loaded).clone();
+        let joints = machine.linkage.joints();
         let channels = machine.actuator.channels();
         self.rollout.clear(joints, channels, task.horizon);
         if self.rollout.extra_names.is_empty() {
@@ -84,6 +85,12 @@ impl Simulator {
         let mut settled_since: Option<f64> = None;
         for k in 0..=max_steps {
             let final_active = program.update(&self.state, linkage.as_ref(), &mut self.target);
+            if task.loaded_in(program.segment()) != loaded {
+                // The load is picked up or dumped: the steps go on with the other linkage.
+                loaded = !loaded;
+                linkage = machine.linkage_for(loaded).clone();
+                machine.actuator.linkage_changed();
+            }
             let ratio = task.settle_ratio(&self.state.q, &self.state.qd);
             let at_rest = final_active && ratio <= 1.0;
             if !at_rest {
@@ -102,7 +109,7 @@ impl Simulator {
             if !stop {
                 machine.controller.command(&self.target, &self.state, self.dt, &mut self.command);
             }
-            self.record(machine);
+            self.record(machine, program.segment());
             if reached {
                 self.rollout.reached = true;
                 self.rollout.time_to_goal = settled_since;
@@ -132,8 +139,9 @@ impl Simulator {
         Ok(&self.rollout)
     }
 
-    fn record(&mut self, machine: &Machine) {
+    fn record(&mut self, machine: &Machine, segment: usize) {
         let r = &mut self.rollout;
+        r.segment.push(segment);
         if r.channels.power {
             r.power.push(machine.actuator.power());
         }

@@ -98,6 +98,8 @@ fn task() -> Task {
         settle_time: 0.0,
         horizon: 5.0,
         obstacles: Vec::new(),
+        segments: Vec::new(),
+        operator: None,
     }
 }
 

@@ -133,6 +133,10 @@ pub trait ActuatorModel: Send {
     /// Resets internal state for a new rollout starting at `state`.
     fn reset(&mut self, state: &MachineState);
 
+    /// The linkage the steps pass has changed within the rollout (the load was dumped): drops
+    /// what the model kept from the old one.
+    fn linkage_changed(&mut self) {}
+
     /// Advances `state` by `input.dt`, writing forces and displacements into `out` where
     /// `channels` says so.
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult;

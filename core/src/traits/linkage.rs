@@ -159,4 +159,10 @@ pub trait LinkageConfig: std::fmt::Debug + Send + Sync {
 
     /// Checks the values and builds the model.
     fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError>;
+
+    /// The same linkage without its payload (the bucket emptied at a dump), for the segments of a
+    /// task that run empty; `None` for a linkage that carries none.
+    fn without_payload(&self) -> Option<Box<dyn LinkageConfig>> {
+        None
+    }
 }

@@ -68,6 +68,12 @@ pub trait CommandProgram {
     /// (crate::simulate::Rollout::program_metric). Names the shipped plugins share are in
     /// [`program_metrics`].
     fn metrics(&self, _state: &MachineState, _joints: &[Joint], _out: &mut Vec<(&'static str, f64)>) {}
+
+    /// The task segment the program is in (0 for a point-to-point task): it sets whether the
+    /// bucket carries the load.
+    fn segment(&self) -> usize {
+        0
+    }
 }
 
 /// Names of the program metrics that search spaces report and cost terms read.

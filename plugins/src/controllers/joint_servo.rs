@@ -92,9 +92,12 @@ stroke = 11.0                              # mm, full spool stroke
                 let a = if self.deceleration[i] > 0.0 {
                     joint.from_display(self.deceleration[i])
                 } else {
-                    // From the braking torque over the largest inertia of the start and goal poses.
-                    let inertia = [&ctx.task.start, &ctx.task.goal]
-                        .iter()
+                    // From the braking torque over the largest inertia of the task's poses: its
+                    // start, its segments' goals and its goal.
+                    let task = ctx.task;
+                    let inertia = std::iter::once(&task.start)
+                        .chain(task.segments.iter().map(|s| &s.goal))
+                        .chain(std::iter::once(&task.goal))
                         .filter_map(|q| ctx.linkage.dynamics(q, &vec![0.0; q.len()]).map(|d| d.mass[(i, i)]))
                         .fold(0.0, f64::max);
                     if inertia <= 0.0 {

@@ -4,4 +4,5 @@ pub mod energy;
 pub mod kinematic_limit;
 pub mod obstacle;
 pub mod peak_power;
+pub mod spillage;
 pub mod time;

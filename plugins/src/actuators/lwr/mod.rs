@@ -177,6 +177,11 @@ impl ActuatorModel for Lwr {
 
     fn reset(&mut self, _state: &MachineState) {}
 
+    fn linkage_changed(&mut self) {
+        // The swing's inertia changes with the payload.
+        self.inertia = None;
+    }
+
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
         let loads = input.loads.ok_or_else(|| fail(state.t, "the linkage gives no actuator loads".into()))?;

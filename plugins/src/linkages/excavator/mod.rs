@@ -128,6 +128,10 @@ tip_orientation = "pitch"         # a tip knot's 4th coordinate: "pitch" (bucket
         fn build(&self) -> Result<Box<dyn LinkageModel>, BuildError> {
             Ok(Box::new(self.excavator()?))
         }
+
+        fn without_payload(&self) -> Option<Box<dyn LinkageConfig>> {
+            Some(Box::new(ExcavatorConfig { payload_mass: 0.0, ..self.clone() }))
+        }
     }
 }
 
