@@ -67,6 +67,9 @@ enum Command {
         /// Command the goal at once instead.
         #[arg(long)]
         direct: bool,
+        /// Simulate the task's operator strategy (`[task.operator]`) instead.
+        #[arg(long, conflicts_with_all = ["vector", "direct"])]
+        operator: bool,
         /// Drive the machine open loop with a recorded spool sequence: a CSV with `t` (s) and
         /// `<joint>_spool` (mm) columns, as a trajectory.csv has (replaces the controller).
         #[arg(long, value_name = "FILE.csv", conflicts_with = "vector")]
@@ -293,7 +296,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let stdout = std::io::stdout().lock();
             commands::eval(&scenario, EvalOptions { json }, stdin, stdout).map_err(text)?;
         }
-        Command::Simulate { scenario, vector, direct, commands: recorded, out } => {
+        Command::Simulate { scenario, vector, direct, operator, commands: recorded, out } => {
             let (scenario, direct) = match recorded {
                 Some(file) => {
                     let mut all = overrides.to_vec();
@@ -303,7 +306,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 None => (load(&scenario)?, direct),
             };
             let (evaluation, dir) =
-                commands::simulate(&scenario, &SimulateCommand { vector, direct, out }).map_err(text)?;
+                commands::simulate(&scenario, &SimulateCommand { vector, direct, operator, out }).map_err(text)?;
             let time = if evaluation.reached {
                 format!("goal reached in {:.3} s", evaluation.time_s)
             } else {

@@ -161,7 +161,8 @@ pub fn design_study(
     Ok((rows.into_iter().map(|(_, r)| r).collect(), dir))
 }
 
-/// Writes `design_study.csv`, `design_study.json`, `design_time.svg` and `design_energy.svg`.
+/// Writes `design_study.csv`, `design_study.json` and the plots (`design_time.svg`, and where the
+/// model reports engine power `design_energy.svg` and `design_pareto.svg`).
 pub fn write_design_outputs(settings: &DesignSettings, rows: &[DesignRow], dir: &Path) -> Result<(), HexoptError> {
     let optional = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     let mut csv = format!(

@@ -14,6 +14,8 @@ pub struct SimulateCommand {
     pub vector: Option<String>,
     /// Command the goal at once instead of a search vector.
     pub direct: bool,
+    /// Simulate the task's operator strategy instead.
+    pub operator: bool,
     /// Output directory (default `results/<scenario name>`).
     pub out: Option<PathBuf>,
 }
@@ -28,6 +30,19 @@ pub fn simulate(
     let dir = super::output_dir(command.out.as_deref(), scenario)?;
     let mut evaluator = scenario.evaluator()?;
     let dimension = evaluator.search().dimension();
+    let kind = evaluator.machine().actuator.command_kind();
+    let failed =
+        |e: String| HexoptError::Output { what: "trajectory.csv".into(), message: format!("the rollout failed: {e}") };
+    if command.operator {
+        if command.vector.is_some() || command.direct {
+            return Err(HexoptError::Input("give one of --vector, --direct and --operator".into()));
+        }
+        let (evaluation, rollout) = evaluator.evaluate_operator_with_rollout().ok_or_else(|| {
+            HexoptError::Input(format!("--operator: scenario `{}` has no [task.operator] strategy", scenario.name()))
+        })?;
+        write_outputs(scenario, &evaluation, &rollout.map_err(failed)?, kind, &dir)?;
+        return Ok((evaluation, dir));
+    }
     let vector = match (&command.vector, command.direct) {
         (Some(_), true) => return Err(HexoptError::Input("give either --vector or --direct, not both".into())),
         (Some(text), false) => {
@@ -40,24 +55,29 @@ pub fn simulate(
         Some(v) => evaluator.evaluate(v),
         None => evaluator.evaluate_direct(),
     };
-    let kind = evaluator.machine().actuator.command_kind();
-    let rollout = evaluator
-        .rollout(vector.as_deref())
-        .map_err(|e| HexoptError::Output {
-            what: "trajectory.csv".into(),
-            message: format!("the rollout failed: {e}"),
-        })?
-        .clone();
-    write_text(&dir.join("trajectory.csv"), &trajectory_csv(&rollout, scenario.joints(), kind))?;
+    let rollout = evaluator.rollout(vector.as_deref()).map_err(|e| failed(e.to_string()))?.clone();
+    write_outputs(scenario, &evaluation, &rollout, kind, &dir)?;
+    Ok((evaluation, dir))
+}
+
+/// Writes the rollout's trajectory and plots into `dir`.
+fn write_outputs(
+    scenario: &Scenario,
+    evaluation: &hexopt_core::Evaluation,
+    rollout: &hexopt_core::simulate::Rollout,
+    kind: hexopt_core::traits::CommandKind,
+    dir: &std::path::Path,
+) -> Result<(), HexoptError> {
+    write_text(&dir.join("trajectory.csv"), &trajectory_csv(rollout, scenario.joints(), kind))?;
     let label =
         if evaluation.reached { format!("reached in {:.2} s", evaluation.time_s) } else { "goal not reached".into() };
     plot_joint_paths(
         &dir.join("trajectory.svg"),
         scenario.joints(),
-        &[Motion { label, rollout: &rollout, style: Style::Solid }],
+        &[Motion { label, rollout, style: Style::Solid }],
     )?;
     if let Some(column) = kind.column() {
-        plot_actuators(&dir.join("actuators.svg"), scenario.joints(), &rollout, column)?;
+        plot_actuators(&dir.join("actuators.svg"), scenario.joints(), rollout, column)?;
     }
-    Ok((evaluation, dir))
+    Ok(())
 }

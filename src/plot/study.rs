@@ -53,8 +53,8 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
 }
 
 /// Writes `design_time.svg` (the optimal cycle time against the parameter) and, where the model
-/// reports engine power, `design_energy.svg` (its engine energy) into `dir`; runs that did not
-/// reach the goal are a series of their own.
+/// reports engine power, `design_energy.svg` (its engine energy) and `design_pareto.svg` (time
+/// against energy) into `dir`; runs that did not reach the goal are a series of their own.
 pub fn plot_design_study(param: &str, rows: &[DesignRow], dir: &Path) -> Result<(), HexoptError> {
     // A value that is not a number is plotted at its place in the study.
     let x = |i: usize, r: &DesignRow| r.value.parse::<f64>().unwrap_or(i as f64);
@@ -86,6 +86,21 @@ pub fn plot_design_study(param: &str, rows: &[DesignRow], dir: &Path) -> Result<
             legend_lower: false,
         };
         single_chart(&dir.join("design_energy.svg"), &panel, &split(&|r| r.engine_energy_kj, "engine energy"))?;
+        // Each value's optimal cycle as a point of time against energy: for a sweep of the energy
+        // term's weight, the Pareto front.
+        let mut front: Vec<(f64, f64)> =
+            rows.iter().filter(|r| r.reached).filter_map(|r| Some((r.engine_energy_kj?, r.time_s))).collect();
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let panel = Panel {
+            title: "Cycle time against engine energy, one point per value",
+            x_label: "engine energy (kJ)",
+            y_label: "time (s)",
+            log_y: false,
+            legend_lower: false,
+        };
+        let series =
+            Series { label: format!("optimal cycles over {param}"), points: front, color: 0, style: Style::Solid };
+        single_chart(&dir.join("design_pareto.svg"), &panel, &[series])?;
     }
     Ok(())
 }

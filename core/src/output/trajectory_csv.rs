@@ -28,6 +28,11 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
         header.push("engine_power_kW".into());
     }
     header.extend(rollout.extra_names.iter().cloned());
+    // A multi-segment task's rollout says which segment each sample is in.
+    let segmented = rollout.segment.iter().any(|&s| s > 0);
+    if segmented {
+        header.push("segment".into());
+    }
     let mut out = header.join(",");
     out.push('\n');
     let n = joints.len();
@@ -57,6 +62,9 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
         let m = rollout.extra_names.len();
         for v in &rollout.extras[k * m..(k + 1) * m] {
             let _ = write!(out, ",{v:.5}");
+        }
+        if segmented {
+            let _ = write!(out, ",{}", rollout.segment[k]);
         }
         out.push('\n');
     }

@@ -388,11 +388,7 @@ type ToSi<'a> = dyn Fn(&str, &[f64]) -> Result<Vec<f64>, BuildError> + 'a;
 
 /// `[[task.segments]]` in SI units, checked: names unique identifiers, goals inside the joint
 /// limits, pass tolerances positive.
-fn segments_in_si(
-    t: &super::TaskSection,
-    joints: &[Joint],
-    to_si: &ToSi<'_>,
-) -> Result<Vec<Segment>, BuildError> {
+fn segments_in_si(t: &super::TaskSection, joints: &[Joint], to_si: &ToSi<'_>) -> Result<Vec<Segment>, BuildError> {
     let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
     let mut segments: Vec<Segment> = Vec::with_capacity(t.segments.len());
     for (i, s) in t.segments.iter().enumerate() {

@@ -1,0 +1,88 @@
+//! The loading cycles (proposal Sec 10, task Sets I and II): multi-segment tasks on the complete
+//! machine, measured against the operator's strategy; and the segments' own contract (in order,
+//! the load dumped at the dump, errors that name the key).
+
+use std::path::Path;
+
+use hexopt::core::optimize::History;
+use hexopt::core::run::{RunOptions, optimize};
+use hexopt::core::scenario::Override;
+
+use super::support::{scenarios_dir, shipped};
+
+#[test]
+fn the_optimized_cycles_beat_the_operator_by_ten_percent_clear_of_the_truck_and_the_ground() {
+    for name in ["loading_set1", "loading_set2"] {
+        let scenario = shipped(name);
+        let r = optimize(&scenario, RunOptions::default(), &mut History::default()).unwrap().result;
+        let operator = r.operator.as_ref().expect("the loading sets have an operator strategy");
+        assert!(operator.reached && operator.collision.is_none(), "{name}: the operator's cycle: {operator:?}");
+        assert!(r.best.reached && r.best.collision.is_none(), "{name}: {:?}", r.best);
+        assert!(
+            r.best.time_s <= 0.9 * operator.time_s,
+            "{name}: optimized {} s against the operator's {} s",
+            r.best.time_s,
+            operator.time_s
+        );
+        // Not only no contact: the path keeps the term's margin from every obstacle.
+        assert!(r.best.terms["obstacle"] == 0.0, "{name}: {:?}", r.best.terms);
+        if let Some(spill) = r.best.terms.get("spillage") {
+            assert!(*spill == 0.0, "{name}: the loaded bucket left its pitch band by {spill} deg");
+        }
+        assert!(r.best.machine["engine_energy_kJ"] > 0.0 && r.best.machine["fuel_g"] > 0.0, "{name}");
+        if name == "loading_set1" {
+            // Replayed through the dynamic mode, the stand-in for the machine, the optimized cycle
+            // still beats the operator's. (Set II's does not yet: the book says why.)
+            let set = Override::parse(r#"machine.actuator.mode="dynamic""#).unwrap();
+            let dynamic = hexopt::load_scenario_with(&scenarios_dir().join(format!("{name}.toml")), &[set]).unwrap();
+            let mut evaluator = dynamic.evaluator().unwrap();
+            let best = evaluator.evaluate(&r.best.vector);
+            let (operator, _) = evaluator.evaluate_operator_with_rollout().unwrap();
+            assert!(best.reached && operator.reached && best.time_s < operator.time_s, "{name}: {best:?} {operator:?}");
+        }
+    }
+}
+
+#[test]
+fn the_segments_run_in_order_and_the_load_leaves_when_the_dump_begins() {
+    let scenario = shipped("loading_set2");
+    let mut evaluator = scenario.evaluator().unwrap();
+    let (e, rollout) = evaluator.evaluate_operator_with_rollout().unwrap();
+    let rollout = rollout.unwrap();
+    assert!(e.reached, "{e:?}");
+    assert!(rollout.segment.windows(2).all(|w| w[1] == w[0] || w[1] == w[0] + 1), "segments in order");
+    assert_eq!((rollout.segment[0], *rollout.segment.last().unwrap()), (0, 2));
+    // The boom cylinders carry the bucket: their load falls when the load is dumped, between two
+    // samples at almost the same pose.
+    let k = rollout.segment.iter().position(|&s| s == 1).unwrap();
+    let boom = |k: usize| rollout.force[k * rollout.joints + 1];
+    assert!(boom(k + 1) < 0.9 * boom(k - 1), "boom load {} N before the dump, {} N after", boom(k - 1), boom(k + 1));
+    // Reached only at rest at the last segment's goal.
+    let last = rollout.len() - 1;
+    for (j, g) in scenario.task.goal.iter().enumerate() {
+        assert!((rollout.q[last * rollout.joints + j] - g).abs() <= scenario.task.goal_tolerance[j] + 1e-12);
+        assert!(rollout.qd[last * rollout.joints + j].abs() <= scenario.task.velocity_tolerance[j] + 1e-12);
+    }
+}
+
+fn error_for(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(scenarios_dir().join("loading_set2.toml")).unwrap();
+    assert!(text.contains(from), "test setup: `{from}` not in loading_set2.toml");
+    match hexopt::scenario_from_toml(&text.replacen(from, to, 1), &scenarios_dir().join("broken.toml")) {
+        Ok(_) => panic!("`{to}` was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn a_wrong_segment_or_operator_names_its_key() {
+    let e = error_for("goal_tolerance = 2.0", "goal_tolerance = 2.0\ngoal = [0.0, 0.0, -90.0, 0.0]");
+    assert!(e.contains("task.goal") && e.contains("last segment"), "{e}");
+    let e = error_for("name = \"dump\"", "name = \"to_truck\"");
+    assert!(e.contains("task.segments[1].name") && e.contains("two segments"), "{e}");
+    let e = error_for("[[\"boom\"], [\"swing\", \"stick\"], [\"bucket\"]]", "[[\"boom\"], [\"swing\", \"stik\"]]");
+    assert!(e.contains("task.segments[0].operator.stages") && e.contains("`stik`") && e.contains("swing, boom"), "{e}");
+    let e = error_for("goal = [90.0, 50.0, -95.0, -9.0]", "goal = [90.0, 50.0, -95.0, -30.0]");
+    assert!(e.contains("task.segments[1].goal[3]") && e.contains("bucket"), "{e}");
+    assert!(Path::new(&e.split(':').next().unwrap().to_string()).ends_with("broken.toml"), "{e}");
+}
