@@ -184,23 +184,12 @@ enum Study {
         /// Last knot count.
         #[arg(long, default_value_t = 25)]
         to: usize,
-        /// Seed of every optimization.
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Evaluation budget of every optimization.
-        #[arg(long)]
-        budget: Option<usize>,
-        /// Output directory [default: results/<scenario name>/knot_study].
-        #[arg(long)]
-        out: Option<PathBuf>,
         /// Continue the interrupted study (same arguments) from its checkpoint in the output
         /// directory; the knot counts it finished are kept.
         #[arg(long)]
         resume: bool,
-        /// Run only shard I of N (knot counts I, I + N, …): writes `knot_study.shard-I-of-N.json`,
-        /// which `hexopt study merge` combines with the other shards'.
-        #[arg(long, value_name = "I/N", value_parser = commands::Shard::parse)]
-        shard: Option<commands::Shard>,
+        #[command(flatten)]
+        runs: StudyRuns,
     },
     /// Optimize for each value of one scenario key (a design parameter): the optimal cycle time
     /// and engine energy against it (CSV, JSON and two SVG plots).
@@ -213,19 +202,8 @@ enum Study {
         /// Its values, comma-separated TOML values (`90e3,125e3,160e3`).
         #[arg(long)]
         values: String,
-        /// Seed of every optimization.
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Evaluation budget of every optimization.
-        #[arg(long)]
-        budget: Option<usize>,
-        /// Output directory [default: results/<scenario name>/design_study].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Run only shard I of N (values I, I + N, …): writes `design_study.shard-I-of-N.json`,
-        /// which `hexopt study merge` combines with the other shards'.
-        #[arg(long, value_name = "I/N", value_parser = commands::Shard::parse)]
-        shard: Option<commands::Shard>,
+        #[command(flatten)]
+        runs: StudyRuns,
     },
     /// Combine the shard files of the studies in a directory into the files an unsharded study
     /// writes.
@@ -233,6 +211,24 @@ enum Study {
         /// The study's output directory, holding every shard's file.
         dir: PathBuf,
     },
+}
+
+/// How every optimization of a study runs, and where the study goes.
+#[derive(clap::Args)]
+struct StudyRuns {
+    /// Seed of every optimization.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Evaluation budget of every optimization.
+    #[arg(long)]
+    budget: Option<usize>,
+    /// Output directory [default: results/<scenario name>/<study>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Run only shard I of N (the study's items I, I + N, …): writes `<study>.shard-I-of-N.json`,
+    /// which `hexopt study merge` combines with the other shards'.
+    #[arg(long, value_name = "I/N", value_parser = commands::Shard::parse)]
+    shard: Option<commands::Shard>,
 }
 
 fn main() -> ExitCode {
@@ -397,7 +393,9 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 return Err(format!("{failed} of {} scenario files are invalid", scenarios.len()));
             }
         }
-        Command::Study { study: Study::Design { scenario, param, values, seed, budget, out, shard } } => {
+        Command::Study {
+            study: Study::Design { scenario, param, values, runs: StudyRuns { seed, budget, out, shard } },
+        } => {
             let values = commands::parse_values(&values).map_err(text)?;
             let study = commands::DesignStudy {
                 scenario,
@@ -435,7 +433,9 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let merged = commands::merge_studies(&dir).map_err(text)?;
             println!("merged {} in {}", merged.join(", "), dir.display());
         }
-        Command::Study { study: Study::Knots { scenario, from, to, seed, budget, out, resume, shard } } => {
+        Command::Study {
+            study: Study::Knots { scenario, from, to, resume, runs: StudyRuns { seed, budget, out, shard } },
+        } => {
             let study =
                 KnotStudy { scenario, overrides: overrides.to_vec(), from, to, seed, budget, out, resume, shard };
             let (_, law, dir) = commands::knot_study(&study, |r| {
