@@ -30,9 +30,9 @@ fn the_optimized_cycles_beat_the_operator_by_ten_percent_clear_of_the_truck_and_
             assert!(*spill == 0.0, "{name}: the loaded bucket left its pitch band by {spill} deg");
         }
         assert!(r.best.machine["engine_energy_kJ"] > 0.0 && r.best.machine["fuel_g"] > 0.0, "{name}");
-        if name == "loading_set1" {
+        {
             // Replayed through the dynamic mode, the stand-in for the machine, the optimized cycle
-            // still beats the operator's. (Set II's does not yet: the book says why.)
+            // still beats the operator's.
             let set = Override::parse(r#"machine.actuator.mode="dynamic""#).unwrap();
             let dynamic = hexopt::load_scenario_with(&scenarios_dir().join(format!("{name}.toml")), &[set]).unwrap();
             let mut evaluator = dynamic.evaluator().unwrap();

@@ -25,6 +25,7 @@ const EXPECTED: &[(PluginKind, &str)] = &[
     (PluginKind::CostTerm, "kinematic_limit"),
     (PluginKind::CostTerm, "peak_power"),
     (PluginKind::CostTerm, "spillage"),
+    (PluginKind::Optimizer, "cmaes"),
     (PluginKind::Optimizer, "simplex"),
     (PluginKind::Optimizer, "annealing"),
     (PluginKind::Optimizer, "restarts"),

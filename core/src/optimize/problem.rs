@@ -75,6 +75,13 @@ impl<'a> Problem<'a> {
         f
     }
 
+    /// Evaluates a batch of points, one generation of a population method (argmin's
+    /// `bulk_cost`), in order: the same costs, budget accounting and best point as evaluating
+    /// them one by one.
+    pub fn evaluate_batch(&mut self, points: &[Vec<f64>]) -> Vec<f64> {
+        points.iter().map(|x| self.evaluate(x)).collect()
+    }
+
     /// Evaluations so far.
     pub fn evaluations(&self) -> usize {
         self.evaluations

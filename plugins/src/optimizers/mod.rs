@@ -1,7 +1,8 @@
-//! `Optimizer` plugins: downhill simplex, simulated annealing (HRSV schedule), and restarts
-//! around any of them.
+//! `Optimizer` plugins: downhill simplex, simulated annealing (HRSV schedule), CMA-ES, and
+//! restarts around any of them.
 
 pub mod annealing;
+pub mod cmaes;
 pub mod restarts;
 pub mod simplex;
 
@@ -13,7 +14,8 @@ mod tests {
     use crate::test_functions::{rosenbrock_on_box, run};
 
     /// Every optimizer, with and without the restart wrapper and the annealing's polish.
-    const CONFIGS: [&str; 6] = [
+    const CONFIGS: [&str; 7] = [
+        r#"type = "cmaes""#,
         r#"type = "simplex""#,
         "type = \"simplex\"\nadaptive = true",
         r#"type = "annealing""#,
