@@ -150,7 +150,7 @@ fn full_run(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("run two_joint_swing (seed 1, 20000-evaluation budget)", |b| {
         b.iter(|| {
-            optimize(&scenario, RunOptions { seed: Some(1), budget: None }, &mut History::default())
+            optimize(&scenario, RunOptions { seed: Some(1), budget: None, threads: 1 }, &mut History::default())
                 .unwrap()
                 .result
                 .best
@@ -160,5 +160,41 @@ fn full_run(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rollouts, obstacle_checks, machine_models, full_run);
+/// The loaded swing-to-dump optimized by CMA-ES with one thread and with two, in one run: the
+/// same result, and the wall-time ratio.
+fn parallel_run(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/excavator_swing_dump.toml");
+    let set = Override::parse(r#"optimizer={ type = "cmaes" }"#).unwrap();
+    let scenario = hexopt::load_scenario_with(&path, &[set]).unwrap();
+    let run = |threads| {
+        let options = RunOptions { seed: Some(1), budget: Some(600), threads };
+        optimize(&scenario, options, &mut History::default()).unwrap().result
+    };
+    let mut group = c.benchmark_group("parallel optimization");
+    group.sample_size(10);
+    let mut seconds = [0.0; 2];
+    for (i, threads) in [1, 2].into_iter().enumerate() {
+        group.bench_function(format!("excavator_swing_dump, CMA-ES, 600 evaluations, {threads} thread(s)"), |b| {
+            b.iter_custom(|iterations| {
+                let clock = Instant::now();
+                for _ in 0..iterations {
+                    black_box(run(threads).best.cost);
+                }
+                let elapsed = clock.elapsed();
+                seconds[i] = elapsed.as_secs_f64() / iterations as f64;
+                elapsed
+            });
+        });
+    }
+    group.finish();
+    assert_eq!(run(1).best.cost.to_bits(), run(2).best.cost.to_bits(), "the same result on two threads");
+    println!(
+        "parallel optimization: {:.2} s on one thread, {:.2} s on two: {:.2}x faster",
+        seconds[0],
+        seconds[1],
+        seconds[0] / seconds[1]
+    );
+}
+
+criterion_group!(benches, rollouts, obstacle_checks, machine_models, full_run, parallel_run);
 criterion_main!(benches);

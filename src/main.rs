@@ -47,6 +47,10 @@ enum Command {
         /// spacing in deg) and report the best time against its proven lower bound.
         #[arg(long, num_args = 0..=1, default_missing_value = "1.0")]
         bound: Option<f64>,
+        /// Threads that evaluate a population's points at once (CMA-ES's generations); the
+        /// result is the same with any number.
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
     },
     /// Read search vectors from stdin (one per line) and write one cost per line.
     Eval {
@@ -229,6 +233,9 @@ struct StudyRuns {
     /// which `hexopt study merge` combines with the other shards'.
     #[arg(long, value_name = "I/N", value_parser = commands::Shard::parse)]
     shard: Option<commands::Shard>,
+    /// Threads that evaluate a population's points at once in each optimization.
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
 }
 
 fn main() -> ExitCode {
@@ -273,7 +280,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
     let text = |e: HexoptError| e.to_string();
     let load = |path: &std::path::Path| hexopt::load_scenario_with(path, overrides).map_err(text);
     match command {
-        Command::Run { scenario, resume, out, seed, budget, quiet, bound } => {
+        Command::Run { scenario, resume, out, seed, budget, quiet, bound, threads } => {
             let (scenario, out, resume) = match (scenario, resume) {
                 (_, Some(dir)) => {
                     if !overrides.is_empty() {
@@ -284,7 +291,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 (Some(path), None) => (load(&path)?, out, false),
                 (None, None) => return Err("give a scenario file, or --resume DIR".into()),
             };
-            commands::run(&scenario, &RunCommand { out, seed, budget, quiet, bound, resume }).map_err(text)?;
+            commands::run(&scenario, &RunCommand { out, seed, budget, quiet, bound, resume, threads }).map_err(text)?;
         }
         Command::Eval { scenario, json } => {
             let scenario = load(&scenario)?;
@@ -394,7 +401,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             }
         }
         Command::Study {
-            study: Study::Design { scenario, param, values, runs: StudyRuns { seed, budget, out, shard } },
+            study: Study::Design { scenario, param, values, runs: StudyRuns { seed, budget, out, shard, threads } },
         } => {
             let values = commands::parse_values(&values).map_err(text)?;
             let study = commands::DesignStudy {
@@ -406,6 +413,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 budget,
                 out,
                 shard,
+                threads,
             };
             let (_, dir) = commands::design_study(&study, |r| {
                 eprintln!(
@@ -434,10 +442,20 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             println!("merged {} in {}", merged.join(", "), dir.display());
         }
         Command::Study {
-            study: Study::Knots { scenario, from, to, resume, runs: StudyRuns { seed, budget, out, shard } },
+            study: Study::Knots { scenario, from, to, resume, runs: StudyRuns { seed, budget, out, shard, threads } },
         } => {
-            let study =
-                KnotStudy { scenario, overrides: overrides.to_vec(), from, to, seed, budget, out, resume, shard };
+            let study = KnotStudy {
+                scenario,
+                overrides: overrides.to_vec(),
+                from,
+                to,
+                seed,
+                budget,
+                out,
+                resume,
+                shard,
+                threads,
+            };
             let (_, law, dir) = commands::knot_study(&study, |r| {
                 eprintln!(
                     "knots {:>3}: best {:.4} ({}), {} evaluations in {:.2} s",

@@ -37,6 +37,8 @@ pub struct DesignStudy {
     pub out: Option<PathBuf>,
     /// Run only this shard of the values.
     pub shard: Option<Shard>,
+    /// Threads that evaluate a batch of points in each optimization.
+    pub threads: usize,
 }
 
 /// What every shard of one study shares, and what the merge needs to write its files.
@@ -128,7 +130,7 @@ pub fn design_study(
         let mut overrides = study.overrides.clone();
         overrides.push(Override { key: study.param.clone(), value: value.clone() });
         let scenario = crate::load_scenario_with(&study.scenario, &overrides)?;
-        let options = RunOptions { seed: study.seed, budget: study.budget };
+        let options = RunOptions { seed: study.seed, budget: study.budget, threads: study.threads };
         let control = RunControl { stop: Some(&super::INTERRUPT), log: None };
         let r = optimize_with(&scenario, options, &mut History::default(), control)?.result;
         if r.termination == hexopt_core::traits::Termination::Interrupted {

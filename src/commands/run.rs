@@ -30,6 +30,8 @@ pub struct RunCommand {
     pub bound: Option<f64>,
     /// Continue the interrupted run in `out` from its checkpoint.
     pub resume: bool,
+    /// Threads that evaluate a batch of points.
+    pub threads: usize,
 }
 
 /// Set by the Ctrl-C handler: the run ends with the best point so far.
@@ -66,7 +68,7 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
     let dir = super::output_dir(command.out.as_deref(), scenario)?;
     GRACEFUL.store(true, Ordering::Relaxed);
     let checkpoint = dir.join(CHECKPOINT);
-    let options = RunOptions { seed: command.seed, budget: command.budget };
+    let options = RunOptions { seed: command.seed, budget: command.budget, threads: command.threads };
     let mut log = if command.resume {
         EvaluationLog::resume(&checkpoint)?
     } else {

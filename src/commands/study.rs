@@ -39,6 +39,8 @@ pub struct KnotStudy {
     pub resume: bool,
     /// Run only this shard of the knot counts.
     pub shard: Option<Shard>,
+    /// Threads that evaluate a batch of points in each optimization.
+    pub threads: usize,
 }
 
 /// The study's kind, as its files name it.
@@ -186,7 +188,7 @@ pub fn knot_study(
         });
         let scenario = crate::load_scenario_with(&study.scenario, &overrides)?;
         let clock = Instant::now();
-        let options = RunOptions { seed: study.seed, budget: study.budget };
+        let options = RunOptions { seed: study.seed, budget: study.budget, threads: study.threads };
         let control = RunControl { stop: Some(&super::INTERRUPT), log: None };
         let output = optimize_with(&scenario, options, &mut History::default(), control)?;
         let r = output.result;

@@ -7,10 +7,13 @@ use proptest::prelude::*;
 use super::support::shipped;
 
 fn result(name: &str, seed: u64, budget: usize) -> RunResult {
-    let mut r =
-        optimize(&shipped(name), RunOptions { seed: Some(seed), budget: Some(budget) }, &mut History::default())
-            .unwrap()
-            .result;
+    let mut r = optimize(
+        &shipped(name),
+        RunOptions { seed: Some(seed), budget: Some(budget), threads: 1 },
+        &mut History::default(),
+    )
+    .unwrap()
+    .result;
     r.wall_s = 0.0;
     r
 }
@@ -21,6 +24,29 @@ fn same_seed_same_result_bit_for_bit() {
         let (a, b) = (result(name, 11, 3000), result(name, 11, 3000));
         assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap(), "{name}");
         assert_eq!(a.best.cost.to_bits(), b.best.cost.to_bits());
+    }
+}
+
+#[test]
+fn any_number_of_threads_gives_the_same_result_bit_for_bit() {
+    // CMA-ES evaluates each generation as one batch, spread over the threads; the loaded
+    // excavator's model fails some evaluations, which must be counted the same way.
+    let set = |s: &str| hexopt::core::scenario::Override::parse(s).unwrap();
+    for (name, budget) in [("two_joint_swing", 2000), ("excavator_swing_dump", 300)] {
+        let scenario = hexopt::load_scenario_with(
+            &super::support::scenarios_dir().join(format!("{name}.toml")),
+            &[set(r#"optimizer={ type = "cmaes" }"#), set("search.knots=3")],
+        )
+        .unwrap();
+        let run = |threads| {
+            let options = RunOptions { seed: Some(4), budget: Some(budget), threads };
+            let mut r = optimize(&scenario, options, &mut History::default()).unwrap().result;
+            r.wall_s = 0.0;
+            serde_json::to_string(&r).unwrap()
+        };
+        let one = run(1);
+        assert_eq!(one, run(2), "{name}: two threads");
+        assert_eq!(one, run(3), "{name}: three threads");
     }
 }
 

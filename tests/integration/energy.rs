@@ -105,9 +105,10 @@ fn every_shipped_model_pairs_forces_with_their_own_displacements() {
 fn the_loaded_machine_does_no_more_work_than_its_engine_delivers_in_both_modes() {
     for mode in ["steady_state", "dynamic"] {
         let scenario = loaded_hydraulic(mode);
-        let output = optimize(&scenario, RunOptions { seed: Some(2), budget: Some(12) }, &mut History::default())
-            .unwrap()
-            .result;
+        let output =
+            optimize(&scenario, RunOptions { seed: Some(2), budget: Some(12), threads: 1 }, &mut History::default())
+                .unwrap()
+                .result;
         for (name, e) in [("direct", &output.direct), ("initial", &output.initial), ("best", &output.best)] {
             assert!(e.failure.is_none(), "{mode} {name}: {:?}", e.failure);
             check_work_within_engine_energy(&e.terms, &format!("{mode} {name}"));

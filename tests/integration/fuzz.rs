@@ -121,7 +121,8 @@ fn check(path: &Path, text: &str) -> Result<(), TestCaseError> {
     let steps = scenario.task.horizon / scenario.file.machine.time_step;
     prop_assert!(steps <= 1e7, "{steps} steps per rollout");
     let budget = if steps > 2e5 { 0 } else { 3 };
-    let r = optimize(&scenario, RunOptions { seed: Some(1), budget: Some(budget) }, &mut History::default());
+    let r =
+        optimize(&scenario, RunOptions { seed: Some(1), budget: Some(budget), threads: 1 }, &mut History::default());
     let r = match r {
         Ok(output) => output.result,
         Err(e) => {

@@ -16,7 +16,8 @@ fn every_shipped_scenario_improves_on_its_initial_point_with_a_reproducible_best
     for path in files {
         let scenario = hexopt::load_scenario(&path).unwrap_or_else(|e| panic!("{e}"));
         let output =
-            optimize(&scenario, RunOptions { seed: Some(3), budget: Some(400) }, &mut History::default()).unwrap();
+            optimize(&scenario, RunOptions { seed: Some(3), budget: Some(400), threads: 1 }, &mut History::default())
+                .unwrap();
         let r = &output.result;
         let name = path.display();
         assert!(r.evaluations <= 400, "{name}: {} evaluations", r.evaluations);
@@ -96,9 +97,13 @@ fn every_search_space_optimizer_and_cost_combination_runs_and_reports_its_best()
                 let label = format!("search {search}, optimizer {optimizer}, costs {costs}");
                 let scenario = hexopt::load_scenario_with(&base, &matrix_overrides(search, optimizer, costs))
                     .unwrap_or_else(|e| panic!("{label}: {e}"));
-                let r = optimize(&scenario, RunOptions { seed: Some(5), budget: None }, &mut History::default())
-                    .unwrap()
-                    .result;
+                let r = optimize(
+                    &scenario,
+                    RunOptions { seed: Some(5), budget: None, threads: 1 },
+                    &mut History::default(),
+                )
+                .unwrap()
+                .result;
                 assert!(r.evaluations <= 120, "{label}: {} evaluations", r.evaluations);
                 assert_eq!(r.history.last().unwrap().best.to_bits(), r.best.cost.to_bits(), "{label}");
                 assert_eq!(r.failed_evaluations, 0, "{label}: {:?}", r.last_failure);
@@ -125,7 +130,8 @@ fn a_reached_goal_means_the_machine_is_at_rest_there_for_the_settle_time() {
     for path in shipped_scenarios() {
         let scenario = hexopt::load_scenario(&path).unwrap();
         let output =
-            optimize(&scenario, RunOptions { seed: Some(1), budget: Some(60) }, &mut History::default()).unwrap();
+            optimize(&scenario, RunOptions { seed: Some(1), budget: Some(60), threads: 1 }, &mut History::default())
+                .unwrap();
         let task = &scenario.task;
         for (name, rollout) in &output.rollouts {
             let r = rollout.as_ref().unwrap();

@@ -15,6 +15,7 @@ fn design(out: std::path::PathBuf, shard: Option<Shard>) -> DesignStudy {
         budget: Some(150),
         out: Some(out),
         shard,
+        threads: 1,
     }
 }
 
@@ -49,6 +50,7 @@ fn a_sharded_knot_study_merges_into_the_unsharded_rows() {
         out: Some(out),
         resume: false,
         shard,
+        threads: 1,
     };
     let (whole, parts) = (temp_dir("knots-whole"), temp_dir("knots-parts"));
     knot_study(&study(whole.clone(), None), |_| {}).unwrap();

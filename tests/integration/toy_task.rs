@@ -20,8 +20,9 @@ fn annealing_beats_the_direct_command_by_10_percent_for_seeds_1_to_5_by_pulling_
     let scenario = shipped("two_joint_swing");
     let mut best_times = Vec::new();
     for seed in 1..=5 {
-        let r =
-            optimize(&scenario, RunOptions { seed: Some(seed), budget: None }, &mut History::default()).unwrap().result;
+        let r = optimize(&scenario, RunOptions { seed: Some(seed), budget: None, threads: 1 }, &mut History::default())
+            .unwrap()
+            .result;
         assert!(r.best.reached, "seed {seed}");
         assert!(r.best.time_s <= 0.9 * r.direct.time_s, "seed {seed}: {} s vs {} s", r.best.time_s, r.direct.time_s);
         let mut evaluator = scenario.evaluator().unwrap();

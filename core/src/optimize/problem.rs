@@ -3,9 +3,13 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
+/// The costs of a batch of points, in their order.
+pub type BatchCost<'a> = dyn FnMut(&[Vec<f64>]) -> Vec<f64> + 'a;
+
 /// A cost function over the unit box with an evaluation budget.
 pub struct Problem<'a> {
     objective: &'a mut dyn FnMut(&[f64]) -> f64,
+    batch: Option<&'a mut BatchCost<'a>>,
     stop: Option<&'a AtomicBool>,
     dimension: usize,
     budget: usize,
@@ -22,6 +26,7 @@ impl<'a> Problem<'a> {
     pub fn new(objective: &'a mut dyn FnMut(&[f64]) -> f64, dimension: usize, budget: usize) -> Self {
         Problem {
             objective,
+            batch: None,
             stop: None,
             dimension,
             budget,
@@ -38,6 +43,13 @@ impl<'a> Problem<'a> {
     /// nothing more, as if the budget were spent, and the executor ends the run as interrupted.
     pub fn with_stop(mut self, stop: &'a AtomicBool) -> Self {
         self.stop = Some(stop);
+        self
+    }
+
+    /// Evaluates batches with `batch` (the same costs as `objective` point by point, computed as
+    /// it likes: on several threads).
+    pub fn with_batch(mut self, batch: &'a mut BatchCost<'a>) -> Self {
+        self.batch = Some(batch);
         self
     }
 
@@ -60,8 +72,14 @@ impl<'a> Problem<'a> {
         if self.budget_spent() || self.interrupted() {
             return f64::INFINITY;
         }
-        self.evaluations += 1;
         let f = (self.objective)(x);
+        self.account(x, f)
+    }
+
+    /// Counts an evaluation of `x` that cost `f`, and keeps the best point; returns the cost
+    /// (NaN as +∞).
+    fn account(&mut self, x: &[f64], f: f64) -> f64 {
+        self.evaluations += 1;
         let f = if f.is_nan() { f64::INFINITY } else { f };
         if f < self.run_best_f {
             self.run_best_f = f;
@@ -78,8 +96,21 @@ impl<'a> Problem<'a> {
     /// Evaluates a batch of points, one generation of a population method (argmin's
     /// `bulk_cost`), in order: the same costs, budget accounting and best point as evaluating
     /// them one by one.
+    /// With a batch evaluator ([`Problem::with_batch`]) the points within the budget go to it at
+    /// once.
     pub fn evaluate_batch(&mut self, points: &[Vec<f64>]) -> Vec<f64> {
-        points.iter().map(|x| self.evaluate(x)).collect()
+        if self.batch.is_none() {
+            return points.iter().map(|x| self.evaluate(x)).collect();
+        }
+        let n = if self.budget_spent() || self.interrupted() {
+            0
+        } else {
+            points.len().min(self.budget - self.evaluations)
+        };
+        let costs = self.batch.as_mut().map_or_else(Vec::new, |batch| batch(&points[..n]));
+        let mut out: Vec<f64> = points[..n].iter().zip(costs).map(|(x, f)| self.account(x, f)).collect();
+        out.resize(points.len(), f64::INFINITY);
+        out
     }
 
     /// Evaluations so far.

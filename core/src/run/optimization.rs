@@ -1,11 +1,13 @@
 //! One optimization of a scenario, from its initial point, and its `result.json` record.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::cell::RefCell;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::checkpoint::{EvaluationLog, Logged};
+use super::checkpoint::EvaluationLog;
+use super::objective::{RunObjective, Workers};
 use crate::error::HexoptError;
 use crate::evaluate::Evaluation;
 use crate::optimize::{History, Observer, Observers, Outcome, Problem, StepRecord, minimize};
@@ -21,6 +23,9 @@ pub struct RunOptions {
     pub seed: Option<u64>,
     /// Replaces the scenario's evaluation budget.
     pub budget: Option<usize>,
+    /// Threads that evaluate a batch of points (a population method's generation); 0 or 1: the
+    /// calling thread alone. The result is the same with any number.
+    pub threads: usize,
 }
 
 impl RunOptions {
@@ -114,56 +119,33 @@ pub fn optimize_with(
 ) -> Result<RunOutput, HexoptError> {
     let (seed, budget) = (options.seed_for(scenario), options.budget_for(scenario));
     let mut optimizer = scenario.optimizer()?;
-    let mut evaluator = scenario.evaluator()?;
+    let evaluator = scenario.evaluator()?;
     let x0 = evaluator.search().initial_point();
     let dimension = x0.len();
     let mut history = History::default();
     let clock = Instant::now();
     let halt = AtomicBool::new(false);
-    let mut log = control.log;
-    let mut log_trouble: Option<HexoptError> = None;
+    let threads = options.threads.max(1);
+    let workers = Workers::new(if threads > 1 {
+        (0..threads).map(|_| scenario.evaluator()).collect::<Result<_, _>>()?
+    } else {
+        Vec::new()
+    })?;
+    let objective =
+        RefCell::new(RunObjective::new(evaluator, workers, control.log, control.stop, &halt, &scenario.path));
     let outcome = {
-        let mut objective = |x: &[f64]| {
-            if control.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-                halt.store(true, Ordering::Relaxed);
-            }
-            let Some(log) = log.as_deref_mut() else { return evaluator.cost(x) };
-            match log.next(x) {
-                Logged::Known(cost, failure) => {
-                    if let Some(reason) = failure {
-                        evaluator.note_failure(reason);
-                    }
-                    return cost;
-                }
-                Logged::Mismatch => {
-                    log_trouble.get_or_insert(HexoptError::Input(format!(
-                        "the checkpoint in {} belongs to another run: its evaluations differ from this scenario's",
-                        scenario.path.display()
-                    )));
-                    halt.store(true, Ordering::Relaxed);
-                    return f64::INFINITY;
-                }
-                Logged::New => {}
-            }
-            let failed_before = evaluator.failures().0;
-            let cost = evaluator.cost(x);
-            let failure =
-                (evaluator.failures().0 > failed_before).then(|| evaluator.failures().1.unwrap_or("").to_string());
-            if let Err(e) = log.record(x, cost, failure.as_deref()) {
-                log_trouble.get_or_insert(e);
-                halt.store(true, Ordering::Relaxed);
-            }
-            cost
-        };
-        let mut problem = Problem::new(&mut objective, dimension, budget).with_stop(&halt);
+        let mut single = |x: &[f64]| objective.borrow_mut().cost(x);
+        let mut batch = |points: &[Vec<f64>]| objective.borrow_mut().costs(points);
+        let mut problem = Problem::new(&mut single, dimension, budget).with_stop(&halt).with_batch(&mut batch);
         let mut rng = rng::seeded(seed);
         let mut observers = Observers(vec![&mut history, observer]);
         minimize(optimizer.as_mut(), &mut problem, &x0, &mut rng, &mut observers)
     };
+    let (mut evaluator, log, trouble) = objective.into_inner().finish();
     if let Some(log) = log {
         log.flush()?;
     }
-    if let Some(e) = log_trouble {
+    if let Some(e) = trouble {
         return Err(e);
     }
     let wall_s = clock.elapsed().as_secs_f64();
