@@ -106,7 +106,8 @@ pub fn parse_values(text: &str) -> Result<Vec<toml::Value>, HexoptError> {
 }
 
 /// Runs the study (or its shard); writes the study's files, or the shard's file; returns the
-/// rows run and the directory.
+/// rows run and the directory. On Ctrl-C the values finished so far are written as the study (a
+/// shard writes nothing: its file must hold all its values).
 pub fn design_study(
     study: &DesignStudy,
     mut progress: impl FnMut(&DesignRow),
@@ -114,6 +115,8 @@ pub fn design_study(
     let base = crate::load_scenario_with(&study.scenario, &study.overrides)?;
     let dir = study.out.clone().unwrap_or_else(|| Path::new("results").join(base.name()).join(DESIGN_STUDY));
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;
+    // Ctrl-C ends the optimization in progress; the values finished are written.
+    super::GRACEFUL.store(true, std::sync::atomic::Ordering::Relaxed);
     let settings = DesignSettings {
         scenario: base.name().to_string(),
         param: study.param.clone(),
@@ -134,10 +137,16 @@ pub fn design_study(
         let control = RunControl { stop: Some(&super::INTERRUPT), log: None };
         let r = optimize_with(&scenario, options, &mut History::default(), control)?.result;
         if r.termination == hexopt_core::traits::Termination::Interrupted {
-            return Err(HexoptError::Input(format!(
-                "interrupted at {} = {value}; the rows before it are lost",
-                study.param
-            )));
+            // Ctrl-C: the values finished so far make a complete, smaller study.
+            if let Some(shard) = study.shard {
+                // A shard's file stands for all its values: an incomplete one is not written.
+                return Err(HexoptError::Input(format!(
+                    "interrupted at {} = {value}: shard {}/{} is incomplete and its file is not written; run it again",
+                    study.param, shard.index, shard.count
+                )));
+            }
+            eprintln!("interrupted at {} = {value}: writing the {} values finished", study.param, rows.len());
+            break;
         }
         let row = DesignRow {
             value: value.to_string(),
