@@ -170,3 +170,34 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
         assert!(std::fs::metadata(out.join(plot)).unwrap().len() > 1000, "{plot}");
     }
 }
+
+#[test]
+fn a_learned_rollout_does_not_inherit_the_payload_of_the_one_before() {
+    // Set II ends at the dig with the bucket empty and the next cycle starts there full: a reset
+    // learned model must step the full bucket as a fresh one does, not with the empty bucket's
+    // swing inertia kept from the rollout before.
+    use hexopt::core::MachineState;
+    use hexopt::core::simulate::Machine;
+    use hexopt::core::traits::{ActuatorOutput, ActuatorStep, LinkageModel};
+    let path = scenarios_dir().join("loading_set2.toml");
+    let scenario = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap()]).unwrap();
+    let start = scenario.task.start.clone();
+    let swing_after_a_step = |machine: &mut Machine, linkage: &dyn LinkageModel| {
+        let mut state = MachineState::at_rest(&start);
+        machine.actuator.reset(&state);
+        let mut loads = vec![0.0; 4];
+        assert!(linkage.actuator_loads(&state, &mut loads));
+        let (mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4]);
+        let input = ActuatorStep { commands: &[0.011, 0.0, 0.0, 0.0], loads: Some(&loads), linkage, dt: 0.02 };
+        let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
+        machine.actuator.step(&input, &mut state, &mut out).unwrap();
+        state.qd[0]
+    };
+    let mut machine = scenario.machine().unwrap();
+    let (loaded, empty) = (machine.linkage.clone(), machine.unloaded.clone().expect("Set II dumps its load"));
+    let empty_swing = swing_after_a_step(&mut machine, empty.as_ref());
+    let after = swing_after_a_step(&mut machine, loaded.as_ref());
+    let fresh = swing_after_a_step(&mut scenario.machine().unwrap(), loaded.as_ref());
+    assert!(empty_swing > fresh, "the empty bucket swings off faster: {empty_swing} vs {fresh}");
+    assert_eq!(after.to_bits(), fresh.to_bits(), "after an empty rollout {after}, fresh {fresh}");
+}

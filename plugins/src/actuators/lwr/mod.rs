@@ -175,7 +175,11 @@ impl ActuatorModel for Lwr {
         ActuatorChannels { force: true, displacement: true, power: false }
     }
 
-    fn reset(&mut self, _state: &MachineState) {}
+    fn reset(&mut self, _state: &MachineState) {
+        // A new rollout may start with another payload than the last one ended with (a loading
+        // cycle ends empty at the dig and starts there full).
+        self.inertia = None;
+    }
 
     fn linkage_changed(&mut self) {
         // The swing's inertia changes with the payload.
