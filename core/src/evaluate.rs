@@ -163,8 +163,7 @@ impl Evaluator {
 
     /// The full record of commanding the goal at once (no knots): the baseline.
     pub fn evaluate_direct(&mut self) -> Evaluation {
-        let mut program = direct_program(&self.task);
-        let outcome = self.simulator.run(&mut self.machine, program.as_mut(), &self.task).map(|_| ());
+        let outcome = self.simulate_direct();
         self.record(Vec::new(), outcome)
     }
 
@@ -179,12 +178,7 @@ impl Evaluator {
     /// The full record of search vector `v`, or of the direct command for `None`, with its
     /// rollout (tip path included), or the reason the simulation failed.
     pub fn evaluate_with_rollout(&mut self, v: Option<&[f64]>) -> (Evaluation, Result<Rollout, String>) {
-        let outcome = if let Some(v) = v {
-            self.simulate(v)
-        } else {
-            let mut program = direct_program(&self.task);
-            self.simulator.run(&mut self.machine, program.as_mut(), &self.task).map(|_| ())
-        };
+        let outcome = if let Some(v) = v { self.simulate(v) } else { self.simulate_direct() };
         self.finish(v.map(<[f64]>::to_vec).unwrap_or_default(), outcome)
     }
 
@@ -209,8 +203,7 @@ impl Evaluator {
         if let Some(v) = v {
             self.simulate(v)?;
         } else {
-            let mut program = direct_program(&self.task);
-            self.simulator.run(&mut self.machine, program.as_mut(), &self.task)?;
+            self.simulate_direct()?;
         }
         self.simulator.compute_tip_path(&self.machine);
         Ok(self.simulator.rollout())
@@ -219,6 +212,12 @@ impl Evaluator {
     /// Failed evaluations so far, and the reason of the last one.
     pub fn failures(&self) -> (usize, Option<&str>) {
         (self.failures, self.last_failure.as_deref())
+    }
+
+    fn simulate_direct(&mut self) -> Result<(), SimulationError> {
+        let mut program = direct_program(&self.task);
+        self.simulator.run(&mut self.machine, program.as_mut(), &self.task)?;
+        Ok(())
     }
 
     fn simulate(&mut self, v: &[f64]) -> Result<(), SimulationError> {

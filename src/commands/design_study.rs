@@ -158,7 +158,7 @@ pub fn design_study(
             direct_time_s: r.direct.time_s,
             direct_reached: r.direct.reached,
             evaluations: r.evaluations,
-            termination: format!("{:?}", r.termination),
+            termination: r.termination.to_string(),
         };
         progress(&row);
         rows.push((i, row));

@@ -178,13 +178,15 @@ fn print_summary(result: &RunResult, dir: &Path) {
     if let Some(operator) = &result.operator {
         against("the operator", operator);
     }
-    let energy = |e: &hexopt_core::Evaluation| e.machine.get("engine_energy_kJ").copied();
-    if let (Some(best), Some(direct)) = (energy(&result.best), energy(&result.direct)) {
+    let figure = |e: &hexopt_core::Evaluation, name: &str| e.machine.get(name).copied();
+    let energy = |e: &hexopt_core::Evaluation| figure(e, "engine_energy_kJ");
+    if let (Some(best), Some(fuel), Some(direct)) =
+        (energy(&result.best), figure(&result.best, "fuel_g"), energy(&result.direct))
+    {
         let operator =
             result.operator.as_ref().and_then(energy).map(|e| format!(", operator {e:.0} kJ")).unwrap_or_default();
         println!(
-            "  engine energy: best {best:.0} kJ ({:.0} g of fuel at {} g/kWh), goal at once {direct:.0} kJ{operator}",
-            best / 3600.0 * hexopt_core::evaluate::SPECIFIC_FUEL_CONSUMPTION,
+            "  engine energy: best {best:.0} kJ ({fuel:.0} g of fuel at {} g/kWh), goal at once {direct:.0} kJ{operator}",
             hexopt_core::evaluate::SPECIFIC_FUEL_CONSUMPTION
         );
     }
@@ -203,7 +205,7 @@ fn print_summary(result: &RunResult, dir: &Path) {
         }
     }
     println!(
-        "  {} evaluations in {:.2} s ({:?}); {} failed",
+        "  {} evaluations in {:.2} s ({}); {} failed",
         result.evaluations, result.wall_s, result.termination, result.failed_evaluations
     );
     if result.termination == Termination::Interrupted {

@@ -205,7 +205,7 @@ pub fn knot_study(
             reached: r.best.reached,
             evaluations: r.evaluations,
             wall_s: clock.elapsed().as_secs_f64(),
-            termination: format!("{:?}", r.termination),
+            termination: r.termination.to_string(),
         };
         progress(&row);
         rows.push(row);
@@ -283,7 +283,10 @@ pub fn merge_studies(dir: &Path) -> Result<Vec<String>, HexoptError> {
         if study == KNOT_STUDY {
             let (settings, rows) = gather::<StudyRow>(study, &paths)?;
             let named: serde_json::Value = serde_json::from_str(&settings).unwrap_or_default();
-            write_knot_outputs(named["scenario"].as_str().unwrap_or_default(), &rows, false, dir)?;
+            let scenario = named["scenario"].as_str().ok_or_else(|| {
+                HexoptError::Input(format!("{}: the knot study's shards name no scenario", dir.display()))
+            })?;
+            write_knot_outputs(scenario, &rows, false, dir)?;
         } else {
             let (settings, rows) = gather::<DesignRow>(study, &paths)?;
             let settings: DesignSettings = serde_json::from_str(&settings)

@@ -63,14 +63,14 @@ fn costed(evaluator: &mut Evaluator, x: &[f64]) -> Costed {
 /// The run's cost function.
 pub struct RunObjective<'a> {
     /// The scenario's evaluator: it counts every failure, and records the run's motions at the end.
-    pub evaluator: Evaluator,
+    evaluator: Evaluator,
     workers: Option<Workers>,
     log: Option<&'a mut EvaluationLog>,
     stop: Option<&'a AtomicBool>,
     halt: &'a AtomicBool,
     scenario: &'a Path,
     /// The first trouble with the log, which ends the run.
-    pub trouble: Option<HexoptError>,
+    trouble: Option<HexoptError>,
 }
 
 impl<'a> RunObjective<'a> {
