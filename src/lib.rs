@@ -1,11 +1,12 @@
 //! hexopt: optimal motions for power-limited hydraulic robots.
 //!
 //! The facade: re-exports `hexopt-core` and links every plugin of `hexopt-plugins`; holds the
-//! command-line commands and the plots, so tests and other programs can call them directly.
+//! command-line commands, the plots and the HTML report, so tests and other programs can call them directly.
 
 pub mod commands;
 pub mod plot;
 pub mod progress;
+pub mod report;
 
 pub use hexopt_core as core;
 pub use hexopt_plugins as plugins;

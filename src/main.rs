@@ -104,7 +104,13 @@ enum Command {
         #[arg(long, allow_hyphen_values = true)]
         qdd: Option<String>,
     },
-    /// Draw the linkage in its plane at the task's start and goal and at extra poses (SVG).
+    /// Rebuild a result directory's plots and `report.html` (simulating its motions again).
+    Report {
+        /// The result directory of a complete run.
+        dir: PathBuf,
+    },
+    /// Draw the machine at the task's start, its goals and extra poses among the obstacles, in a
+    /// side and a top view (SVG).
     Draw {
         /// The scenario file.
         scenario: PathBuf,
@@ -370,19 +376,25 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let report = commands::dynamics(&scenario, &q, qd.as_deref(), qdd.as_deref()).map_err(text)?;
             println!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
         }
+        Command::Report { dir } => {
+            let path = commands::report(&dir).map_err(text)?;
+            println!("report in {}", path.display());
+        }
         Command::Draw { scenario, pose, out } => {
             let scenario = load(&scenario)?;
-            let mut poses = vec![
-                ("start".to_string(), scenario.task.start.clone()),
-                ("goal".to_string(), scenario.task.goal.clone()),
-            ];
+            // The start, then each segment's goal (the goal of a point-to-point task).
+            let mut poses = vec![("start".to_string(), scenario.task.start.clone())];
+            if scenario.task.segments.is_empty() {
+                poses.push(("goal".to_string(), scenario.task.goal.clone()));
+            }
+            poses.extend(scenario.task.segments.iter().map(|s| (s.name.clone(), s.goal.clone())));
             for text in &pose {
                 poses.push((
                     format!("({text})"),
                     commands::parse_joint_values(&scenario, "--pose", text).map_err(text_of)?,
                 ));
             }
-            hexopt::plot::plot_arm(&out, scenario.linkage.as_ref(), &poses).map_err(text)?;
+            hexopt::plot::plot_arm(&out, scenario.linkage.as_ref(), &poses, &scenario.task.obstacles).map_err(text)?;
             println!("drawing in {}", out.display());
         }
         Command::Validate { scenarios } => {

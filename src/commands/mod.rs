@@ -6,6 +6,7 @@ mod design_study;
 mod dynamics;
 mod eval;
 mod plugins;
+mod report;
 mod run;
 mod shard;
 mod simulate;
@@ -21,7 +22,8 @@ pub use design_study::{
 pub use dynamics::{DynamicsReport, dynamics, parse_joint_values};
 pub use eval::{EvalOptions, eval};
 pub use plugins::{plugins, plugins_markdown};
-pub use run::{CHECKPOINT, GRACEFUL, INTERRUPT, OUTPUT_FILES, RunCommand, run};
+pub use report::report;
+pub use run::{CHECKPOINT, GRACEFUL, INTERRUPT, OUTPUT_FILES, RunCommand, run, write_views};
 pub use shard::{Shard, ShardFile, gather, shard_files, write_shard};
 pub use simulate::{SimulateCommand, simulate};
 pub use study::{

@@ -11,8 +11,11 @@ use hexopt_core::run::{EvaluationLog, RunControl, RunOptions, RunResult, optimiz
 use hexopt_core::traits::Termination;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
-use crate::plot::{Motion, Style, plot_history, plot_joint_paths};
+use nalgebra::Point3;
+
+use crate::plot::{Motion, Style, plot_history, plot_joint_paths, plot_machine, plot_tip_paths};
 use crate::progress::ProgressObserver;
+use crate::report::{REPORT, ReportMotion, write_report};
 
 /// Options of `hexopt run`.
 #[derive(Debug, Clone, Default)]
@@ -53,6 +56,9 @@ pub const OUTPUT_FILES: &[&str] = &[
     "direct.csv",
     "scenario.resolved.toml",
     "joint_paths.svg",
+    "tip_paths.svg",
+    "machine.svg",
+    REPORT,
     "cost_per_step.svg",
     "cooling_curve.svg",
     "evaluations_per_step.svg",
@@ -123,31 +129,59 @@ fn write_outputs(
         write_text(&dir.join(format!("{name}.csv")), &trajectory_csv(rollout, joints, kind))?;
         simulated.push((name, rollout));
     }
-    let label = |name: &str, e: &hexopt_core::Evaluation| {
-        if e.reached { format!("{name} ({:.2} s)", e.time_s) } else { format!("{name} (not reached)") }
-    };
-    let mut labels = vec![
-        label("optimized", &result.best),
-        label("initial", &result.initial),
-        label("goal at once", &result.direct),
-    ];
-    let mut styles = vec![Style::Solid, Style::Dashed, Style::Dashed];
-    if let Some(operator) = &result.operator {
-        labels.push(label("operator", operator));
-        styles.push(Style::Dashed);
-    }
-    let motions: Vec<Motion<'_>> = simulated
-        .iter()
-        .zip(labels)
-        .zip(styles)
-        .map(|(((_, rollout), label), style)| Motion { label, rollout, style })
-        .collect();
-    plot_joint_paths(&dir.join("joint_paths.svg"), joints, &motions)?;
-    plot_history(&result.history, dir)?;
+    write_views(scenario, result, &simulated, dir)?;
     // Last: result.json marks the directory complete.
     let json = serde_json::to_string_pretty(result)
         .map_err(|e| HexoptError::Output { what: "result.json".into(), message: e.to_string() })?;
     write_text(&dir.join("result.json"), &json)
+}
+
+/// Writes the plots of a run and its `report.html` into `dir` from its result and the rollouts of
+/// its motions by name (best first).
+pub fn write_views(
+    scenario: &Scenario,
+    result: &RunResult,
+    simulated: &[(&str, &Rollout)],
+    dir: &Path,
+) -> Result<(), HexoptError> {
+    let evaluation = |name: &str| match name {
+        "best" => Some(&result.best),
+        "initial" => Some(&result.initial),
+        "direct" => Some(&result.direct),
+        _ => result.operator.as_ref(),
+    };
+    let motions: Vec<Motion<'_>> = simulated
+        .iter()
+        .map(|&(name, rollout)| {
+            let title = crate::report::title(name);
+            let label = match evaluation(name) {
+                Some(e) if e.reached => format!("{title} ({:.2} s)", e.time_s),
+                _ => format!("{title} (not reached)"),
+            };
+            let style = if name == "best" { Style::Solid } else { Style::Dashed };
+            Motion { label, rollout, style }
+        })
+        .collect();
+    plot_joint_paths(&dir.join("joint_paths.svg"), scenario.joints(), &motions)?;
+    plot_tip_paths(&dir.join("tip_paths.svg"), &motions, &scenario.task.obstacles, &task_tips(scenario))?;
+    let machine = dir.join("machine.svg");
+    match simulated.first() {
+        Some(&(_, best)) if plot_machine(&machine, best, "optimized")? => {}
+        _ if machine.exists() => std::fs::remove_file(&machine).map_err(|e| HexoptError::io(&machine, e))?,
+        _ => {}
+    }
+    plot_history(&result.history, dir)?;
+    let motions: Vec<ReportMotion<'_>> =
+        simulated.iter().map(|&(name, rollout)| ReportMotion { name, rollout }).collect();
+    write_report(dir, scenario, result, &motions)
+}
+
+/// The tips of the task's start and of each goal (each segment's, or the one goal).
+fn task_tips(scenario: &Scenario) -> Vec<Point3<f64>> {
+    let task = &scenario.task;
+    let goals: Vec<&Vec<f64>> =
+        if task.segments.is_empty() { vec![&task.goal] } else { task.segments.iter().map(|s| &s.goal).collect() };
+    std::iter::once(&task.start).chain(goals).map(|q| scenario.linkage.tip(q)).collect()
 }
 
 fn print_summary(result: &RunResult, dir: &Path) {

@@ -42,7 +42,7 @@ fn draw_actuators(
             })
             .collect()
     };
-    let panel = |title, y_label| Panel { title, x_label: "time (s)", y_label, log_y: false, legend_lower: false };
+    let panel = |title, y_label| Panel::new(title, "time (s)", y_label);
     let (title, y_label) = (format!("{} commands", column.suffix), format!("{} ({})", column.suffix, column.unit));
     draw_panel(&areas[0], &panel(&title, &y_label), &series(&rollout.command, &|_, v| v * column.scale, false), path)?;
     draw_panel(

@@ -24,21 +24,9 @@ pub fn plot_comparison(
     };
     let joints: Vec<Series> =
         contributions.iter().enumerate().map(|(j, (name, values))| line(name, j, values)).collect();
-    let panel = Panel {
-        title: "Tip error due to each joint (proposal Fig. 18)",
-        x_label: "time (s)",
-        y_label: "tip error (m)",
-        log_y: false,
-        legend_lower: false,
-    };
+    let panel = Panel::new("Tip error due to each joint (proposal Fig. 18)", "time (s)", "tip error (m)");
     single_chart(&dir.join("joint_tip_errors.svg"), &panel, &joints)?;
-    let panel = Panel {
-        title: "Tip error and the tip's distance from the boom foot (proposal Fig. 19)",
-        x_label: "time (s)",
-        y_label: "m",
-        log_y: false,
-        legend_lower: false,
-    };
+    let panel = Panel::new("Tip error and the tip's distance from the boom foot (proposal Fig. 19)", "time (s)", "m");
     single_chart(
         &dir.join("tip_error.svg"),
         &panel,

@@ -19,7 +19,7 @@ pub fn plot_history(records: &[StepRecord], dir: &Path) -> Result<Vec<PathBuf>, 
         color,
         style: Style::Solid,
     };
-    let panel = |title, y_label, log_y| Panel { title, x_label: "step", y_label, log_y, legend_lower: false };
+    let panel = |title, y_label, log_y| Panel { log_y, ..Panel::new(title, "step", y_label) };
 
     let path = dir.join("cost_per_step.svg");
     let panel_cost = panel("Cost per step (proposal Fig. 28)", "cost", false);

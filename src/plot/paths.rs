@@ -18,10 +18,23 @@ pub struct Motion<'a> {
 }
 
 /// Writes `path`: one panel per joint (position against time) and, for two or more joints, a
-/// panel of the second joint against the first.
+/// panel of the second joint against the first; at most three panels a row, each wide enough to
+/// read.
 pub fn plot_joint_paths(path: &Path, joints: &[Joint], motions: &[Motion<'_>]) -> Result<(), HexoptError> {
     let panels = joints.len() + usize::from(joints.len() >= 2);
-    write_svg(path, (480 * panels as u32, 420), |root| draw_joint_paths(root, path, joints, motions, panels))
+    let (rows, columns) = grid(panels);
+    write_svg(path, (PANEL.0 * columns, PANEL.1 * rows), |root| {
+        draw_joint_paths(root, path, joints, motions, (rows, columns))
+    })
+}
+
+/// One panel's size, px.
+const PANEL: (u32, u32) = (600, 460);
+
+/// Rows and columns for `panels` panels, at most three a row.
+fn grid(panels: usize) -> (u32, u32) {
+    let columns = panels.clamp(1, 3);
+    (panels.div_ceil(columns) as u32, columns as u32)
 }
 
 fn draw_joint_paths(
@@ -29,9 +42,9 @@ fn draw_joint_paths(
     path: &Path,
     joints: &[Joint],
     motions: &[Motion<'_>],
-    panels: usize,
+    (rows, columns): (u32, u32),
 ) -> Result<(), HexoptError> {
-    let areas = root.split_evenly((1, panels));
+    let areas = root.split_evenly((rows as usize, columns as usize));
     let display = |j: usize, r: &Rollout| -> Vec<f64> { r.series(&r.q, j).map(|v| joints[j].to_display(v)).collect() };
     for (j, joint) in joints.iter().enumerate() {
         let series: Vec<Series> = motions
@@ -46,12 +59,7 @@ fn draw_joint_paths(
             .collect();
         let title = format!("{} against time", joint.name);
         let y_label = format!("{} ({})", joint.name, joint.display_unit());
-        draw_panel(
-            &areas[j],
-            &Panel { title: &title, x_label: "time (s)", y_label: &y_label, log_y: false, legend_lower: true },
-            &series,
-            path,
-        )?;
+        draw_panel(&areas[j], &Panel::new(&title, "time (s)", &y_label), &series, path)?;
     }
     if joints.len() >= 2 {
         let series: Vec<Series> = motions
@@ -66,8 +74,7 @@ fn draw_joint_paths(
             .collect();
         let x_label = format!("{} ({})", joints[0].name, joints[0].display_unit());
         let y_label = format!("{} ({})", joints[1].name, joints[1].display_unit());
-        let panel =
-            Panel { title: "joint space", x_label: &x_label, y_label: &y_label, log_y: false, legend_lower: true };
+        let panel = Panel::new("joint space", &x_label, &y_label);
         draw_panel(&areas[joints.len()], &panel, &series, path)?;
     }
     Ok(())

@@ -5,26 +5,20 @@ use std::path::Path;
 
 use hexopt_core::HexoptError;
 
-use super::chart::{Panel, Series, Style, single_chart};
+use super::chart::{Panel, Series, Style, Ticks, single_chart};
 use crate::commands::{DesignRow, PowerLaw, StudyRow};
 
-/// Writes `optimum_vs_knots.svg` and `time_vs_knots.svg` into `dir`.
+/// Writes `optimum_vs_knots.svg` and `time_vs_knots.svg` into `dir`; knot counts whose optimum
+/// did not reach the goal are crosses of their own.
 pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> Result<(), HexoptError> {
     let x = |r: &StudyRow| r.knots as f64;
-    let cost = Series {
-        label: "optimum cost".into(),
-        points: rows.iter().map(|r| (x(r), r.cost)).collect(),
-        color: 0,
-        style: Style::Solid,
-    };
-    let panel = Panel {
-        title: "Optimum cost against knot count (proposal Fig. 32)",
-        x_label: "knots",
-        y_label: "best cost",
-        log_y: false,
-        legend_lower: false,
-    };
-    single_chart(&dir.join("optimum_vs_knots.svg"), &panel, &[cost])?;
+    let knots_panel = |title| Panel { x_ticks: Ticks::Integer, ..Panel::new(title, "knots", "best cost") };
+    let cost = reached_and_not(rows, |r| r.reached, |r| Some((x(r), r.cost)), "optimum cost");
+    single_chart(
+        &dir.join("optimum_vs_knots.svg"),
+        &knots_panel("Optimum cost against knot count (proposal Fig. 32)"),
+        &cost,
+    )?;
 
     let mut series = vec![Series {
         label: "computation time".into(),
@@ -42,14 +36,29 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
             style: Style::Dashed,
         });
     }
-    let panel = Panel {
-        title: "Computation time against knot count (proposal Fig. 33)",
-        x_label: "knots",
-        y_label: "time (s)",
-        log_y: false,
-        legend_lower: false,
-    };
+    let panel = Panel { y_label: "time (s)", ..knots_panel("Computation time against knot count (proposal Fig. 33)") };
     single_chart(&dir.join("time_vs_knots.svg"), &panel, &series)
+}
+
+/// The rows that reached the goal as a line, and those that did not as red crosses labelled so.
+fn reached_and_not<R>(
+    rows: &[R],
+    reached: impl Fn(&R) -> bool,
+    point: impl Fn(&R) -> Option<(f64, f64)>,
+    label: &str,
+) -> Vec<Series> {
+    let (hit, missed): (Vec<&R>, Vec<&R>) = rows.iter().partition(|r| reached(r));
+    let mut series = vec![Series {
+        label: label.into(),
+        points: hit.into_iter().filter_map(&point).collect(),
+        color: 0,
+        style: Style::Solid,
+    }];
+    let missed: Vec<(f64, f64)> = missed.into_iter().filter_map(&point).collect();
+    if !missed.is_empty() {
+        series.push(Series { label: "goal not reached".into(), points: missed, color: 1, style: Style::Crosses });
+    }
+    series
 }
 
 /// Writes `design_time.svg` (the optimal cycle time against the parameter) and, where the model
@@ -57,47 +66,23 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
 /// against energy) into `dir`; runs that did not reach the goal are a series of their own.
 pub fn plot_design_study(param: &str, rows: &[DesignRow], dir: &Path) -> Result<(), HexoptError> {
     // A value that is not a number is plotted at its place in the study.
-    let x = |i: usize, r: &DesignRow| r.value.parse::<f64>().unwrap_or(i as f64);
+    let indexed: Vec<(usize, &DesignRow)> = rows.iter().enumerate().collect();
+    let x = |&(i, r): &(usize, &DesignRow)| r.value.parse::<f64>().unwrap_or(i as f64);
     let split = |y: &dyn Fn(&DesignRow) -> Option<f64>, label: &str| -> Vec<Series> {
-        let reached: Vec<(f64, f64)> =
-            rows.iter().enumerate().filter(|(_, r)| r.reached).filter_map(|(i, r)| Some((x(i, r), y(r)?))).collect();
-        let unreached: Vec<(f64, f64)> =
-            rows.iter().enumerate().filter(|(_, r)| !r.reached).filter_map(|(i, r)| Some((x(i, r), y(r)?))).collect();
-        let mut series = vec![Series { label: label.into(), points: reached, color: 0, style: Style::Solid }];
-        if !unreached.is_empty() {
-            series.push(Series { label: "goal not reached".into(), points: unreached, color: 1, style: Style::Dashed });
-        }
-        series
+        reached_and_not(&indexed, |(_, r)| r.reached, |row| Some((x(row), y(row.1)?)), label)
     };
-    let panel = Panel {
-        title: "Optimal cycle time against the design",
-        x_label: param,
-        y_label: "time (s)",
-        log_y: false,
-        legend_lower: false,
-    };
+    let panel = Panel::new("Optimal cycle time against the design", param, "time (s)");
     single_chart(&dir.join("design_time.svg"), &panel, &split(&|r| Some(r.time_s), "optimal cycle time"))?;
     if rows.iter().any(|r| r.engine_energy_kj.is_some()) {
-        let panel = Panel {
-            title: "Engine energy of the optimal cycle",
-            x_label: param,
-            y_label: "engine energy (kJ)",
-            log_y: false,
-            legend_lower: false,
-        };
+        let panel = Panel::new("Engine energy of the optimal cycle", param, "engine energy (kJ)");
         single_chart(&dir.join("design_energy.svg"), &panel, &split(&|r| r.engine_energy_kj, "engine energy"))?;
         // Each value's optimal cycle as a point of time against energy: for a sweep of the energy
         // term's weight, the Pareto front.
         let mut front: Vec<(f64, f64)> =
             rows.iter().filter(|r| r.reached).filter_map(|r| Some((r.engine_energy_kj?, r.time_s))).collect();
         front.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let panel = Panel {
-            title: "Cycle time against engine energy, one point per value",
-            x_label: "engine energy (kJ)",
-            y_label: "time (s)",
-            log_y: false,
-            legend_lower: false,
-        };
+        let panel =
+            Panel::new("Cycle time against engine energy, one point per value", "engine energy (kJ)", "time (s)");
         let series =
             Series { label: format!("optimal cycles over {param}"), points: front, color: 0, style: Style::Solid };
         single_chart(&dir.join("design_pareto.svg"), &panel, &[series])?;

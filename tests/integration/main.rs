@@ -3,6 +3,7 @@
 #![allow(clippy::float_cmp, reason = "the tests compare results bit for bit")]
 
 mod book;
+mod browser;
 mod cli;
 mod determinism;
 mod energy;
@@ -11,6 +12,7 @@ mod hydraulics;
 mod learned;
 mod loading;
 mod registry;
+mod report;
 mod scenario_errors;
 mod scenario_matrix;
 mod search_spaces;

@@ -5,4 +5,6 @@ mod objective;
 mod optimization;
 
 pub use checkpoint::EvaluationLog;
-pub use optimization::{RunControl, RunOptions, RunOutput, RunResult, optimize, optimize_with};
+pub use optimization::{
+    Motions, RunControl, RunOptions, RunOutput, RunResult, evaluate_motions, optimize, optimize_with, replay_motions,
+};

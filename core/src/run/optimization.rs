@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::checkpoint::EvaluationLog;
 use super::objective::{RunObjective, Workers};
 use crate::error::HexoptError;
-use crate::evaluate::Evaluation;
+use crate::evaluate::{Evaluation, Evaluator};
 use crate::optimize::{History, Observer, Observers, Outcome, Problem, StepRecord, minimize};
 use crate::rng;
 use crate::scenario::Scenario;
@@ -153,10 +153,7 @@ pub fn optimize_with(
         let (n, last) = evaluator.failures();
         (n, last.map(str::to_string))
     };
-    let (initial, initial_rollout) = evaluator.evaluate_with_rollout(Some(&x0));
-    let (best, best_rollout) = evaluator.evaluate_with_rollout(Some(&outcome.best_x));
-    let (direct, direct_rollout) = evaluator.evaluate_with_rollout(None);
-    let operator = evaluator.evaluate_operator_with_rollout();
+    let Motions { initial, best, direct, operator, rollouts } = evaluate_motions(&mut evaluator, &x0, &outcome.best_x);
     let result = RunResult {
         scenario: scenario.name().to_string(),
         optimizer: scenario.file.optimizer.label(),
@@ -171,13 +168,73 @@ pub fn optimize_with(
         initial,
         best,
         direct,
-        operator: operator.as_ref().map(|(e, _)| e.clone()),
+        operator,
         history: history.records,
         time_optimal: None,
     };
-    let mut rollouts = vec![("best", best_rollout), ("initial", initial_rollout), ("direct", direct_rollout)];
-    if let Some((_, rollout)) = operator {
-        rollouts.push(("operator", rollout));
-    }
     Ok(RunOutput { result, outcome, rollouts })
+}
+
+/// The motions a run reports, each evaluated with its rollout.
+pub struct Motions {
+    /// The search's initial point.
+    pub initial: Evaluation,
+    /// The best point.
+    pub best: Evaluation,
+    /// The goal commanded at once.
+    pub direct: Evaluation,
+    /// The operator's strategy, where the task has one.
+    pub operator: Option<Evaluation>,
+    /// Their rollouts by name (`best`, `initial`, `direct`, `operator`), best first.
+    pub rollouts: Vec<(&'static str, Result<Rollout, String>)>,
+}
+
+/// Evaluates the initial point `x0`, the best point `best` and the direct and operator commands
+/// with their rollouts.
+pub fn evaluate_motions(evaluator: &mut Evaluator, x0: &[f64], best: &[f64]) -> Motions {
+    let (initial, initial_rollout) = evaluator.evaluate_with_rollout(Some(x0));
+    let (best, best_rollout) = evaluator.evaluate_with_rollout(Some(best));
+    let (direct, direct_rollout) = evaluator.evaluate_with_rollout(None);
+    let operator = evaluator.evaluate_operator_with_rollout();
+    let mut rollouts = vec![("best", best_rollout), ("initial", initial_rollout), ("direct", direct_rollout)];
+    let operator = operator.map(|(evaluation, rollout)| {
+        rollouts.push(("operator", rollout));
+        evaluation
+    });
+    Motions { initial, best, direct, operator, rollouts }
+}
+
+/// Simulates again the motions `result` reports, through `scenario` (the run's resolved
+/// scenario), and checks that each evaluates to the same cost, bit for bit: a result directory
+/// whose scenario or tables have changed since the run is an error, not a quietly different
+/// report.
+pub fn replay_motions(scenario: &Scenario, result: &RunResult) -> Result<Motions, HexoptError> {
+    let mut evaluator = scenario.evaluator()?;
+    let x0 = evaluator.search().initial_point();
+    let motions = evaluate_motions(&mut evaluator, &x0, &result.best.vector);
+    let pairs = [
+        ("initial", Some(&motions.initial), Some(&result.initial)),
+        ("best", Some(&motions.best), Some(&result.best)),
+        ("direct", Some(&motions.direct), Some(&result.direct)),
+        ("operator", motions.operator.as_ref(), result.operator.as_ref()),
+    ];
+    for (name, now, then) in pairs {
+        let same = match (now, then) {
+            (Some(a), Some(b)) => a.cost.to_bits() == b.cost.to_bits() && a.vector == b.vector,
+            (None, None) => true,
+            _ => false,
+        };
+        if !same {
+            return Err(HexoptError::Output {
+                what: "result.json".into(),
+                message: format!(
+                    "its {name} motion no longer evaluates as recorded (cost {} then, {} now): the scenario, its \
+                     tables or hexopt changed since the run; run it again",
+                    then.map_or("none".into(), |e| e.cost.to_string()),
+                    now.map_or("none".into(), |e| e.cost.to_string())
+                ),
+            });
+        }
+    }
+    Ok(motions)
 }

@@ -1,0 +1,95 @@
+//! The data the report's 3-D viewer animates, as JSON: each motion's link points and tip over
+//! time, the obstacles and the ground.
+
+use hexopt_core::run::RunResult;
+use hexopt_core::{Rollout, Scenario};
+use nalgebra::Point3;
+use serde_json::{Value, json};
+
+use super::ReportMotion;
+
+/// At most this many frames of a motion go into the report (longer rollouts are thinned evenly,
+/// their last sample kept), so a long horizon does not make a page of many megabytes.
+pub const MAX_FRAMES: usize = 1500;
+
+/// Line colours of the motions, as the plots' palette: best, initial, direct, operator.
+const COLORS: [&str; 4] = ["#005ab5", "#dc3220", "#288c3c", "#7846a0"];
+
+/// A millimetre is enough for a drawing.
+fn mm(v: f64) -> f64 {
+    (v * 1000.0).round() / 1000.0
+}
+
+fn point(p: &Point3<f64>) -> [f64; 3] {
+    [mm(p.x), mm(p.y), mm(p.z)]
+}
+
+/// The samples of `rollout` the report shows: every one up to `MAX_FRAMES`, else evenly thinned,
+/// always ending with the last.
+fn frames(rollout: &Rollout) -> Vec<usize> {
+    let n = rollout.len();
+    let stride = n.div_ceil(MAX_FRAMES).max(1);
+    let mut frames: Vec<usize> = (0..n).step_by(stride).collect();
+    if n > 0 && frames.last() != Some(&(n - 1)) {
+        frames.push(n - 1);
+    }
+    frames
+}
+
+/// The scene as JSON: `motions` (name, label, colour, times, link points per frame, tips),
+/// `obstacles` as the scenario gives them and the ground at grade (y = 0).
+pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMotion<'_>]) -> Value {
+    let mut links = Vec::new();
+    let motions: Vec<Value> = motions
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let evaluation = match m.name {
+                "best" => Some(&result.best),
+                "initial" => Some(&result.initial),
+                "direct" => Some(&result.direct),
+                _ => result.operator.as_ref(),
+            };
+            let reached = evaluation.is_some_and(|e| e.reached);
+            let time = evaluation.map(|e| e.time_s);
+            let label = match (m.name, reached, time) {
+                (name, true, Some(t)) => format!("{} ({t:.2} s)", title(name)),
+                (name, ..) => format!("{} (not reached)", title(name)),
+            };
+            let keep = frames(m.rollout);
+            let t: Vec<f64> = keep.iter().map(|&k| mm(m.rollout.t[k])).collect();
+            let chain: Vec<Vec<[f64; 3]>> = keep
+                .iter()
+                .map(|&k| {
+                    scenario.linkage.link_points(m.rollout.q_at(k), &mut links);
+                    links.iter().map(point).collect()
+                })
+                .collect();
+            let tip: Vec<[f64; 3]> = keep.iter().map(|&k| point(&m.rollout.tip[k])).collect();
+            json!({
+                "name": m.name,
+                "label": label,
+                "color": COLORS[i % COLORS.len()],
+                "reached": reached,
+                "t": t,
+                "links": chain,
+                "tip": tip,
+            })
+        })
+        .collect();
+    json!({
+        "scenario": result.scenario,
+        "motions": motions,
+        "obstacles": scenario.task.obstacles,
+        "ground": 0.0,
+    })
+}
+
+/// The name a reader sees for a motion.
+pub fn title(name: &str) -> &str {
+    match name {
+        "best" => "optimized",
+        "direct" => "goal at once",
+        other => other,
+    }
+}
