@@ -243,7 +243,8 @@ pub fn draw_panel_with(
             draw_into(chart, panel, series, regions, path)?;
         }
         (Ticks::Auto, false) => {
-            draw_into(builder.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?, panel, series, regions, path)?
+            let chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?;
+            draw_into(chart, panel, series, regions, path)?;
         }
         (Ticks::Auto, true) => {
             draw_into(
