@@ -527,3 +527,42 @@ fn a_recorded_spool_sequence_replays_the_motion_it_was_recorded_from() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && stderr.contains("commands.csv") && stderr.contains("`boom_spool`"), "{stderr}");
 }
+
+/// `hexopt draw` of `scenario` (a file stem), as SVG text.
+fn drawing(scenario: &str) -> String {
+    let out = temp_dir(&format!("draw-{scenario}")).join("arm.svg");
+    let run = hexopt()
+        .arg("draw")
+        .arg(scenarios_dir().join(format!("{scenario}.toml")))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    std::fs::read_to_string(out).unwrap()
+}
+
+#[test]
+fn every_drawing_shows_its_scenarios_obstacles_in_both_views() {
+    let free = drawing("two_joint_swing");
+    // The free scenario: the ground in the side view, and nothing else filled.
+    assert_eq!(free.matches("<polygon").count(), 1, "the free scenario draws only the ground");
+    for path in super::support::shipped_scenarios() {
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
+        let scenario = shipped(&stem);
+        if scenario.task.obstacles.is_empty() {
+            continue;
+        }
+        let svg = drawing(&stem);
+        assert_ne!(svg, free);
+        for obstacle in &scenario.task.obstacles {
+            let hexopt::core::model::Obstacle::Box { name, .. } = obstacle else { continue };
+            // Named in both views' legends.
+            assert!(svg.matches(&format!("\n{name}\n")).count() >= 2, "{stem}: `{name}` is not in both legends");
+        }
+        // Each obstacle filled in both views (boxes far out are cut to the machine's
+        // surroundings, never dropped when they are in reach), and the ground once.
+        let filled = svg.matches("<polygon").count();
+        assert!(filled > scenario.task.obstacles.len(), "{stem}: {filled} filled regions");
+    }
+}
