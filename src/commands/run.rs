@@ -13,7 +13,7 @@ use hexopt_core::{HexoptError, Rollout, Scenario};
 
 use nalgebra::Point3;
 
-use crate::plot::{Motion, Style, plot_history, plot_joint_paths, plot_machine, plot_tip_paths};
+use crate::plot::{Motion, Style, plot_actuators, plot_history, plot_joint_paths, plot_machine, plot_tip_paths};
 use crate::progress::ProgressObserver;
 use crate::report::{REPORT, ReportMotion, write_report};
 
@@ -57,6 +57,7 @@ pub const OUTPUT_FILES: &[&str] = &[
     "scenario.resolved.toml",
     "joint_paths.svg",
     "tip_paths.svg",
+    "actuators.svg",
     "machine.svg",
     REPORT,
     "cost_per_step.svg",
@@ -164,16 +165,30 @@ pub fn write_views(
         .collect();
     plot_joint_paths(&dir.join("joint_paths.svg"), scenario.joints(), &motions)?;
     plot_tip_paths(&dir.join("tip_paths.svg"), &motions, &scenario.task.obstacles, &task_tips(scenario))?;
+    // The optimized motion's actuators (spools, velocities, cylinder lengths) where the
+    // controllers command spools, and its pumps and engine where the model reports them.
+    let best = simulated.first().map(|&(_, rollout)| rollout);
+    let actuators = dir.join("actuators.svg");
+    match (best, scenario.actuator.command_kind.column()) {
+        (Some(best), Some(column)) => plot_actuators(&actuators, scenario.joints(), best, column)?,
+        _ => remove_stale(&actuators)?,
+    }
     let machine = dir.join("machine.svg");
-    match simulated.first() {
-        Some(&(_, best)) if plot_machine(&machine, best, "optimized")? => {}
-        _ if machine.exists() => std::fs::remove_file(&machine).map_err(|e| HexoptError::io(&machine, e))?,
-        _ => {}
+    if !best.map(|best| plot_machine(&machine, best, "optimized")).transpose()?.unwrap_or(false) {
+        remove_stale(&machine)?;
     }
     plot_history(&result.history, dir)?;
     let motions: Vec<ReportMotion<'_>> =
         simulated.iter().map(|&(name, rollout)| ReportMotion { name, rollout }).collect();
     write_report(dir, scenario, result, &motions)
+}
+
+/// Removes a plot an earlier run wrote that this one does not.
+fn remove_stale(path: &Path) -> Result<(), HexoptError> {
+    if path.exists() {
+        std::fs::remove_file(path).map_err(|e| HexoptError::io(path, e))?;
+    }
+    Ok(())
 }
 
 /// The tips of the task's start and of each goal (each segment's, or the one goal).

@@ -226,6 +226,10 @@ pub fn draw_panel_with(
         let plot_h = f64::from(height.saturating_sub(legend_h + X_LABEL_AREA + CAPTION + 2 * MARGIN).max(1));
         range = to_scale(range, plot_w, plot_h);
     }
+    if panel.x_ticks == Ticks::Integer {
+        // Half a count either side, so the first and last points sit off the frame.
+        range.0 = (range.0.0 - 0.5, range.0.1 + 0.5);
+    }
     let ((x0, x1), (y0, y1)) = range;
     let mut builder = ChartBuilder::on(&chart_area);
     builder
@@ -295,7 +299,8 @@ where
         }
         chart.draw_series(LineSeries::new(closed, color.stroke_width(1))).map_err(e)?;
     }
-    for s in series {
+    // The first series last, on top: it is the one a plot is about (the optimized motion).
+    for s in series.iter().rev() {
         let color = PALETTE[s.color % PALETTE.len()];
         let style = color.stroke_width(2);
         let points =

@@ -22,6 +22,7 @@ pub const REPORT: &str = "report.html";
 pub const PLOTS: &[(&str, &str)] = &[
     ("tip_paths.svg", "The tip's path against the obstacles"),
     ("joint_paths.svg", "Joint positions"),
+    ("actuators.svg", "Spool commands, joint velocities and cylinder lengths of the optimized motion"),
     ("machine.svg", "Pumps and engine along the optimized motion"),
     ("cost_per_step.svg", "Cost per step"),
     ("cooling_curve.svg", "Cooling curve"),

@@ -45,13 +45,14 @@ fn run_default(seed: u64, budget: usize, dir: &std::path::Path) -> std::process:
 fn run_writes_every_result_file() {
     let dir = temp_dir("run");
     assert!(run_default(1, 600, &dir).status.success());
-    // The toy model reports no pumps or engine, so it has no machine plot.
-    let conditional = [hexopt::commands::CHECKPOINT, "machine.svg"];
+    // The toy model has no spools, pumps or engine, so it has no actuator or machine plot.
+    let conditional = [hexopt::commands::CHECKPOINT, "actuators.svg", "machine.svg"];
     for file in hexopt::commands::OUTPUT_FILES.iter().filter(|f| !conditional.contains(f)) {
         let path = dir.join(file);
         assert!(path.metadata().is_ok_and(|m| m.len() > 0), "{file} missing");
     }
     assert!(!dir.join("machine.svg").exists(), "a model without pumps gets no machine plot");
+    assert!(!dir.join("actuators.svg").exists(), "a model without spools gets no actuator plot");
     assert!(!dir.join(hexopt::commands::CHECKPOINT).exists(), "a finished run removes its checkpoint");
     let result: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
