@@ -37,8 +37,12 @@ fn frames(rollout: &Rollout) -> Vec<usize> {
 }
 
 /// The scene as JSON: `motions` (name, label, colour, times, link points per frame, tips),
-/// `obstacles` as the scenario gives them and the ground at grade (y = 0).
+/// `obstacles` as the scenario gives them, the ground at grade (y = 0), and `focus`, the tip at
+/// the task's first goal (the dump of a loading cycle), which the camera looks across.
 pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMotion<'_>]) -> Value {
+    let task = &scenario.task;
+    let first_goal = task.segments.first().map_or(&task.goal, |s| &s.goal);
+    let focus = point(&scenario.linkage.tip(first_goal));
     let mut links = Vec::new();
     let motions: Vec<Value> = motions
         .iter()
@@ -82,6 +86,7 @@ pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMoti
         "motions": motions,
         "obstacles": scenario.task.obstacles,
         "ground": 0.0,
+        "focus": focus,
     })
 }
 

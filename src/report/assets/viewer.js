@@ -51,7 +51,9 @@
     console.warn("hexopt report: no WebGL (" + e.message + "); the 3-D view is off");
   }
 
-  // The extent of everything drawn: the camera frames it.
+  // The extent the camera frames: the machine over all motions, and the obstacles as far as
+  // they lie within a quarter of the machine's size (at least 2 m) of it, so a wide box of
+  // ground does not shrink the machine to a speck.
   const extent = { min: [Infinity, Infinity, Infinity], max: [-Infinity, -Infinity, -Infinity] };
   function grow(p) {
     for (let i = 0; i < 3; i++) {
@@ -60,19 +62,24 @@
     }
   }
   scene.motions.forEach((m) => m.links.forEach((chain) => chain.forEach(grow)));
-  scene.obstacles.forEach((o) => {
-    if (o.shape === "box") {
-      grow(o.min);
-      grow(o.max);
-    } else {
-      grow(o.center.map((c) => c - o.radius));
-      grow(o.center.map((c) => c + o.radius));
-    }
-  });
   if (!isFinite(extent.min[0])) {
     extent.min = [-1, 0, -1];
     extent.max = [1, 1, 1];
   }
+  const margin = Math.max(2, 0.25 * Math.max(...extent.max.map((v, i) => v - extent.min[i])));
+  const lo = extent.min.map((v) => v - margin);
+  const hi = extent.max.map((v) => v + margin);
+  const near = (p) => p.map((v, i) => Math.min(Math.max(v, lo[i]), hi[i]));
+  scene.obstacles.forEach((o) => {
+    const [a, b] =
+      o.shape === "box"
+        ? [o.min, o.max]
+        : [o.center.map((c) => c - o.radius), o.center.map((c) => c + o.radius)];
+    if (a.every((v, i) => v <= hi[i]) && b.every((v, i) => v >= lo[i])) {
+      grow(near(a));
+      grow(near(b));
+    }
+  });
   const centre = extent.min.map((v, i) => 0.5 * (v + extent.max[i]));
   const size = Math.max(1, ...extent.max.map((v, i) => v - extent.min[i]));
   const reach = Math.max(
@@ -93,9 +100,10 @@
       new THREE.BoxGeometry(groundSize, 0.02 * size, groundSize),
       new THREE.MeshBasicMaterial({ color: 0xd9dccb })
     );
-    ground.position.set(centre[0], scene.ground - 0.01 * size, centre[2]);
+    // Its top a hair below grade, so a box whose top is at grade does not flicker against it.
+    ground.position.set(centre[0], scene.ground - 0.011 * size, centre[2]);
     world.add(ground);
-    const grid = new THREE.GridHelper(groundSize, Math.round(groundSize), 0xb0b4a0, 0xc4c8b4);
+    const grid = new THREE.GridHelper(groundSize, Math.max(1, Math.round(groundSize / 2)), 0xb0b4a0, 0xc4c8b4);
     grid.position.set(centre[0], scene.ground + 0.001 * size, centre[2]);
     world.add(grid);
     const turntable = new THREE.Mesh(
@@ -179,9 +187,8 @@
     }
     arms.forEach((arm) => (arm.place = (pose) => place(arm, pose)));
 
-    // Look across the direction of the best motion's end (the dump over the truck), from above.
-    const best = scene.motions[0];
-    const end = best && best.tip.length ? best.tip[best.tip.length - 1] : [1, 0, 0];
+    // Look across the direction of the task's first goal (the dump over the truck), from above.
+    const end = scene.focus;
     let across = new THREE.Vector3(end[2], 0, -end[0]);
     if (across.length() < 1e-6) across.set(0, 0, 1);
     across.normalize();
