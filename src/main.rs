@@ -427,7 +427,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 shard,
                 threads,
             };
-            let (_, dir) = commands::design_study(&study, |r| {
+            let (rows, dir) = commands::design_study(&study, |r| {
                 eprintln!(
                     "{} = {}: best {:.4} ({}), {} evaluations",
                     study.param,
@@ -446,7 +446,20 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                     dir.display(),
                     dir.display()
                 ),
-                None => println!("study in {}", dir.display()),
+                None => {
+                    for r in rows.iter().filter(|r| r.motion_from.is_some()) {
+                        println!(
+                            "{} = {}: the motion optimized at {} is better here ({:.4}, {}) than its own ({:.4})",
+                            study.param,
+                            r.value,
+                            r.motion_from.as_deref().unwrap_or_default(),
+                            r.cost,
+                            if r.reached { format!("{:.3} s", r.time_s) } else { "not reached".into() },
+                            r.optimized_cost
+                        );
+                    }
+                    println!("study in {}", dir.display());
+                }
             }
         }
         Command::Study { study: Study::Merge { dir } } => {

@@ -12,6 +12,7 @@ use hexopt_core::run::{RunControl, RunOptions, optimize_with};
 use hexopt_core::scenario::Override;
 use serde::{Deserialize, Serialize};
 
+use super::design_share::share_motions;
 use super::shard::{Shard, write_shard};
 use crate::plot::plot_design_study;
 
@@ -46,6 +47,8 @@ pub struct DesignStudy {
 pub struct DesignSettings {
     /// The scenario's name.
     pub scenario: String,
+    /// The scenario file, as given (each shard and the merge load it to replay the motions).
+    pub scenario_path: String,
     /// The key varied.
     pub param: String,
     /// The values, as TOML text.
@@ -63,8 +66,14 @@ pub struct DesignSettings {
 pub struct DesignRow {
     /// The parameter's value, as TOML text.
     pub value: String,
-    /// Best cost.
+    /// Best cost: of the best motion known at this value (see `motion_from`).
     pub cost: f64,
+    /// The best cost this value's own optimization found.
+    pub optimized_cost: f64,
+    /// The value whose optimized motion is the best known at this one, when it is not its own.
+    pub motion_from: Option<String>,
+    /// The best motion's search vector (unit box).
+    pub vector: Vec<f64>,
     /// Best time to goal (the cycle time), s.
     pub time_s: f64,
     /// Whether the best motion reaches the goal.
@@ -106,7 +115,8 @@ pub fn parse_values(text: &str) -> Result<Vec<toml::Value>, HexoptError> {
 }
 
 /// Runs the study (or its shard); writes the study's files, or the shard's file; returns the
-/// rows run and the directory. On Ctrl-C the values finished so far are written as the study (a
+/// rows run (for the whole study, after every value got the best of the study's motions, see
+/// [`share_motions`]) and the directory. On Ctrl-C the values finished so far are written as the study (a
 /// shard writes nothing: its file must hold all its values).
 pub fn design_study(
     study: &DesignStudy,
@@ -119,6 +129,7 @@ pub fn design_study(
     super::GRACEFUL.store(true, std::sync::atomic::Ordering::Relaxed);
     let settings = DesignSettings {
         scenario: base.name().to_string(),
+        scenario_path: study.scenario.display().to_string(),
         param: study.param.clone(),
         values: study.values.iter().map(ToString::to_string).collect(),
         overrides: study.overrides.iter().map(|o| format!("{}={}", o.key, o.value)).collect(),
@@ -151,6 +162,9 @@ pub fn design_study(
         let row = DesignRow {
             value: value.to_string(),
             cost: r.best.cost,
+            optimized_cost: r.best.cost,
+            motion_from: None,
+            vector: r.best.vector.clone(),
             time_s: r.best.time_s,
             reached: r.best.reached,
             engine_energy_kj: r.best.machine.get("engine_energy_kJ").copied(),
@@ -166,30 +180,35 @@ pub fn design_study(
     let text = serde_json::to_string(&settings).unwrap_or_default();
     if let Some(shard) = study.shard {
         write_shard(&dir, DESIGN_STUDY, &text, shard, rows.clone())?;
+        Ok((rows.into_iter().map(|(_, r)| r).collect(), dir))
     } else {
-        write_design_outputs(&settings, &rows.iter().map(|(_, r)| r.clone()).collect::<Vec<_>>(), &dir)?;
+        let mut rows: Vec<DesignRow> = rows.into_iter().map(|(_, r)| r).collect();
+        share_motions(&settings, &mut rows)?;
+        write_design_outputs(&settings, &rows, &dir)?;
+        Ok((rows, dir))
     }
-    Ok((rows.into_iter().map(|(_, r)| r).collect(), dir))
 }
 
-/// Writes `design_study.csv`, `design_study.json` and the plots (`design_time.svg`, and where the
+/// Writes `design_study.csv`, `design_study.json` (with each row's best motion) and the plots (`design_time.svg`, and where the
 /// model reports engine power `design_energy.svg` and `design_pareto.svg`).
 pub fn write_design_outputs(settings: &DesignSettings, rows: &[DesignRow], dir: &Path) -> Result<(), HexoptError> {
     let optional = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     let mut csv = format!(
-        "{},cost,time_s,reached,engine_energy_kJ,fuel_g,direct_time_s,direct_reached,evaluations,termination\n",
+        "{},cost,time_s,reached,engine_energy_kJ,fuel_g,optimized_cost,motion_from,direct_time_s,direct_reached,evaluations,termination\n",
         settings.param
     );
     for r in rows {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
             r.value,
             r.cost,
             r.time_s,
             r.reached,
             optional(r.engine_energy_kj),
             optional(r.fuel_g),
+            r.optimized_cost,
+            r.motion_from.as_deref().unwrap_or_default(),
             r.direct_time_s,
             r.direct_reached,
             r.evaluations,

@@ -2,6 +2,7 @@
 
 mod bound;
 mod compare;
+mod design_share;
 mod design_study;
 mod dynamics;
 mod eval;
@@ -16,6 +17,7 @@ mod validate;
 
 pub use bound::bound;
 pub use compare::{CompareCommand, Comparison, compare};
+pub use design_share::share_motions;
 pub use design_study::{
     DESIGN_STUDY, DesignRow, DesignSettings, DesignStudy, design_study, parse_values, write_design_outputs,
 };

@@ -15,7 +15,7 @@ use hexopt_core::{HexoptError, Scenario};
 use serde::{Deserialize, Serialize};
 
 use super::shard::{Shard, gather, shard_files, write_shard};
-use super::{DESIGN_STUDY, DesignRow, DesignSettings, write_design_outputs};
+use super::{DESIGN_STUDY, DesignRow, DesignSettings, share_motions, write_design_outputs};
 use crate::plot::plot_knot_study;
 
 /// Options of `hexopt study knots`.
@@ -288,9 +288,10 @@ pub fn merge_studies(dir: &Path) -> Result<Vec<String>, HexoptError> {
             })?;
             write_knot_outputs(scenario, &rows, false, dir)?;
         } else {
-            let (settings, rows) = gather::<DesignRow>(study, &paths)?;
+            let (settings, mut rows) = gather::<DesignRow>(study, &paths)?;
             let settings: DesignSettings = serde_json::from_str(&settings)
                 .map_err(|e| HexoptError::Input(format!("{}: unreadable study settings: {e}", dir.display())))?;
+            share_motions(&settings, &mut rows)?;
             write_design_outputs(&settings, &rows, dir)?;
         }
         merged.push(study.to_string());

@@ -39,6 +39,45 @@ fn a_sharded_design_study_merges_into_the_unsharded_files() {
 }
 
 #[test]
+fn every_value_of_a_design_study_gets_the_least_cost_motion_the_study_found() {
+    let (rows, _) = design_study(&design(temp_dir("design-share"), None), |_| {}).unwrap();
+    for row in &rows {
+        assert!(row.cost <= row.optimized_cost, "{row:?}");
+        let set = hexopt::core::scenario::Override::parse(&format!("task.goal_tolerance={}", row.value)).unwrap();
+        let scenario = hexopt::load_scenario_with(&scenarios_dir().join("two_joint_swing.toml"), &[set]).unwrap();
+        let mut evaluator = scenario.evaluator().unwrap();
+        let least = rows.iter().map(|r| evaluator.evaluate(&r.vector).cost).fold(f64::INFINITY, f64::min);
+        assert_eq!(row.cost, least, "{}: not the least cost of the study's motions", row.value);
+        assert_eq!(evaluator.evaluate(&row.vector).cost, row.cost);
+        match &row.motion_from {
+            Some(from) => {
+                let source = rows.iter().find(|r| &r.value == from).expect("the source is a value of the study");
+                assert!(from != &row.value && row.cost < row.optimized_cost);
+                // The source keeps its own motion, or one it got from elsewhere that is better there.
+                assert!(source.cost <= source.optimized_cost);
+            }
+            None => assert_eq!(row.cost, row.optimized_cost),
+        }
+    }
+
+    // A study over the seed is one design optimized three times: every value ends with the best
+    // of the three runs.
+    let seeds = DesignStudy {
+        param: "seed".into(),
+        values: parse_values("1, 2, 3").unwrap(),
+        seed: None,
+        ..design(temp_dir("design-seeds"), None)
+    };
+    let (rows, _) = design_study(&seeds, |_| {}).unwrap();
+    let best = rows.iter().map(|r| r.optimized_cost).fold(f64::INFINITY, f64::min);
+    assert!(rows.iter().any(|r| r.optimized_cost > best), "the three runs found the same optimum: {rows:?}");
+    for row in &rows {
+        assert_eq!(row.cost, best, "seed {}: {row:?}", row.value);
+        assert_eq!(row.motion_from.is_some(), row.optimized_cost > best);
+    }
+}
+
+#[test]
 fn a_sharded_knot_study_merges_into_the_unsharded_rows() {
     let study = |out: std::path::PathBuf, shard| KnotStudy {
         scenario: scenarios_dir().join("two_joint_swing.toml"),
