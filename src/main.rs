@@ -438,28 +438,27 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 );
             })
             .map_err(text)?;
-            match shard {
-                Some(s) => println!(
+            if let Some(s) = shard {
+                println!(
                     "shard {}/{} in {}; `hexopt study merge {}` once every shard is done",
                     s.index,
                     s.count,
                     dir.display(),
                     dir.display()
-                ),
-                None => {
-                    for r in rows.iter().filter(|r| r.motion_from.is_some()) {
-                        println!(
-                            "{} = {}: the motion optimized at {} is better here ({:.4}, {}) than its own ({:.4})",
-                            study.param,
-                            r.value,
-                            r.motion_from.as_deref().unwrap_or_default(),
-                            r.cost,
-                            if r.reached { format!("{:.3} s", r.time_s) } else { "not reached".into() },
-                            r.optimized_cost
-                        );
-                    }
-                    println!("study in {}", dir.display());
+                );
+            } else {
+                for r in rows.iter().filter(|r| r.motion_from.is_some()) {
+                    println!(
+                        "{} = {}: the motion optimized at {} is better here ({:.4}, {}) than its own ({:.4})",
+                        study.param,
+                        r.value,
+                        r.motion_from.as_deref().unwrap_or_default(),
+                        r.cost,
+                        if r.reached { format!("{:.3} s", r.time_s) } else { "not reached".into() },
+                        r.optimized_cost
+                    );
                 }
+                println!("study in {}", dir.display());
             }
         }
         Command::Study { study: Study::Merge { dir } } => {
