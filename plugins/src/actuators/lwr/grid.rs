@@ -78,7 +78,8 @@ impl Axis {
     /// in `u`.
     fn locate(&self, x: f64) -> (usize, f64) {
         let u = ((self.warp.forward(x) - self.start) / self.step).clamp(0.0, (self.nodes - 1) as f64);
-        let cell = (u.floor() as usize).min(self.nodes - 2);
+        // u ≥ 0 (or NaN, which casts to 0 either way): truncation is the floor, without a call.
+        let cell = (u as usize).min(self.nodes - 2);
         (cell, u - cell as f64)
     }
 }
@@ -103,41 +104,56 @@ impl Grid {
     /// The interpolated value at `x` (clamped into the grid), and its slope along axis
     /// `slope_axis` across the cell holding `x` (0 when `x` lies outside the grid along it).
     /// The interpolation is linear in each axis's coordinate `u`.
-    ///
-    /// The cell's 2^d corner values are gathered, then halved one axis at a time by linear
-    /// interpolation, the slope's axis last: its two remaining values give the value and the
-    /// slope.
     pub fn interpolate(&self, x: &[f64], slope_axis: usize) -> (f64, f64) {
+        self.interpolate_with(&self.plan(slope_axis), x)
+    }
+
+    /// What an interpolation with its slope along `slope_axis` works out once: the order in
+    /// which the axes are reduced, the strides, and each cell corner's offset from the cell's
+    /// first node.
+    pub fn plan(&self, slope_axis: usize) -> CornerPlan {
         let dims = self.axes.len();
         let slope_axis = slope_axis.min(dims - 1);
         // The axes in reduction order: every other axis, then the slope's.
-        let mut order = [0usize; 8];
+        let mut order = [0usize; MAX_AXES];
         for (n, d) in (0..dims).filter(|&d| d != slope_axis).chain(std::iter::once(slope_axis)).enumerate() {
             order[n] = d;
         }
-        let mut stride = [0usize; 8];
+        let mut stride = [0usize; MAX_AXES];
         let mut step = 1;
         for d in (0..dims).rev() {
             stride[d] = step;
             step *= self.axes[d].nodes;
         }
-        let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; 8], 0);
-        for d in 0..dims {
-            let (cell, f) = self.axes[d].locate(x[d]);
-            base += cell * stride[d];
+        // Corner bit i stands for axis order[i]: the first axis reduced is bit 0.
+        let mut offsets = [0usize; 1 << MAX_AXES];
+        for (c, offset) in offsets.iter_mut().enumerate().take(1 << dims) {
+            *offset = (0..dims).filter(|i| (c >> i) & 1 == 1).map(|i| stride[order[i]]).sum();
+        }
+        CornerPlan { slope_axis, order, stride, offsets }
+    }
+
+    /// [`Grid::interpolate`] along the plan's slope axis. The cell's 2^d corner values are
+    /// gathered, then halved one axis at a time by linear interpolation, the slope's axis last:
+    /// its two remaining values give the value and the slope.
+    pub fn interpolate_with(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64) {
+        let dims = self.axes.len();
+        let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; MAX_AXES], 0);
+        for (d, axis) in self.axes.iter().enumerate() {
+            let (cell, f) = axis.locate(x[d]);
+            base += cell * plan.stride[d];
             fraction[d] = f;
-            if d == slope_axis {
+            if d == plan.slope_axis {
                 slope_cell = cell;
             }
         }
-        // Corner bit i stands for axis order[i]: the first axis reduced is bit 0.
-        let mut corners = [0.0f64; 32];
-        for (c, corner) in corners.iter_mut().enumerate().take(1 << dims) {
-            let offset: usize = (0..dims).filter(|i| (c >> i) & 1 == 1).map(|i| stride[order[i]]).sum();
+        let mut corners = [0.0f64; 1 << MAX_AXES];
+        let count = 1 << dims;
+        for (corner, offset) in corners[..count].iter_mut().zip(&plan.offsets[..count]) {
             *corner = f64::from(self.values[base + offset]);
         }
-        let mut len = 1 << dims;
-        for &d in &order[..dims - 1] {
+        let mut len = count;
+        for &d in &plan.order[..dims - 1] {
             len /= 2;
             let f = fraction[d];
             for k in 0..len {
@@ -145,12 +161,24 @@ impl Grid {
             }
         }
         let (v0, v1) = (corners[0], corners[1]);
-        let axis = &self.axes[slope_axis];
-        let value = v0 + fraction[slope_axis] * (v1 - v0);
-        let inside = x.get(slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
+        let axis = &self.axes[plan.slope_axis];
+        let value = v0 + fraction[plan.slope_axis] * (v1 - v0);
+        let inside = x.get(plan.slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
         let width = axis.node(slope_cell + 1) - axis.node(slope_cell);
         (value, if inside { (v1 - v0) / width } else { 0.0 })
     }
+}
+
+/// The most axes a grid interpolates over (the swing table has five).
+pub const MAX_AXES: usize = 5;
+
+/// A grid's interpolation worked out for one slope axis (see [`Grid::plan`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CornerPlan {
+    slope_axis: usize,
+    order: [usize; MAX_AXES],
+    stride: [usize; MAX_AXES],
+    offsets: [usize; 1 << MAX_AXES],
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ use hexopt_core::traits::{
 use hexopt_core::{Joint, MachineState};
 use serde::{Deserialize, Serialize};
 
-pub use grid::{Axis, Grid, Warp};
+pub use grid::{Axis, CornerPlan, Grid, Warp};
 pub use regression::{Parameters, Regression};
 pub use table::{Channel, FORMAT, Features, Provenance, Samples, Table, TableKind, VERSION};
 pub use training::{MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples};
@@ -70,9 +70,15 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
                 speed_limit[kind.joint()] = table.joint_speed_limit;
                 response_time[kind.joint()] = table.response_time;
+                // The swing's step needs its table's slope along the swing's speed; the
+                // cylinders' need none, and take it along the first input.
+                let slope_axis = if kind == TableKind::Swing { 4 } else { 0 };
                 let lookup = match self.lookup {
-                    Lookup::Grid => TableLookup::Grid(table.grid),
-                    Lookup::Regression => TableLookup::Regression(Box::new(table.regression())),
+                    Lookup::Grid => {
+                        let plan = table.grid.plan(slope_axis);
+                        TableLookup::Grid(table.grid, plan)
+                    }
+                    Lookup::Regression => TableLookup::Regression(Box::new(table.regression()), slope_axis),
                 };
                 lookups.push((kind.joint(), lookup));
             }
@@ -80,8 +86,8 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
             lookups.sort_by_key(|(joint, _)| *joint);
             let lookups: Vec<TableLookup> = lookups.into_iter().map(|(_, lookup)| lookup).collect();
             let swing_velocity_limit = match &lookups[TableKind::Swing.joint()] {
-                TableLookup::Grid(g) => g.axes[4].start.abs().max(g.axes[4].node(g.axes[4].nodes - 1).abs()),
-                TableLookup::Regression(r) => r.inputs().fold(0.0_f64, |m, x| m.max(x[4].abs())),
+                TableLookup::Grid(g, _) => g.axes[4].start.abs().max(g.axes[4].node(g.axes[4].nodes - 1).abs()),
+                TableLookup::Regression(r, _) => r.inputs().fold(0.0_f64, |m, x| m.max(x[4].abs())),
             };
             Ok(Box::new(Lwr {
                 lookups,
@@ -92,6 +98,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 length: [0.0; 4],
                 dlength: [0.0; 4],
                 at: None,
+                lag: None,
                 inertia: None,
             }))
         }
@@ -100,16 +107,19 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
 
 /// A table as the model reads it.
 enum TableLookup {
-    Grid(Grid),
-    Regression(Box<Regression>),
+    /// The grid, with its interpolation planned for the table's slope axis.
+    Grid(Grid, CornerPlan),
+    /// The regression itself, and the input along which the model needs its slope.
+    Regression(Box<Regression>, usize),
 }
 
 impl TableLookup {
-    /// The table's value at `x` and its slope along input `axis`.
-    fn value(&self, x: &[f64; 5], axis: usize) -> (f64, f64) {
+    /// The table's value at `x` and its slope along the input the model needs it along.
+    fn value(&self, x: &[f64; 5]) -> (f64, f64) {
         match self {
-            TableLookup::Grid(g) => g.interpolate(x, axis),
-            TableLookup::Regression(r) => {
+            TableLookup::Grid(g, plan) => g.interpolate_with(plan, x),
+            TableLookup::Regression(r, axis) => {
+                let axis = *axis;
                 let h = 1e-3;
                 let (mut lo, mut hi) = (*x, *x);
                 lo[axis] -= h;
@@ -135,6 +145,9 @@ pub struct Lwr {
     dlength: [f64; 4],
     /// The joint positions `length` and `dlength` belong to.
     at: Option<[f64; 4]>,
+    /// The share of the way to its steady velocity each cylinder covers in a step, and the step
+    /// it is for (the step is the scenario's, so the exponentials are taken once).
+    lag: Option<(f64, [f64; 4])>,
     /// The swing's inertia and the boom, stick and bucket angles it was computed at: it does not
     /// depend on the swing angle and changes by a fraction of a percent over 0.01 rad of the
     /// others, so it is recomputed only when one of them has moved that far.
@@ -142,6 +155,19 @@ pub struct Lwr {
 }
 
 impl Lwr {
+    /// The share of the way to its table's steady velocity cylinder joint `j` covers in a step
+    /// of `dt` under its first-order lag.
+    fn lag_share(&mut self, dt: f64, j: usize) -> f64 {
+        match self.lag {
+            Some((at, share)) if at.to_bits() == dt.to_bits() => share[j],
+            _ => {
+                let share = self.response_time.map(|tau| if tau > 0.0 { 1.0 - (-dt / tau).exp() } else { 1.0 });
+                self.lag = Some((dt, share));
+                share[j]
+            }
+        }
+    }
+
     /// The swing's inertia at `q`, within 0.01 rad of the arm's angles.
     fn swing_inertia(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> Option<f64> {
         let arm = [q[1], q[2], q[3]];
@@ -205,17 +231,15 @@ impl ActuatorModel for Lwr {
         for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
             kind.inputs_of(&features, &mut x);
             let j = kind.joint();
-            let velocity = self.lookups[j].value(&x, 0).0;
+            let velocity = self.lookups[j].value(&x).0;
             let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
-            let tau = self.response_time[j];
-            let share = if tau > 0.0 { 1.0 - (-input.dt / tau).exp() } else { 1.0 };
-            state.qd[j] += share * (steady - state.qd[j]);
+            state.qd[j] += self.lag_share(input.dt, j) * (steady - state.qd[j]);
         }
         // The swing's acceleration falls steeply where its pump's flow runs out: the step is a
         // linearised backward Euler on the table's own slope there, so it settles on the speed
         // the flow allows instead of chattering about it.
         TableKind::Swing.inputs_of(&features, &mut x);
-        let (acceleration, slope) = self.lookups[TableKind::Swing.joint()].value(&x, 4);
+        let (acceleration, slope) = self.lookups[TableKind::Swing.joint()].value(&x);
         let dt = input.dt;
         let speed = state.qd[0];
         let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
