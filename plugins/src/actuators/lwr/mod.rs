@@ -75,7 +75,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 let slope_axis = if kind == TableKind::Swing { 4 } else { 0 };
                 let lookup = match self.lookup {
                     Lookup::Grid => {
-                        let plan = table.grid.plan(slope_axis);
+                        let plan = Box::new(table.grid.plan(slope_axis));
                         TableLookup::Grid(table.grid, plan)
                     }
                     Lookup::Regression => TableLookup::Regression(Box::new(table.regression()), slope_axis),
@@ -108,7 +108,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
 /// A table as the model reads it.
 enum TableLookup {
     /// The grid, with its interpolation planned for the table's slope axis.
-    Grid(Grid, CornerPlan),
+    Grid(Grid, Box<CornerPlan>),
     /// The regression itself, and the input along which the model needs its slope.
     Regression(Box<Regression>, usize),
 }
