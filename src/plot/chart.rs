@@ -20,6 +20,8 @@ pub enum Style {
     Dashed,
     /// A cross at each point, unconnected (runs that did not reach the goal).
     Crosses,
+    /// A dot at each point, unconnected (the designs of a Pareto plot).
+    Dots,
 }
 
 /// A named series of (x, y) points.
@@ -221,6 +223,11 @@ pub fn draw_panel_with(
     let (chart_area, legend_area) = area.split_vertically(height.saturating_sub(legend_h));
 
     let mut range = bounds(series, regions, panel.log_y);
+    if series.iter().any(|s| matches!(s.style, Style::Crosses | Style::Dots)) {
+        // Room for the markers at the ends.
+        let m = 0.05 * (range.0.1 - range.0.0);
+        range.0 = (range.0.0 - m, range.0.1 + m);
+    }
     if panel.to_scale {
         let plot_w = f64::from(width.saturating_sub(Y_LABEL_AREA + 2 * MARGIN).max(1));
         let plot_h = f64::from(height.saturating_sub(legend_h + X_LABEL_AREA + CAPTION + 2 * MARGIN).max(1));
@@ -315,6 +322,9 @@ where
             Style::Crosses => {
                 chart.draw_series(points.map(|p| Cross::new(p, 6, style))).map_err(e)?;
             }
+            Style::Dots => {
+                chart.draw_series(points.map(|p| Circle::new(p, 5, color.filled()))).map_err(e)?;
+            }
         }
     }
     Ok(())
@@ -347,6 +357,9 @@ fn draw_legend(
             }
             Some(Style::Crosses) => {
                 area.draw(&Cross::new((x + 10, mid), 5, entry.color.stroke_width(2))).map_err(e)?;
+            }
+            Some(Style::Dots) => {
+                area.draw(&Circle::new((x + 10, mid), 5, entry.color.filled())).map_err(e)?;
             }
         }
         let text = Text::new(entry.label.clone(), (x + 26, mid - 7), ("sans-serif", 12).into_font().color(&BLACK));

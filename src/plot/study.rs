@@ -40,7 +40,8 @@ pub fn plot_knot_study(rows: &[StudyRow], law: Option<PowerLaw>, dir: &Path) -> 
     single_chart(&dir.join("time_vs_knots.svg"), &panel, &series)
 }
 
-/// The rows that reached the goal as a line, and those that did not as red crosses labelled so.
+/// The rows that reached the goal as a line with a dot at each, and those that did not as red
+/// crosses labelled so.
 fn reached_and_not<R>(
     rows: &[R],
     reached: impl Fn(&R) -> bool,
@@ -48,12 +49,12 @@ fn reached_and_not<R>(
     label: &str,
 ) -> Vec<Series> {
     let (hit, missed): (Vec<&R>, Vec<&R>) = rows.iter().partition(|r| reached(r));
-    let mut series = vec![Series {
-        label: label.into(),
-        points: hit.into_iter().filter_map(&point).collect(),
-        color: 0,
-        style: Style::Solid,
-    }];
+    let hit: Vec<(f64, f64)> = hit.into_iter().filter_map(&point).collect();
+    // A dot at each value studied, on the line through them.
+    let mut series = vec![
+        Series { label: label.into(), points: hit.clone(), color: 0, style: Style::Solid },
+        Series { label: String::new(), points: hit, color: 0, style: Style::Dots },
+    ];
     let missed: Vec<(f64, f64)> = missed.into_iter().filter_map(&point).collect();
     if !missed.is_empty() {
         series.push(Series { label: "goal not reached".into(), points: missed, color: 1, style: Style::Crosses });
@@ -77,15 +78,35 @@ pub fn plot_design_study(param: &str, rows: &[DesignRow], dir: &Path) -> Result<
         let panel = Panel::new("Engine energy of the optimal cycle", param, "engine energy (kJ)");
         single_chart(&dir.join("design_energy.svg"), &panel, &split(&|r| r.engine_energy_kj, "engine energy"))?;
         // Each value's optimal cycle as a point of time against energy: for a sweep of the energy
-        // term's weight, the Pareto front.
-        let mut front: Vec<(f64, f64)> =
+        // term's weight, the Pareto front. The cycles no other is both quicker and leaner than
+        // are the front, joined in order; the others are dots of their own.
+        let points: Vec<(f64, f64)> =
             rows.iter().filter(|r| r.reached).filter_map(|r| Some((r.engine_energy_kj?, r.time_s))).collect();
+        let dominated = |p: &(f64, f64)| points.iter().any(|q| q.0 <= p.0 && q.1 <= p.1 && (q.0 < p.0 || q.1 < p.1));
+        let mut front: Vec<(f64, f64)> = points.iter().copied().filter(|p| !dominated(p)).collect();
         front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        front.dedup();
+        let others: Vec<(f64, f64)> = points.iter().copied().filter(dominated).collect();
         let panel =
             Panel::new("Cycle time against engine energy, one point per value", "engine energy (kJ)", "time (s)");
-        let series =
-            Series { label: format!("optimal cycles over {param}"), points: front, color: 0, style: Style::Solid };
-        single_chart(&dir.join("design_pareto.svg"), &panel, &[series])?;
+        let mut series = vec![
+            Series {
+                label: format!("optimal cycles over {param}: the front"),
+                points: front.clone(),
+                color: 0,
+                style: Style::Dots,
+            },
+            Series { label: String::new(), points: front, color: 0, style: Style::Dashed },
+        ];
+        if !others.is_empty() {
+            series.push(Series {
+                label: "a quicker and leaner cycle exists".into(),
+                points: others,
+                color: 4,
+                style: Style::Dots,
+            });
+        }
+        single_chart(&dir.join("design_pareto.svg"), &panel, &series)?;
     }
     Ok(())
 }
