@@ -59,6 +59,11 @@ enum Command {
         /// Write each evaluation (cost, time, reached, terms) as a JSON object.
         #[arg(long)]
         json: bool,
+        /// Threads that evaluate the lines waiting together (a population sent at once); a driver
+        /// that waits for each answer is answered at once, and the answers are the same with any
+        /// number.
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
     },
     /// Simulate one rollout without optimizing; writes trajectory.csv and trajectory.svg.
     Simulate {
@@ -140,6 +145,9 @@ enum Command {
         /// Seed of the teacher's random poses [default: the scenario's].
         #[arg(long)]
         seed: Option<u64>,
+        /// Threads that fit the four tables side by side (the same tables with any number).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
     },
     /// Replay a recorded spool sequence through a model and through a reference model of the same
     /// machine, and write how far the model's tip strays (comparison.csv, joint_tip_errors.svg,
@@ -299,11 +307,11 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             };
             commands::run(&scenario, &RunCommand { out, seed, budget, quiet, bound, resume, threads }).map_err(text)?;
         }
-        Command::Eval { scenario, json } => {
+        Command::Eval { scenario, json, threads } => {
             let scenario = load(&scenario)?;
-            let stdin = std::io::stdin().lock();
+            let stdin = std::io::BufReader::new(std::io::stdin());
             let stdout = std::io::stdout().lock();
-            commands::eval(&scenario, EvalOptions { json }, stdin, stdout).map_err(text)?;
+            commands::eval(&scenario, EvalOptions { json, threads }, stdin, stdout).map_err(text)?;
         }
         Command::Simulate { scenario, vector, direct, operator, commands: recorded, out } => {
             let (scenario, direct) = match recorded {
@@ -323,7 +331,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             };
             println!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
-        Command::Train { scenario, out, from_log, payloads, seed } => {
+        Command::Train { scenario, out, from_log, payloads, seed, threads } => {
             let command = commands::TrainCommand {
                 scenario,
                 out: out.clone(),
@@ -331,6 +339,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 payloads,
                 seed,
                 overrides: overrides.to_vec(),
+                threads,
             };
             let clock = std::time::Instant::now();
             let tables = commands::train(&command).map_err(text)?;

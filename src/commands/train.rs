@@ -25,6 +25,8 @@ pub struct TrainCommand {
     pub seed: Option<u64>,
     /// `--set` overrides of the scenario.
     pub overrides: Vec<Override>,
+    /// Threads that fit the four tables side by side (the tables are the same with any number).
+    pub threads: usize,
 }
 
 /// Trains the four tables and writes them into `command.out`; returns them.
@@ -88,7 +90,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
         };
         (samples, provenance)
     };
-    fit_and_write(&samples, &provenance, &command.out)
+    fit_and_write(&samples, &provenance, &command.out, command.threads)
 }
 
 fn parse(text: &str) -> Result<Override, HexoptError> {
@@ -109,13 +111,31 @@ fn teacher_table(scenario: &Scenario) -> Result<String, HexoptError> {
 }
 
 /// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
-/// swing's) and writes it.
-fn fit_and_write(samples: &[Vec<Sample>; 2], provenance: &Provenance, out: &Path) -> Result<Vec<Table>, HexoptError> {
+/// swing's), on up to `threads` threads, one table each, and writes them in order.
+fn fit_and_write(
+    samples: &[Vec<Sample>; 2],
+    provenance: &Provenance,
+    out: &Path,
+    threads: usize,
+) -> Result<Vec<Table>, HexoptError> {
+    use rayon::prelude::*;
     std::fs::create_dir_all(out).map_err(|e| HexoptError::io(out, e))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| HexoptError::Input(format!("--threads {threads}: {e}")))?;
+    let fitted: Vec<Result<Table, String>> = pool.install(|| {
+        TableKind::ALL
+            .par_iter()
+            .map(|&kind| {
+                let own = &samples[usize::from(matches!(kind, TableKind::Stick | TableKind::Swing))];
+                lwr::fit_table(kind, own, provenance.clone())
+            })
+            .collect()
+    });
     let mut tables = Vec::new();
-    for kind in TableKind::ALL {
-        let own = &samples[usize::from(matches!(kind, TableKind::Stick | TableKind::Swing))];
-        let table = lwr::fit_table(kind, own, provenance.clone()).map_err(HexoptError::Input)?;
+    for (kind, table) in TableKind::ALL.into_iter().zip(fitted) {
+        let table = table.map_err(HexoptError::Input)?;
         let text = table.to_json().map_err(|message| HexoptError::Output { what: kind.name().into(), message })?;
         write_text(&out.join(format!("{}.json", kind.name())), &text)?;
         tables.push(table);

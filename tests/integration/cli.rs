@@ -89,14 +89,35 @@ fn eval_answers_each_line_in_order_with_the_libraries_cost() {
     let vectors: Vec<[f64; 2]> = (0..50).map(|i| [(f64::from(i) * 0.37) % 1.0, (f64::from(i) * 0.11) % 1.0]).collect();
     let input: String =
         vectors.iter().fold(String::new(), |s, v| s + &format!("{} {}\n", v[0], v[1])).replace("0.5 ", "0.5, ");
-    let out = eval_output(&[], &input);
-    assert!(out.status.success());
-    let costs: Vec<f64> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
     let mut evaluator = shipped("two_joint_swing").evaluator().unwrap();
-    assert_eq!(costs.len(), vectors.len());
-    for (cost, v) in costs.iter().zip(&vectors) {
-        assert_eq!(cost.to_bits(), evaluator.cost(v).to_bits());
+    // One thread, or three sharing the lines that wait together: the same answers, in order.
+    for flags in [&[][..], &["--threads", "3"][..]] {
+        let out = eval_output(flags, &input);
+        assert!(out.status.success());
+        let costs: Vec<f64> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
+        assert_eq!(costs.len(), vectors.len());
+        for (cost, v) in costs.iter().zip(&vectors) {
+            assert_eq!(cost.to_bits(), evaluator.cost(v).to_bits(), "{flags:?}");
+        }
     }
+}
+
+#[test]
+fn eval_with_threads_answers_a_driver_that_waits_for_each_answer() {
+    let mut child = spawn_eval(&["--threads", "2"]);
+    let mut stdin = child.stdin.take().unwrap();
+    let mut stdout = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut evaluator = shipped("two_joint_swing").evaluator().unwrap();
+    for i in 0..5 {
+        let v = [0.1 * f64::from(i), 0.3];
+        writeln!(stdin, "{} {}", v[0], v[1]).unwrap();
+        stdin.flush().unwrap();
+        let mut line = String::new();
+        std::io::BufRead::read_line(&mut stdout, &mut line).unwrap();
+        assert_eq!(line.trim().parse::<f64>().unwrap().to_bits(), evaluator.cost(&v).to_bits());
+    }
+    drop(stdin);
+    assert!(child.wait().unwrap().success());
 }
 
 #[test]
@@ -114,10 +135,12 @@ fn eval_rejects_a_bad_line_naming_it() {
         ("0.5 x\n", "line 1: `x` is not a number"),
         ("0.5 1.5\n", "outside the unit box"),
     ] {
-        let out = eval_output(&[], input);
-        assert!(!out.status.success());
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(stderr.contains(says), "{stderr}");
+        for flags in [&[][..], &["--threads", "2"][..]] {
+            let out = eval_output(flags, input);
+            assert!(!out.status.success());
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(stderr.contains(says), "{flags:?}: {stderr}");
+        }
     }
 }
 

@@ -16,6 +16,8 @@ fn command(out: &std::path::Path) -> TrainCommand {
         payloads: vec![0.0, 1000.0, 2000.0],
         seed: None,
         overrides: Vec::new(),
+        // Two threads: the tables are the shipped ones, which one thread wrote.
+        threads: 2,
     }
 }
 
