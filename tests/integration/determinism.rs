@@ -48,6 +48,28 @@ fn any_number_of_threads_gives_the_same_result_bit_for_bit() {
         assert_eq!(one, run(2), "{name}: two threads");
         assert_eq!(one, run(3), "{name}: three threads");
     }
+    // Restarts side by side: each round's points, one per run, as one batch.
+    let scenario = hexopt::load_scenario_with(
+        &super::support::scenarios_dir().join("two_joint_swing.toml"),
+        &[set("optimizer.parallel=true")],
+    )
+    .unwrap();
+    let run = |threads| {
+        let options = RunOptions { seed: Some(4), budget: Some(3000), threads };
+        let mut r = optimize(&scenario, options, &mut History::default()).unwrap().result;
+        r.wall_s = 0.0;
+        r
+    };
+    let one = run(1);
+    assert!(one.optimizer.contains("side by side"), "{}", one.optimizer);
+    assert!(one.evaluations <= 3000 && one.best.reached, "{one:?}");
+    for threads in [2, 3] {
+        assert_eq!(
+            serde_json::to_string(&one).unwrap(),
+            serde_json::to_string(&run(threads)).unwrap(),
+            "{threads} threads"
+        );
+    }
 }
 
 #[test]

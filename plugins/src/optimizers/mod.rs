@@ -3,6 +3,7 @@
 
 pub mod annealing;
 pub mod cmaes;
+mod parallel_runs;
 pub mod restarts;
 pub mod simplex;
 
@@ -14,7 +15,7 @@ mod tests {
     use crate::test_functions::{rosenbrock_on_box, run};
 
     /// Every optimizer, with and without the restart wrapper and the annealing's polish.
-    const CONFIGS: [&str; 7] = [
+    const CONFIGS: [&str; 8] = [
         r#"type = "cmaes""#,
         r#"type = "simplex""#,
         "type = \"simplex\"\nadaptive = true",
@@ -22,6 +23,7 @@ mod tests {
         "type = \"annealing\"\nmoves = \"local\"\npolish = true",
         "type = \"restarts\"\nruns = 4\n[inner]\ntype = \"simplex\"",
         "type = \"restarts\"\nruns = 3\n[inner]\ntype = \"annealing\"",
+        "type = \"restarts\"\nruns = 3\nparallel = true\n[inner]\ntype = \"annealing\"",
     ];
 
     proptest! {

@@ -1,13 +1,17 @@
 //! `restarts`: runs an inner optimizer several times, the first from the scenario's initial
 //! point and each later one from a uniformly random point of the box, sharing the remaining
 //! budget evenly among the runs left; the best point over all runs is the result (the proposal's
-//! recommendation for annealing, Sec 7.4).
+//! recommendation for annealing, Sec 7.4). With `parallel = true` the runs go side by side
+//! instead, each with its own random numbers and an equal share of the budget, their points
+//! evaluated a round at a time on the run's threads (see `parallel_runs`).
 
 use hexopt_core::Rng;
 use hexopt_core::error::BuildError;
 use hexopt_core::optimize::Problem;
 use hexopt_core::traits::{Optimizer, OptimizerConfig, StepReport, Termination};
 use rand::RngExt;
+
+use super::parallel_runs::Lockstep;
 use serde::{Deserialize, Serialize};
 
 /// Configuration of the restart wrapper.
@@ -17,6 +21,10 @@ pub struct RestartsConfig {
     /// Number of runs.
     #[serde(default = "default_runs")]
     pub runs: usize,
+    /// Run side by side (each with an equal, fixed share of the budget and its own random
+    /// numbers) instead of one after another; the same result with any number of threads.
+    #[serde(default)]
+    pub parallel: bool,
     /// The optimizer each run uses.
     pub inner: Box<dyn OptimizerConfig>,
 }
@@ -30,6 +38,7 @@ hexopt_core::plugin! {
     summary: "Runs an inner optimizer from several start points (the initial one, then random) and keeps the best",
     example: r#"type = "restarts"
 runs = 4                # the first from the initial point, the others from random points
+parallel = false        # true: the runs side by side, a fixed share of the budget each
 [optimizer.inner]       # any optimizer's table
 type = "simplex"
 adaptive = false
@@ -45,11 +54,20 @@ fatol = 1e-4
             for _ in 1..self.runs {
                 inners.push(self.inner.build(dimension).map_err(|e| e.within("inner"))?);
             }
-            Ok(Box::new(Restarts { inners, run: 0, started: false, x0: Vec::new(), last: None }))
+            Ok(Box::new(Restarts {
+                inners,
+                parallel: self.parallel,
+                lockstep: None,
+                run: 0,
+                started: false,
+                x0: Vec::new(),
+                last: None,
+            }))
         }
 
         fn label(&self) -> String {
-            format!("restarts({}x {})", self.runs, self.inner.label())
+            let side_by_side = if self.parallel { " side by side" } else { "" };
+            format!("restarts({}x {}{side_by_side})", self.runs, self.inner.label())
         }
     }
 }
@@ -57,6 +75,9 @@ fatol = 1e-4
 /// The restart wrapper at run time.
 pub struct Restarts {
     inners: Vec<Box<dyn Optimizer>>,
+    parallel: bool,
+    /// The runs side by side, once started (`parallel`).
+    lockstep: Option<Lockstep>,
     run: usize,
     started: bool,
     x0: Vec<f64>,
@@ -75,15 +96,44 @@ impl Restarts {
     }
 }
 
+impl Restarts {
+    /// Starts every run at once: the first from the initial point, the others from random
+    /// points, each with random numbers of its own drawn from `rng` and an equal share of the
+    /// budget.
+    fn start_side_by_side(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) {
+        let inners = std::mem::take(&mut self.inners);
+        let runs = inners.len();
+        let dimension = self.x0.len();
+        let starts: Vec<Vec<f64>> = (0..runs)
+            .map(|r| if r == 0 { self.x0.clone() } else { (0..dimension).map(|_| rng.random::<f64>()).collect() })
+            .collect();
+        let rngs = (0..runs).map(|_| hexopt_core::rng::seeded(rng.random::<u64>())).collect();
+        let share = (problem.remaining() / runs.max(1)).max(1);
+        self.lockstep = Some(Lockstep::start(inners, starts, rngs, dimension, share));
+    }
+}
+
 impl Optimizer for Restarts {
     fn start(&mut self, problem: &mut Problem<'_>, x0: &[f64], rng: &mut Rng) {
         self.x0 = x0.to_vec();
         self.run = 0;
         self.last = None;
-        self.start_run(problem, rng);
+        if self.parallel {
+            self.start_side_by_side(problem, rng);
+        } else {
+            self.start_run(problem, rng);
+        }
     }
 
     fn step(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> StepReport {
+        if let Some(lockstep) = self.lockstep.as_mut() {
+            if let Some(report) = lockstep.round(problem) {
+                return report;
+            }
+            // Every run has ended (a wrapper started a second time has none left to run).
+            self.last = Some(lockstep.last_termination().unwrap_or_else(|| Termination::finished("no_runs_left")));
+            return StepReport { current: f64::INFINITY, best: problem.best().1, accepted: 0, run: 0 };
+        }
         if !self.started {
             self.start_run(problem, rng);
         }
@@ -102,6 +152,9 @@ impl Optimizer for Restarts {
     }
 
     fn termination(&self) -> Option<Termination> {
+        if self.lockstep.is_some() {
+            return self.last.clone();
+        }
         if self.run >= self.inners.len() { self.last.clone() } else { None }
     }
 
