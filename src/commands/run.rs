@@ -145,22 +145,11 @@ pub fn write_views(
     simulated: &[(&str, &Rollout)],
     dir: &Path,
 ) -> Result<(), HexoptError> {
-    let evaluation = |name: &str| match name {
-        "best" => Some(&result.best),
-        "initial" => Some(&result.initial),
-        "direct" => Some(&result.direct),
-        _ => result.operator.as_ref(),
-    };
     let motions: Vec<Motion<'_>> = simulated
         .iter()
         .map(|&(name, rollout)| {
-            let title = crate::report::title(name);
-            let label = match evaluation(name) {
-                Some(e) if e.reached => format!("{title} ({:.2} s)", e.time_s),
-                _ => format!("{title} (not reached)"),
-            };
             let style = if name == "best" { Style::Solid } else { Style::Dashed };
-            Motion { label, rollout, style }
+            Motion { label: crate::report::label_of(result, name), rollout, style }
         })
         .collect();
     plot_joint_paths(&dir.join("joint_paths.svg"), scenario.joints(), &motions)?;

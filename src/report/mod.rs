@@ -12,7 +12,7 @@ use std::path::Path;
 use hexopt_core::run::RunResult;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
-pub use scene::{MAX_FRAMES, scene_json, title};
+pub use scene::{MAX_FRAMES, evaluation_of, label_of, scene_json, title};
 
 /// The report's file name in a result directory.
 pub const REPORT: &str = "report.html";

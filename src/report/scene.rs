@@ -2,7 +2,7 @@
 //! time, the obstacles and the ground.
 
 use hexopt_core::run::RunResult;
-use hexopt_core::{Rollout, Scenario};
+use hexopt_core::{Evaluation, Rollout, Scenario};
 use nalgebra::Point3;
 use serde_json::{Value, json};
 
@@ -48,18 +48,8 @@ pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMoti
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            let evaluation = match m.name {
-                "best" => Some(&result.best),
-                "initial" => Some(&result.initial),
-                "direct" => Some(&result.direct),
-                _ => result.operator.as_ref(),
-            };
-            let reached = evaluation.is_some_and(|e| e.reached);
-            let time = evaluation.map(|e| e.time_s);
-            let label = match (m.name, reached, time) {
-                (name, true, Some(t)) => format!("{} ({t:.2} s)", title(name)),
-                (name, ..) => format!("{} (not reached)", title(name)),
-            };
+            let reached = evaluation_of(result, m.name).is_some_and(|e| e.reached);
+            let label = label_of(result, m.name);
             let keep = frames(m.rollout);
             let t: Vec<f64> = keep.iter().map(|&k| mm(m.rollout.t[k])).collect();
             let chain: Vec<Vec<[f64; 3]>> = keep
@@ -88,6 +78,27 @@ pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMoti
         "ground": 0.0,
         "focus": focus,
     })
+}
+
+/// The evaluation `result` records for the motion named `name` (`best`, `initial`, `direct`,
+/// `operator`).
+pub fn evaluation_of<'a>(result: &'a RunResult, name: &str) -> Option<&'a Evaluation> {
+    match name {
+        "best" => Some(&result.best),
+        "initial" => Some(&result.initial),
+        "direct" => Some(&result.direct),
+        "operator" => result.operator.as_ref(),
+        _ => None,
+    }
+}
+
+/// A motion's legend label: its title and time to goal (`optimized (9.03 s)`), or that it did
+/// not reach the goal.
+pub fn label_of(result: &RunResult, name: &str) -> String {
+    match evaluation_of(result, name) {
+        Some(e) if e.reached => format!("{} ({:.2} s)", title(name), e.time_s),
+        _ => format!("{} (not reached)", title(name)),
+    }
 }
 
 /// The name a reader sees for a motion.
