@@ -54,7 +54,7 @@ pub fn render(scenario: &Scenario, result: &RunResult, scene: &Value, plots: &[(
          <label>speed <select id=\"speed\"><option value=\"0.25\">0.25×</option><option value=\"0.5\">0.5×</option>\
          <option value=\"1\" selected>1×</option><option value=\"2\">2×</option><option value=\"4\">4×</option>\
          </select></label><span id=\"motions\"></span></div>\n\
-         <p class=\"hint\">Drag to turn the view, scroll to zoom, right-drag to pan.</p>\n</section>\n",
+         <p class=\"hint\">Drag to turn the view, scroll to zoom, right-drag to pan; Space plays or pauses, the arrow keys step, Home and End jump to the ends.</p>\n</section>\n",
     );
     html.push_str("<section><h2>Summary</h2>\n");
     html.push_str(&summary_html(result));

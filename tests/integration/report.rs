@@ -103,6 +103,17 @@ fn the_report_plays_offline_in_chromium_and_shows_the_arm_over_the_truck() {
         .count();
     assert!(on_arm * 4 >= mids.len() * 3, "only {on_arm} of {} links are drawn in the arm's colour", mids.len());
 
+    // The keys: Home goes to the start, Space plays (the clock runs), End goes to the end.
+    let key = |k: &str| format!("document.dispatchEvent(new KeyboardEvent('keydown', {{ key: '{k}' }}))");
+    browser.eval(&key("Home"));
+    assert_eq!(number(&browser.eval("hexoptReport.state().t")), 0.0);
+    browser.eval(&key(" "));
+    let played = browser.eval("new Promise(r => setTimeout(() => r(hexoptReport.state().t), 500))");
+    assert!(number(&played) > 0.05, "half a second of play moved the clock to {played}");
+    browser.eval(&key(" "));
+    browser.eval(&key("End"));
+    assert_eq!(number(&browser.eval("hexoptReport.state().t")), duration);
+
     // The summary shows the run's best time; the page asked for nothing and logged no error.
     let shown = browser.eval("document.querySelector('#summary tr[data-motion=best] .time').textContent");
     assert_eq!(shown, Value::String(format!("{:.3}", result.best.time_s)));

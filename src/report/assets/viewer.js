@@ -262,6 +262,21 @@
     }
   });
   scrub.addEventListener("input", () => seek(Number(scrub.value)));
+  // Space plays or pauses; the arrows step a tenth of a second; Home and End jump to the ends.
+  document.addEventListener("keydown", (event) => {
+    if (event.target instanceof HTMLInputElement || event.target instanceof HTMLSelectElement) return;
+    const keys = {
+      " ": () => playButton.click(),
+      ArrowLeft: () => seek(now - 0.1),
+      ArrowRight: () => seek(now + 0.1),
+      Home: () => seek(0),
+      End: () => seek(duration),
+    };
+    if (keys[event.key]) {
+      event.preventDefault();
+      keys[event.key]();
+    }
+  });
 
   function resize() {
     if (!renderer) return;
