@@ -148,6 +148,10 @@ enum Command {
         /// Threads that fit the four tables side by side (the same tables with any number).
         #[arg(long, default_value_t = 1)]
         threads: usize,
+        /// The hydraulic model's mode the teacher's motions run in: `steady_state` (fast, the
+        /// proposal's) or `dynamic` (pressures as states, transients and all; slower).
+        #[arg(long, value_enum, default_value = "steady_state")]
+        teacher: Teacher,
     },
     /// Replay a recorded spool sequence through a model and through a reference model of the same
     /// machine, and write how far the model's tip strays (comparison.csv, joint_tip_errors.svg,
@@ -229,6 +233,16 @@ enum Study {
         /// The study's output directory, holding every shard's file.
         dir: PathBuf,
     },
+}
+
+/// The teacher's mode, as `hexopt train --teacher` names it.
+#[derive(Clone, Copy, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+enum Teacher {
+    /// Steady state.
+    SteadyState,
+    /// The dynamic mode.
+    Dynamic,
 }
 
 /// How every optimization of a study runs, and where the study goes.
@@ -331,7 +345,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             };
             println!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
-        Command::Train { scenario, out, from_log, payloads, seed, threads } => {
+        Command::Train { scenario, out, from_log, payloads, seed, threads, teacher } => {
             let command = commands::TrainCommand {
                 scenario,
                 out: out.clone(),
@@ -340,6 +354,10 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 seed,
                 overrides: overrides.to_vec(),
                 threads,
+                teacher: match teacher {
+                    Teacher::SteadyState => commands::TeacherMode::SteadyState,
+                    Teacher::Dynamic => commands::TeacherMode::Dynamic,
+                },
             };
             let clock = std::time::Instant::now();
             let tables = commands::train(&command).map_err(text)?;

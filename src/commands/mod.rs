@@ -31,7 +31,7 @@ pub use simulate::{SimulateCommand, simulate};
 pub use study::{
     KNOT_STUDY, KnotStudy, PowerLaw, STUDY_CHECKPOINT, StudyRow, knot_study, merge_studies, write_knot_outputs,
 };
-pub use train::{TrainCommand, read_log, train};
+pub use train::{TeacherMode, TrainCommand, read_log, train};
 pub use validate::validate;
 
 use std::path::{Path, PathBuf};

@@ -27,6 +27,30 @@ pub struct TrainCommand {
     pub overrides: Vec<Override>,
     /// Threads that fit the four tables side by side (the tables are the same with any number).
     pub threads: usize,
+    /// The hydraulic model's mode the teacher runs in.
+    pub teacher: TeacherMode,
+}
+
+/// The mode of the analytic model that teaches the tables.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum TeacherMode {
+    /// Steady state: the tables learn the quantities they hold, without transients (the
+    /// proposal's choice, and fast).
+    #[default]
+    SteadyState,
+    /// The dynamic mode, pressures as states: the tables learn the machine as the testbed's
+    /// stand-in moves it, transients and all (about 15 times slower to train).
+    Dynamic,
+}
+
+impl TeacherMode {
+    /// The mode's name in a `hydraulic` table.
+    pub fn name(self) -> &'static str {
+        match self {
+            TeacherMode::SteadyState => "steady_state",
+            TeacherMode::Dynamic => "dynamic",
+        }
+    }
 }
 
 /// Trains the four tables and writes them into `command.out`; returns them.
@@ -37,7 +61,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
     // bytes.
     let scenario_name = base.name().to_string();
     let (samples, provenance) = if command.logs.is_empty() {
-        let teacher = teacher_table(&base)?;
+        let teacher = teacher_table(&base, command.teacher)?;
         let mut samples = [Vec::new(), Vec::new()];
         let mut generator = rng::seeded(seed);
         for &payload in &command.payloads {
@@ -97,16 +121,16 @@ fn parse(text: &str) -> Result<Override, HexoptError> {
     Override::parse(text).map_err(|e| HexoptError::Input(e.to_string()))
 }
 
-/// The teacher's `[machine.actuator]` table: the scenario's own hydraulic model in steady-state
-/// mode, or the default hydraulic model when the scenario has another.
-fn teacher_table(scenario: &Scenario) -> Result<String, HexoptError> {
+/// The teacher's `[machine.actuator]` table: the scenario's own hydraulic model in `mode`, or the
+/// default hydraulic model when the scenario has another.
+fn teacher_table(scenario: &Scenario, mode: TeacherMode) -> Result<String, HexoptError> {
     let fail = |message: String| HexoptError::Output { what: "the teacher's table".into(), message };
     let own = toml::Value::try_from(&scenario.file.machine.actuator).map_err(|e| fail(e.to_string()))?;
     let mut table = match own.get("type").and_then(toml::Value::as_str) {
         Some("hydraulic") => own.as_table().cloned().unwrap_or_default(),
         _ => toml::Table::from_iter([("type".to_string(), toml::Value::String("hydraulic".into()))]),
     };
-    table.insert("mode".into(), toml::Value::String("steady_state".into()));
+    table.insert("mode".into(), toml::Value::String(mode.name().into()));
     Ok(toml::Value::Table(table).to_string())
 }
 

@@ -18,6 +18,7 @@ fn command(out: &std::path::Path) -> TrainCommand {
         overrides: Vec::new(),
         // Two threads: the tables are the shipped ones, which one thread wrote.
         threads: 2,
+        teacher: hexopt::commands::TeacherMode::SteadyState,
     }
 }
 
