@@ -178,3 +178,41 @@ fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_wit
         }
     }
 }
+
+/// How often joint `j`'s velocity reverses by more than `step` (SI) in consecutive samples: a
+/// servo chattering at the sample rate.
+fn reversals(r: &hexopt::core::Rollout, j: usize, step: f64) -> usize {
+    let v: Vec<f64> = r.series(&r.qd, j).collect();
+    v.windows(3)
+        .filter(|w| (w[1] - w[0]).abs() > step && (w[2] - w[1]).abs() > step && (w[1] - w[0]) * (w[2] - w[1]) < 0.0)
+        .count()
+}
+
+#[test]
+fn a_spool_lag_keeps_the_bucket_servo_from_chattering_at_the_dead_band() {
+    // The truck task's initial motion: with spools that move within a step, the bucket stops in
+    // a limit cycle at the sample rate (its spool at the dead band's edge, the steady-state valve
+    // answering at once); a 50 ms spool lag, a pilot-operated spool's, damps it.
+    let path = scenarios_dir().join("excavator_truck_loading.toml");
+    let rollout = |lag: &str| {
+        let scenario = hexopt::load_scenario_with(
+            &path,
+            &[Override::parse(&format!("machine.controller.spool_lag={lag}")).unwrap()],
+        )
+        .unwrap();
+        let mut evaluator = scenario.evaluator().unwrap();
+        let x0 = evaluator.search().initial_point();
+        evaluator.rollout(Some(&x0)).unwrap().clone()
+    };
+    let three_degrees = 3f64.to_radians();
+    let (at_once, lagging) = (rollout("0.0"), rollout("0.05"));
+    assert!(
+        reversals(&at_once, 3, three_degrees) > 20,
+        "the chatter this guards against is gone: {}",
+        reversals(&at_once, 3, three_degrees)
+    );
+    assert!(lagging.reached);
+    for j in 0..4 {
+        assert_eq!(reversals(&lagging, j, three_degrees), 0, "joint {j} chatters with a 50 ms spool lag");
+    }
+}

@@ -34,6 +34,9 @@ pub struct JointServoConfig {
     pub brake_margin: f64,
     /// Full spool stroke, mm.
     pub stroke: f64,
+    /// The spools' own time constant, s: each follows its command with this first-order lag, as
+    /// a pilot-operated spool does; 0 moves it within the step.
+    pub spool_lag: f64,
 }
 
 impl Default for JointServoConfig {
@@ -46,6 +49,7 @@ impl Default for JointServoConfig {
             swing_brake_torque: 74_000.0,
             brake_margin: 0.7,
             stroke: 11.0,
+            spool_lag: 0.0,
         }
     }
 }
@@ -61,6 +65,7 @@ deceleration = [0.0, 40.0, 60.0, 120.0]    # deg/s2 each joint can stop at; 0: f
 swing_brake_torque = 74000.0               # N m: the swing's relief-limited braking torque (CAT 320 sheet)
 brake_margin = 0.7                         # share of that deceleration the profile plans for
 stroke = 11.0                              # mm, full spool stroke
+spool_lag = 0.0                            # s: the spools' time constant (0.05 damps a servo that chatters at the dead band)
 "#,
     impl ControllerConfig for JointServoConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
@@ -87,6 +92,7 @@ stroke = 11.0                              # mm, full spool stroke
             BuildError::check_range("swing_brake_torque", self.swing_brake_torque, 1.0, 1e8)?;
             BuildError::check_range("brake_margin", self.brake_margin, 0.05, 1.0)?;
             BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
+            BuildError::check_range("spool_lag", self.spool_lag, 0.0, 10.0)?;
             let mut deceleration = Vec::with_capacity(joints.len());
             for (i, joint) in joints.iter().enumerate() {
                 let a = if self.deceleration[i] > 0.0 {
@@ -119,6 +125,8 @@ stroke = 11.0                              # mm, full spool stroke
                 velocity_gain: self.velocity_gain.iter().zip(joints).map(|(g, j)| g * 1e-3 / j.from_display(1.0)).collect(),
                 integral_gain: self.integral_gain.clone(),
                 integral: vec![0.0; joints.len()],
+                spool: vec![0.0; joints.len()],
+                spool_lag: self.spool_lag,
                 deceleration,
                 stroke: self.stroke * 1e-3,
             }))
@@ -133,6 +141,10 @@ pub struct JointServo {
     integral_gain: Vec<f64>,
     /// Each joint's integrated spool, m (inside the stroke).
     integral: Vec<f64>,
+    /// Each spool's position, m, where it lags its command.
+    spool: Vec<f64>,
+    /// The spools' time constant, s (0: none).
+    spool_lag: f64,
     deceleration: Vec<f64>,
     stroke: f64,
 }
@@ -152,6 +164,7 @@ impl Controller for JointServo {
 
     fn reset(&mut self) {
         self.integral.iter_mut().for_each(|i| *i = 0.0);
+        self.spool.iter_mut().for_each(|i| *i = 0.0);
     }
 
     fn command(&mut self, target: &[f64], state: &MachineState, dt: f64, out: &mut [f64]) {
@@ -161,7 +174,14 @@ impl Controller for JointServo {
             // The integral stops where the spool saturates (no wind-up).
             self.integral[j] =
                 (self.integral[j] + self.integral_gain[j] * proportional * dt).clamp(-self.stroke, self.stroke);
-            *o = (proportional + self.integral[j]).clamp(-self.stroke, self.stroke);
+            let commanded = (proportional + self.integral[j]).clamp(-self.stroke, self.stroke);
+            *o = if self.spool_lag > 0.0 {
+                // Exact for a command held over the step.
+                self.spool[j] += (1.0 - (-dt / self.spool_lag).exp()) * (commanded - self.spool[j]);
+                self.spool[j]
+            } else {
+                commanded
+            };
         }
     }
 }
@@ -177,6 +197,8 @@ mod tests {
             velocity_gain: vec![0.1],
             integral_gain: vec![0.0],
             integral: vec![0.0],
+            spool: vec![0.0],
+            spool_lag: 0.0,
             deceleration: vec![0.25],
             stroke: 0.011,
         }
@@ -191,6 +213,21 @@ mod tests {
             prop_assert!(v * error >= 0.0);
             prop_assert!(v * v <= 2.0 * 0.25 * error.abs() + 1e-12);
             prop_assert!(v.abs() <= 1.5 * error.abs() + 1e-12);
+        }
+
+        #[test]
+        fn a_lagging_spool_moves_part_way_to_its_command_and_stays_in_the_stroke(
+            lag in 0.001f64..1.0, dt in 0.001f64..0.1, error in -3.0f64..3.0, speed in -2.0f64..2.0,
+        ) {
+            let (mut at_once, mut lagging) = (servo(), JointServo { spool_lag: lag, ..servo() });
+            let state = MachineState { t: 0.0, q: vec![0.0], qd: vec![speed] };
+            let (mut wanted, mut got) = ([0.0], [0.0]);
+            at_once.command(&[error], &state, dt, &mut wanted);
+            lagging.command(&[error], &state, dt, &mut got);
+            // From rest at 0, the first step covers 1 - exp(-dt/lag) of the way, no more.
+            let share = 1.0 - (-dt / lag).exp();
+            prop_assert!((got[0] - share * wanted[0]).abs() <= 1e-15);
+            prop_assert!(got[0].abs() <= 0.011 && got[0] * wanted[0] >= 0.0);
         }
 
         #[test]
