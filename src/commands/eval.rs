@@ -5,8 +5,8 @@ use std::io::{BufRead, Write};
 use std::sync::mpsc;
 
 use hexopt_core::evaluate::Evaluator;
+use hexopt_core::run::Workers;
 use hexopt_core::{HexoptError, Scenario};
-use rayon::prelude::*;
 
 /// Options of `hexopt eval`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -23,7 +23,8 @@ const BATCH_PER_THREAD: usize = 64;
 /// Reads vectors from `input` and writes one answer per line to `output`, in order, flushed
 /// after each batch. A batch is the line the loop waited for and every line already waiting
 /// behind it, so a driver that sends one line and waits for its answer is answered at once, and
-/// one that sends a whole population has it evaluated on `options.threads` threads (the answers
+/// one that sends a whole population has it evaluated on `options.threads` threads, one evaluator
+/// each, as a run's batch is ([`Workers`]; the answers
 /// are the same with any number). Blank lines (and lines of only spaces) are skipped; a reader
 /// that stops listening (`head`) ends the loop quietly.
 pub fn eval(
@@ -33,12 +34,9 @@ pub fn eval(
     mut output: impl Write,
 ) -> Result<usize, HexoptError> {
     let threads = options.threads.max(1);
-    let mut evaluators = (0..threads).map(|_| scenario.evaluator()).collect::<Result<Vec<Evaluator>, _>>()?;
-    let dimension = evaluators[0].search().dimension();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| HexoptError::Input(format!("--threads {threads}: {e}")))?;
+    let mut evaluator = scenario.evaluator()?;
+    let dimension = evaluator.search().dimension();
+    let workers = Workers::for_scenario(scenario, threads)?;
     let stdout_error = |e: std::io::Error| HexoptError::io("(standard output)", e);
     let closed = |e: &std::io::Error| e.kind() == std::io::ErrorKind::BrokenPipe;
     let mut count = 0;
@@ -83,7 +81,14 @@ pub fn eval(
             }
         }
         // The lines before a bad one are answered first.
-        for answer in answer(&pool, &mut evaluators, &vectors, options.json)? {
+        let answers: Vec<Result<String, HexoptError>> = match &workers {
+            Some(workers) => {
+                workers.map(&vectors.iter().map(Vec::as_slice).collect::<Vec<_>>(), |e, v| answer(e, v, options.json))
+            }
+            None => vectors.iter().map(|v| answer(&mut evaluator, v, options.json)).collect(),
+        };
+        for answer in answers {
+            let answer = answer?;
             match writeln!(output, "{answer}") {
                 Err(e) if closed(&e) => return Ok(count),
                 result => result.map_err(stdout_error)?,
@@ -101,32 +106,12 @@ pub fn eval(
     Ok(count)
 }
 
-/// The answers to `vectors`, in order: each evaluator takes a contiguous share.
-fn answer(
-    pool: &rayon::ThreadPool,
-    evaluators: &mut [Evaluator],
-    vectors: &[Vec<f64>],
-    json: bool,
-) -> Result<Vec<String>, HexoptError> {
-    let share = vectors.len().div_ceil(evaluators.len()).max(1);
-    let one = |evaluator: &mut Evaluator, vector: &Vec<f64>| -> Result<String, HexoptError> {
-        if json {
-            serde_json::to_string(&evaluator.evaluate(vector))
-                .map_err(|e| HexoptError::Output { what: "an evaluation".into(), message: e.to_string() })
-        } else {
-            Ok(evaluator.cost(vector).to_string())
-        }
-    };
-    let parts: Vec<Result<Vec<String>, HexoptError>> = pool.install(|| {
-        evaluators
-            .par_iter_mut()
-            .zip(vectors.par_chunks(share))
-            .map(|(evaluator, chunk)| chunk.iter().map(|v| one(evaluator, v)).collect())
-            .collect()
-    });
-    let mut answers = Vec::with_capacity(vectors.len());
-    for part in parts {
-        answers.extend(part?);
+/// The answer to one vector: its cost, or its whole evaluation as JSON.
+fn answer(evaluator: &mut Evaluator, vector: &[f64], json: bool) -> Result<String, HexoptError> {
+    if json {
+        serde_json::to_string(&evaluator.evaluate(vector))
+            .map_err(|e| HexoptError::Output { what: "an evaluation".into(), message: e.to_string() })
+    } else {
+        Ok(evaluator.cost(vector).to_string())
     }
-    Ok(answers)
 }

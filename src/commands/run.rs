@@ -80,10 +80,7 @@ pub fn run(scenario: &Scenario, command: &RunCommand) -> Result<(RunResult, Path
         EvaluationLog::resume(&checkpoint)?
     } else {
         for file in OUTPUT_FILES {
-            let path = dir.join(file);
-            if path.exists() {
-                std::fs::remove_file(&path).map_err(|e| HexoptError::io(&path, e))?;
-            }
+            remove_stale(&dir.join(file))?;
         }
         // The scenario as this run will use it, first: a resumed run reads it back.
         let (seed, budget) = (options.seed_for(scenario), options.budget_for(scenario));
@@ -172,7 +169,7 @@ pub fn write_views(
     write_report(dir, scenario, result, &motions)
 }
 
-/// Removes a plot an earlier run wrote that this one does not.
+/// Removes a file an earlier run wrote, if it is there.
 fn remove_stale(path: &Path) -> Result<(), HexoptError> {
     if path.exists() {
         std::fs::remove_file(path).map_err(|e| HexoptError::io(path, e))?;

@@ -12,7 +12,8 @@ use std::path::Path;
 use hexopt_core::run::RunResult;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
-pub use scene::{MAX_FRAMES, evaluation_of, label_of, scene_json, title};
+pub use scene::label_of;
+use scene::scene_json;
 
 /// The report's file name in a result directory.
 pub const REPORT: &str = "report.html";

@@ -7,15 +7,14 @@ use hexopt_core::Evaluation;
 use hexopt_core::run::RunResult;
 
 use super::page::escape;
-use super::scene::title;
+use super::scene::{evaluation_of, title};
 
 /// The motions of `result` in the report's order, by name.
-pub fn motions(result: &RunResult) -> Vec<(&'static str, &Evaluation)> {
-    let mut motions = vec![("best", &result.best), ("initial", &result.initial), ("direct", &result.direct)];
-    if let Some(operator) = &result.operator {
-        motions.push(("operator", operator));
-    }
-    motions
+fn motions(result: &RunResult) -> Vec<(&'static str, &Evaluation)> {
+    ["best", "initial", "direct", "operator"]
+        .into_iter()
+        .filter_map(|name| Some((name, evaluation_of(result, name)?)))
+        .collect()
 }
 
 fn cell(value: Option<f64>, decimals: usize) -> String {

@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use super::checkpoint::{EvaluationLog, Logged};
 use crate::error::HexoptError;
 use crate::evaluate::Evaluator;
+use crate::scenario::Scenario;
 
 /// What a point cost on a worker, and why it failed if it did.
 type Costed = (f64, Option<String>);
@@ -36,8 +37,9 @@ impl Workers {
         Ok(Some(Workers { pool, evaluators: evaluators.into_iter().map(Mutex::new).collect() }))
     }
 
-    /// Each point's cost, computed across the pool, in the points' order.
-    fn costs(&self, points: &[&[f64]]) -> Vec<Costed> {
+    /// `f` of each point on the evaluator of the worker thread it lands on, across the pool, in
+    /// the points' order.
+    pub fn map<T: Send>(&self, points: &[&[f64]], f: impl Fn(&mut Evaluator, &[f64]) -> T + Sync) -> Vec<T> {
         let evaluators = &self.evaluators;
         self.pool.install(|| {
             points
@@ -45,10 +47,23 @@ impl Workers {
                 .map(|x| {
                     let worker = rayon::current_thread_index().unwrap_or(0) % evaluators.len();
                     let mut e = evaluators[worker].lock().unwrap_or_else(PoisonError::into_inner);
-                    costed(&mut e, x)
+                    f(&mut e, x)
                 })
                 .collect()
         })
+    }
+
+    /// `threads` workers with an evaluator of `scenario` each; `None` for one thread or none.
+    pub fn for_scenario(scenario: &Scenario, threads: usize) -> Result<Option<Workers>, HexoptError> {
+        if threads < 2 {
+            return Ok(None);
+        }
+        Workers::new((0..threads).map(|_| scenario.evaluator()).collect::<Result<_, _>>()?)
+    }
+
+    /// Each point's cost, computed across the pool, in the points' order.
+    fn costs(&self, points: &[&[f64]]) -> Vec<Costed> {
+        self.map(points, costed)
     }
 }
 

@@ -125,12 +125,7 @@ pub fn optimize_with(
     let mut history = History::default();
     let clock = Instant::now();
     let halt = AtomicBool::new(false);
-    let threads = options.threads.max(1);
-    let workers = Workers::new(if threads > 1 {
-        (0..threads).map(|_| scenario.evaluator()).collect::<Result<_, _>>()?
-    } else {
-        Vec::new()
-    })?;
+    let workers = Workers::for_scenario(scenario, options.threads)?;
     let objective =
         RefCell::new(RunObjective::new(evaluator, workers, control.log, control.stop, &halt, &scenario.path));
     let outcome = {

@@ -140,7 +140,6 @@
 
     // Each motion: its tip path, and its arm as cylinders between link points with a ball at
     // each joint; the optimized motion solid, the others faded.
-    const up = new THREE.Vector3(0, 1, 0);
     scene.motions.forEach((m, index) => {
       const color = new THREE.Color(m.color);
       const path = new THREE.BufferGeometry();
@@ -170,22 +169,6 @@
       arms.push({ motion: m, group, links, joints, visible: true });
     });
 
-    function place(arm, pose) {
-      const a = new THREE.Vector3();
-      const b = new THREE.Vector3();
-      const direction = new THREE.Vector3();
-      pose.links.forEach((p, i) => arm.joints[i].position.set(p[0], p[1], p[2]));
-      arm.links.forEach((link, i) => {
-        a.fromArray(pose.links[i]);
-        b.fromArray(pose.links[i + 1]);
-        direction.subVectors(b, a);
-        const length = Math.max(direction.length(), 1e-6);
-        link.position.addVectors(a, b).multiplyScalar(0.5);
-        link.scale.set(1, length, 1);
-        link.quaternion.setFromUnitVectors(up, direction.divideScalar(length));
-      });
-    }
-    arms.forEach((arm) => (arm.place = (pose) => place(arm, pose)));
 
     // Look across the direction of the task's first goal (the dump over the truck), from above.
     const end = scene.focus;
@@ -225,10 +208,28 @@
   let playing = false;
   let last = null;
 
+  // Arm `arm` at `pose`: a ball at each link point, a cylinder between each pair.
+  const up = new THREE.Vector3(0, 1, 0);
+  function place(arm, pose) {
+    const a = new THREE.Vector3();
+    const b = new THREE.Vector3();
+    const direction = new THREE.Vector3();
+    pose.links.forEach((p, i) => arm.joints[i].position.set(p[0], p[1], p[2]));
+    arm.links.forEach((link, i) => {
+      a.fromArray(pose.links[i]);
+      b.fromArray(pose.links[i + 1]);
+      direction.subVectors(b, a);
+      const length = Math.max(direction.length(), 1e-6);
+      link.position.addVectors(a, b).multiplyScalar(0.5);
+      link.scale.set(1, length, 1);
+      link.quaternion.setFromUnitVectors(up, direction.divideScalar(length));
+    });
+  }
+
   function draw() {
     arms.forEach((arm) => {
       const pose = poseAt(arm.motion, now);
-      if (pose) arm.place(pose);
+      if (pose) place(arm, pose);
     });
     if (renderer) renderer.render(world, camera);
   }
