@@ -187,6 +187,10 @@ fn parallel_run(c: &mut Criterion) {
         });
     }
     group.finish();
+    if seconds.contains(&0.0) {
+        // Left out by the command line's filter.
+        return;
+    }
     assert_eq!(run(1).best.cost.to_bits(), run(2).best.cost.to_bits(), "the same result on two threads");
     println!(
         "parallel optimization: {:.2} s on one thread, {:.2} s on two: {:.2}x faster",

@@ -71,6 +71,7 @@ fn test_1_the_boom_waits_for_the_bucket() {
 fn test_2_the_swing_speeds_up_once_the_stick_stops() {
     swing_speeds_up_once_the_stick_stops("steady_state");
     swing_speeds_up_once_the_stick_stops("dynamic");
+    swing_speeds_up_once_the_stick_stops("lwr");
 }
 
 /// The swing alone at full lever across its whole range, in `mode`: (t, swing speed, pump 2 MPa)

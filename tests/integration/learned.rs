@@ -63,7 +63,7 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
     let swing = dir.join("swing.json");
     let text = std::fs::read_to_string(&swing).unwrap();
-    std::fs::write(&swing, text.replacen("\"version\":1", "\"version\":99", 1)).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":2", "\"version\":99", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
     std::fs::copy(shipped.join("boom.json"), &swing).unwrap();
@@ -124,10 +124,7 @@ fn a_motion_optimized_through_the_learned_model_is_still_better_replayed_through
     use hexopt::core::optimize::History;
     use hexopt::core::run::{RunOptions, optimize};
     let path = scenarios_dir().join("excavator_swing_dump.toml");
-    // The regression itself: the grid that tabulates it is faster, and its optimum does not yet
-    // carry over to the analytic machine (book, "The learned model").
-    let regression = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", lookup = "regression" }"#;
-    let learned = hexopt::load_scenario_with(&path, &[Override::parse(regression).unwrap()]).unwrap();
+    let learned = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap()]).unwrap();
     let run = optimize(&learned, RunOptions::default(), &mut History::default()).unwrap().result;
     assert!(run.best.reached && run.best.time_s < run.direct.time_s, "{:?}", run.best);
     let set = Override::parse(r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#).unwrap();

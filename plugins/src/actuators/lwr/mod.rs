@@ -1,7 +1,7 @@
 //! `lwr`: the actuator model learned by locally weighted regression from the analytic one (or from
 //! a real machine's logs), as the proposal built it (Sec 6.2): four tables, stepped in the serial
 //! scheme. Each step takes the actuator loads from the linkage (Step #1), looks up the cylinders'
-//! steady velocities and the swing's acceleration (Step #2), and integrates them (Step #3). The
+//! steady velocities and the swing's net torque (Step #2), and integrates them (Step #3). The
 //! tables are files that `hexopt train` writes; a scenario names their folder relative to itself.
 
 mod grid;
@@ -72,7 +72,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 response_time[kind.joint()] = table.response_time;
                 // The swing's step needs its table's slope along the swing's speed; the
                 // cylinders' need none, and take it along the first input.
-                let slope_axis = if kind == TableKind::Swing { 4 } else { 0 };
+                let slope_axis = if kind == TableKind::Swing { 3 } else { 0 };
                 let lookup = match self.lookup {
                     Lookup::Grid => {
                         let plan = Box::new(table.grid.plan(slope_axis));
@@ -86,8 +86,8 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
             lookups.sort_by_key(|(joint, _)| *joint);
             let lookups: Vec<TableLookup> = lookups.into_iter().map(|(_, lookup)| lookup).collect();
             let swing_velocity_limit = match &lookups[TableKind::Swing.joint()] {
-                TableLookup::Grid(g, _) => g.axes[4].start.abs().max(g.axes[4].node(g.axes[4].nodes - 1).abs()),
-                TableLookup::Regression(r, _) => r.inputs().fold(0.0_f64, |m, x| m.max(x[4].abs())),
+                TableLookup::Grid(g, _) => g.axes[3].start.abs().max(g.axes[3].node(g.axes[3].nodes - 1).abs()),
+                TableLookup::Regression(r, _) => r.inputs().fold(0.0_f64, |m, x| m.max(x[3].abs())),
             };
             Ok(Box::new(Lwr {
                 lookups,
@@ -115,7 +115,7 @@ enum TableLookup {
 
 impl TableLookup {
     /// The table's value at `x` and its slope along the input the model needs it along.
-    fn value(&self, x: &[f64; 5]) -> (f64, f64) {
+    fn value(&self, x: &[f64; 4]) -> (f64, f64) {
         match self {
             TableLookup::Grid(g, plan) => g.interpolate_with(plan, x),
             TableLookup::Regression(r, axis) => {
@@ -224,10 +224,9 @@ impl ActuatorModel for Lwr {
         let features = Features {
             spool: std::array::from_fn(|j| input.commands[j]),
             force: std::array::from_fn(|j| loads[j]),
-            swing_inertia: inertia,
             swing_velocity: state.qd[0],
         };
-        let mut x = [0.0; 5];
+        let mut x = [0.0; 4];
         for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
             kind.inputs_of(&features, &mut x);
             let j = kind.joint();
@@ -235,11 +234,13 @@ impl ActuatorModel for Lwr {
             let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
             state.qd[j] += self.lag_share(input.dt, j) * (steady - state.qd[j]);
         }
-        // The swing's acceleration falls steeply where its pump's flow runs out: the step is a
+        // The swing's torque falls steeply where its pump's flow runs out: the step is a
         // linearised backward Euler on the table's own slope there, so it settles on the speed
         // the flow allows instead of chattering about it.
         TableKind::Swing.inputs_of(&features, &mut x);
-        let (acceleration, slope) = self.lookups[TableKind::Swing.joint()].value(&x);
+        let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value(&x);
+        let acceleration = (torque - self.dlength[0] * loads[0]) / inertia;
+        let slope = torque_slope / inertia;
         let dt = input.dt;
         let speed = state.qd[0];
         let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };

@@ -4,11 +4,16 @@
 //! | --- | --- | --- |
 //! | `boom` | boom spool, bucket spool, boom force, bucket force | boom cylinder velocity |
 //! | `bucket` | boom spool, bucket spool, boom force, bucket force | bucket cylinder velocity |
-//! | `stick` | swing spool, stick spool, swing inertia, stick force | stick cylinder velocity |
-//! | `swing` | swing spool, stick spool, stick force, swing inertia, swing velocity | swing acceleration |
+//! | `stick` | swing spool, stick spool, stick force, swing velocity | stick cylinder velocity |
+//! | `swing` | swing spool, stick spool, stick force, swing velocity | swing motor torque |
 //!
 //! Spools are in joint terms (positive moves the joint positively), m; forces are the cylinders'
-//! loads, N; the swing inertia is the mass matrix's swing entry, kg·m².
+//! loads, N. The swing motor's torque is taken at the swing joint, N·m. The proposal's stick and
+//! swing tables took the swing's inertia where these take its velocity, and the swing table
+//! mapped the acceleration: the flow the motor draws from the pump the stick shares is its
+//! displacement times its speed, so the speed, not the inertia, sets both the stick's flow and the
+//! motor's torque; the model takes the swing's loads and inertia from the linkage at each step
+//! (`I·ω̇ = τ − load`), so that the table learns only what the hydraulics do.
 
 use std::path::Path;
 
@@ -19,8 +24,9 @@ use super::regression::{Parameters, Regression};
 
 /// The file format's name, first in every table file.
 pub const FORMAT: &str = "hexopt-lwr-table";
-/// The format version this build reads and writes.
-pub const VERSION: u32 = 1;
+/// The format version this build reads and writes (2: the stick and swing tables take the swing's
+/// velocity instead of its inertia, and the swing table maps the motor's torque).
+pub const VERSION: u32 = 2;
 
 /// What a table predicts from, per time sample: spools and forces in joint order (swing, boom,
 /// stick, bucket).
@@ -30,8 +36,6 @@ pub struct Features {
     pub spool: [f64; 4],
     /// Actuator loads: the cylinders' forces, N (the swing's entry is not used).
     pub force: [f64; 4],
-    /// The swing's inertia, kg·m².
-    pub swing_inertia: f64,
     /// The swing's velocity, rad/s.
     pub swing_velocity: f64,
 }
@@ -45,7 +49,7 @@ pub enum TableKind {
     Bucket,
     /// Stick cylinder velocity.
     Stick,
-    /// Swing acceleration.
+    /// Swing motor torque.
     Swing,
 }
 
@@ -69,16 +73,9 @@ impl TableKind {
             TableKind::Boom | TableKind::Bucket => {
                 &[("boom_spool", "m"), ("bucket_spool", "m"), ("boom_force", "N"), ("bucket_force", "N")]
             }
-            TableKind::Stick => {
-                &[("swing_spool", "m"), ("stick_spool", "m"), ("swing_inertia", "kg m2"), ("stick_force", "N")]
+            TableKind::Stick | TableKind::Swing => {
+                &[("swing_spool", "m"), ("stick_spool", "m"), ("stick_force", "N"), ("swing_velocity", "rad/s")]
             }
-            TableKind::Swing => &[
-                ("swing_spool", "m"),
-                ("stick_spool", "m"),
-                ("stick_force", "N"),
-                ("swing_inertia", "kg m2"),
-                ("swing_velocity", "rad/s"),
-            ],
         }
     }
 
@@ -88,7 +85,7 @@ impl TableKind {
             TableKind::Boom => ("boom_cylinder_velocity", "m/s"),
             TableKind::Bucket => ("bucket_cylinder_velocity", "m/s"),
             TableKind::Stick => ("stick_cylinder_velocity", "m/s"),
-            TableKind::Swing => ("swing_acceleration", "rad/s2"),
+            TableKind::Swing => ("swing_motor_torque", "N m"),
         }
     }
 
@@ -103,30 +100,30 @@ impl TableKind {
     }
 
     /// Its input vector for `f`, written into `x`.
-    pub fn inputs_of(self, f: &Features, x: &mut [f64; 5]) {
+    pub fn inputs_of(self, f: &Features, x: &mut [f64; 4]) {
         *x = match self {
-            TableKind::Boom | TableKind::Bucket => [f.spool[1], f.spool[3], f.force[1], f.force[3], 0.0],
-            TableKind::Stick => [f.spool[0], f.spool[2], f.swing_inertia, f.force[2], 0.0],
-            TableKind::Swing => [f.spool[0], f.spool[2], f.force[2], f.swing_inertia, f.swing_velocity],
+            TableKind::Boom | TableKind::Bucket => [f.spool[1], f.spool[3], f.force[1], f.force[3]],
+            TableKind::Stick | TableKind::Swing => [f.spool[0], f.spool[2], f.force[2], f.swing_velocity],
         };
+    }
+
+    /// Whether input `input` is the swing's velocity.
+    pub fn is_swing_velocity(self, input: usize) -> bool {
+        matches!(self, TableKind::Stick | TableKind::Swing) && input == 3
     }
 
     /// How the grid spaces input `input`: the swing velocity's nodes crowd towards 0, where a
     /// braking motor's torque changes sign.
     pub fn grid_warp(self, input: usize) -> Warp {
-        if self == TableKind::Swing && input == 4 { Warp::SquareRoot } else { Warp::Linear }
+        if self.is_swing_velocity(input) { Warp::SquareRoot } else { Warp::Linear }
     }
 
-    /// Grid nodes along each input: spools every millimetre over the swing and boom tables'
-    /// ranges (every 2 mm for the stick spool in the five-input swing table), fewer along the
-    /// smooth load and inertia axes.
+    /// Grid nodes along each input: spools every millimetre, 25 along the swing's velocity, 17
+    /// along the smooth loads.
     pub fn grid_nodes(self, range: [f64; 2], input: usize) -> usize {
-        let per_mm = |coarse: f64| ((range[1] - range[0]) * 1000.0 / coarse).round() as usize + 1;
-        match (self, input) {
-            (TableKind::Swing, 1) => per_mm(2.0).clamp(2, 40),
-            (_, 0 | 1) => per_mm(1.0).clamp(2, 40),
-            (TableKind::Swing, 4) => 25,
-            (TableKind::Swing, _) => 7,
+        match input {
+            0 | 1 => (((range[1] - range[0]) * 1000.0).round() as usize + 1).clamp(2, 40),
+            _ if self.is_swing_velocity(input) => 25,
             _ => 17,
         }
     }
@@ -200,7 +197,7 @@ pub struct Table {
     /// The median time the teacher's cylinder took to reach 63 % of a new steady velocity from
     /// rest, s: the learned model's cylinders follow the table's steady velocity with this first-
     /// order lag, as the teacher's link inertia makes them (0 for the swing, whose table is its
-    /// acceleration, and for tables trained from logs).
+    /// torque, and for tables trained from logs).
     pub response_time: f64,
     /// What it was trained from.
     pub trained_from: Provenance,

@@ -34,8 +34,8 @@ pub struct Sample {
     pub features: Features,
     /// Each cylinder's velocity at the end of the step, m/s (the swing's entry unused).
     pub cylinder_velocity: [f64; 4],
-    /// The swing's acceleration over the step, rad/s².
-    pub swing_acceleration: f64,
+    /// The swing motor's torque over the step at the swing joint, N·m.
+    pub swing_torque: f64,
     /// Each joint's velocity at the end of the step, rad/s.
     pub joint_velocity: [f64; 4],
     /// Whether the cylinders had reached their steady velocities: the cylinder tables learn
@@ -52,14 +52,15 @@ impl Sample {
     /// What table `kind` learns from this sample.
     pub fn output(&self, kind: TableKind) -> f64 {
         match kind {
-            TableKind::Swing => self.swing_acceleration,
+            TableKind::Swing => self.swing_torque,
             _ => self.cylinder_velocity[kind.joint()],
         }
     }
 }
 
 /// The samples of a trajectory on `linkage`: the step from row k to row k + 1 with the command
-/// of row k, the loads and velocities of row k + 1. Steps that start or end within `margin`
+/// of row k, the forces and velocities of row k + 1 (the cylinders' loads and the swing motor's
+/// torque, as hexopt's trajectory columns hold them). Steps that start or end within `margin`
 /// (rad) of a joint stop, where a stop rather than the hydraulics sets the velocity, are left out.
 pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f64) -> Vec<Sample> {
     let joints = linkage.joints();
@@ -72,7 +73,6 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
         if near_stop(q0) || near_stop(q1) || dt <= 0.0 {
             continue;
         }
-        let Some(swing_inertia) = linkage.joint_inertia(q0, 0) else { continue };
         if !linkage.actuator_geometry(q1, &mut length, &mut dlength) {
             continue;
         }
@@ -81,12 +81,11 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
             features: Features {
                 spool: trajectory.spool[k],
                 force: trajectory.force[k + 1],
-                swing_inertia,
                 swing_velocity: trajectory.qd[k][0],
             },
             cylinder_velocity: std::array::from_fn(|j| dlength[j] * qd[j]),
             joint_velocity: *qd,
-            swing_acceleration: (qd[0] - trajectory.qd[k][0]) / dt,
+            swing_torque: dlength[0] * trajectory.force[k + 1][0],
             settled: true,
             swing: true,
             response_time: [None; 4],
@@ -96,14 +95,17 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
 }
 
 /// How the teacher is driven: each motion holds one pair of spools (the boom and bucket's, or
-/// the swing and stick's) for `steps` steps of `dt` at a random pose, from rest (the swing already
-/// turning at a random speed for the swing–stick pairs), `motions` motions for every spool pair
-/// at 1 mm over the stroke. The pose is held through the motion, as if it were made infinitely
-/// slowly, so that the cylinders reach the steady velocities the tables map while the swing
-/// runs through its acceleration. The swing table learns from the steps in `swing_steps`; the
-/// cylinder tables from the one step `settled`, when the cylinders have reached their steady
-/// velocities (one sample per motion: more from one pose would be near-duplicates, which
-/// leave-one-out cross-validation rewards with a kernel too narrow to generalise).
+/// the swing and stick's) on the 1 mm lattice over the stroke for `steps` steps of `dt` at a
+/// random pose, from rest (the swing already turning at a random speed for the swing–stick
+/// pairs), with the other pump's spools anywhere in `other_pump` of their stroke; `motions`
+/// motions for every spool pair. The pose is
+/// held through the motion, as if it were made infinitely slowly, so that the cylinders reach
+/// the steady velocities the tables map while the swing runs through its acceleration. The
+/// cylinder tables learn from the one step `settled`, when the cylinders have reached their
+/// steady velocities, the swing table from one step drawn from `swing_window` (one sample per
+/// motion and table: more from one motion would be near-duplicates, which leave-one-out
+/// cross-validation rewards with a kernel too narrow to generalise: with three a motion, the
+/// swing table's search all but dropped the stick's spool).
 #[derive(Debug, Clone)]
 pub struct MotionPlan {
     /// Spool stroke each way, m.
@@ -114,24 +116,28 @@ pub struct MotionPlan {
     pub steps: usize,
     /// Step length, s.
     pub dt: f64,
-    /// The steps of each motion whose samples the swing table learns from.
-    pub swing_steps: Vec<usize>,
+    /// The swing table learns from one step of each swing–stick motion, drawn from these
+    /// (first and last).
+    pub swing_window: [usize; 2],
     /// The step whose sample the cylinder tables learn from.
     pub settled: usize,
     /// The fastest the swing turns at the start of a swing–stick motion, rad/s.
     pub swing_speed: f64,
+    /// How far the other pump's spools move in a motion, as a share of the stroke.
+    pub other_pump: f64,
 }
 
 impl Default for MotionPlan {
     fn default() -> Self {
         MotionPlan {
             stroke: 0.011,
-            motions: 4,
+            motions: 12,
             steps: 60,
             dt: 0.02,
-            swing_steps: vec![1, 6, 20],
+            swing_window: [10, 59],
             settled: 59,
             swing_speed: 1.2,
+            other_pump: 1.0,
         }
     }
 }
@@ -157,6 +163,11 @@ pub fn teacher_samples(
                 // poses, and leave-one-out cross-validation would never see a spool it was not
                 // fitted to (and reward a kernel too narrow to reach the next millimetre).
                 let mut spool = [0.0; 4];
+                // The other pump's spools anywhere in their stroke: the pumps share the engine's
+                // power, so what one pump's functions do depends on the other's load.
+                for joint in (0..4).filter(|j| !pair.contains(j)) {
+                    spool[joint] = plan.other_pump * plan.stroke * (2.0 * rng.random::<f64>() - 1.0);
+                }
                 for (joint, mm) in [(pair[0], a), (pair[1], b)] {
                     let within = mm as f64 + rng.random::<f64>() - 0.5;
                     spool[joint] = (within / 1000.0).clamp(-plan.stroke, plan.stroke);
@@ -169,8 +180,10 @@ pub fn teacher_samples(
                     })
                     .collect();
                 let mut state = MachineState::at_rest(&pose);
+                let mut swing_step = None;
                 if pair[0] == 0 {
                     state.qd[0] = plan.swing_speed * (2.0 * rng.random::<f64>() - 1.0);
+                    swing_step = Some(rng.random_range(plan.swing_window[0]..=plan.swing_window[1]));
                 }
                 let trajectory = drive(teacher, linkage, state, spool, plan)?;
                 let mut kept = samples_of(&trajectory, linkage, 0.0);
@@ -180,8 +193,8 @@ pub fn teacher_samples(
                 samples.extend(
                     kept.into_iter()
                         .enumerate()
-                        .filter(|(i, _)| plan.swing_steps.contains(i) || *i == plan.settled)
-                        .map(|(i, s)| Sample { settled: i == plan.settled, swing: plan.swing_steps.contains(&i), ..s }),
+                        .filter(|(i, _)| swing_step == Some(*i) || *i == plan.settled)
+                        .map(|(i, s)| Sample { settled: i == plan.settled, swing: swing_step == Some(i), ..s }),
                 );
             }
         }
@@ -232,6 +245,8 @@ fn drive(
         teacher.step(&input, &mut state, &mut out).map_err(|e| e.to_string())?;
         state.q.copy_from_slice(&pose);
         state.t = (k + 1) as f64 * plan.dt;
+        // The cylinders' loads and the swing motor's torque, as a trajectory's columns hold them.
+        loads[0] = force[0];
         record(&mut trajectory, &state, &loads);
     }
     Ok(trajectory)
@@ -253,7 +268,7 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
         return Err(format!("table `{}` has {} samples; it needs at least 50", kind.name(), samples.len()));
     }
     let dims = kind.inputs().len();
-    let mut x = [0.0; 5];
+    let mut x = [0.0; 4];
     let mut inputs = Vec::with_capacity(samples.len());
     let mut outputs = Vec::with_capacity(samples.len());
     for s in &samples {
@@ -262,7 +277,7 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
         inputs.push(x[..dims].iter().map(|v| f64::from(*v as f32)).collect::<Vec<f64>>());
         outputs.push(f64::from(s.output(kind) as f32));
     }
-    let neighbours = if dims == 5 { 60 } else { 40 };
+    let neighbours = 40;
     let stride = (samples.len() / 1500).max(1);
     let (parameters, leave_one_out_rms) = choose_parameters(&inputs, &outputs, neighbours, stride);
     let regression = Regression::new(&inputs, &outputs, parameters.clone());
