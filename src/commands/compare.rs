@@ -1,6 +1,6 @@
 //! `hexopt compare`: one recorded spool sequence replayed open loop through a model and through a
 //! reference model of the same machine (by default the dynamic hydraulics, the stand-in for a
-//! testbed), and how far the model's tip strays from the reference's (the proposal's Tests #3,
+//! testbed), and how far the model's tip strays from the reference's (the proposal's Test #3,
 //! Fig. 14–19).
 
 use std::fmt::Write as _;
@@ -10,7 +10,7 @@ use hexopt_core::output::write_text;
 use hexopt_core::scenario::Override;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
-use crate::plot::plot_comparison;
+use crate::plot::{plot_comparison, plot_joint_responses};
 
 /// Options of `hexopt compare`.
 #[derive(Debug, Clone)]
@@ -45,7 +45,7 @@ pub struct Comparison {
 }
 
 /// Replays `command.commands` through both models and writes `comparison.csv`,
-/// `joint_tip_errors.svg` and `tip_error.svg`.
+/// `joint_responses.svg`, `joint_tip_errors.svg` and `tip_error.svg`.
 pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
     let duration = last_time(&command.commands)?;
     let replay = |actuator: Option<&str>| -> Result<(Scenario, Rollout), HexoptError> {
@@ -103,6 +103,7 @@ pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
     }
     write_text(&dir.join("comparison.csv"), &csv)?;
     plot_comparison(&dir, &reference.t[..samples], &contributions, &total, &reach)?;
+    plot_joint_responses(&dir, joints, &reference, &model, samples)?;
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     let worst_relative = total.iter().zip(&reach).map(|(e, r)| e / r.max(1e-9)).fold(0.0, f64::max);
     Ok(Comparison {

@@ -17,7 +17,7 @@ mod views;
 pub use actuators::plot_actuators;
 pub use arm::plot_arm;
 pub use chart::{Series, Style};
-pub use comparison::plot_comparison;
+pub use comparison::{plot_comparison, plot_joint_responses};
 pub use history::plot_history;
 pub use machine::plot_machine;
 pub use paths::{Motion, plot_joint_paths};

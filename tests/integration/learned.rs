@@ -169,6 +169,14 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
     for plot in ["joint_tip_errors.svg", "tip_error.svg"] {
         assert!(std::fs::metadata(out.join(plot)).unwrap().len() > 1000, "{plot}");
     }
+    // Each joint's command, position and velocity, the reference's and the model's (Fig. 14-17).
+    let responses = std::fs::read_to_string(out.join("joint_responses.svg")).unwrap();
+    for joint in ["swing", "boom", "stick", "bucket"] {
+        for panel in ["spool command", "position", "velocity"] {
+            assert!(responses.contains(&format!("{joint} {panel}")), "no panel `{joint} {panel}`");
+        }
+    }
+    assert!(responses.contains("reference") && responses.contains("model"));
 }
 
 #[test]
