@@ -154,8 +154,8 @@ enum Command {
         teacher: Teacher,
     },
     /// Replay a recorded spool sequence through a model and through a reference model of the same
-    /// machine, and write how far the model's tip strays (comparison.csv, joint_tip_errors.svg,
-    /// tip_error.svg).
+    /// machine, and write how far the model's tip strays (comparison.csv, joint_responses.svg,
+    /// joint_tip_errors.svg, tip_error.svg).
     Compare {
         /// The scenario (its machine).
         scenario: PathBuf,
@@ -171,12 +171,19 @@ enum Command {
         /// Output directory [default: results/<scenario name>/compare].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Threads: with two, the model's and the reference's replays run side by side (the same
+        /// result with any number).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
     },
     /// Check scenario files: parse, build every plugin, evaluate the initial point.
     Validate {
         /// The scenario files.
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
+        /// Threads that check files side by side (the lines come in the files' order).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
     },
     /// Studies over a scenario.
     Study {
@@ -374,7 +381,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             }
             println!("tables in {} ({:.1} s)", out.display(), clock.elapsed().as_secs_f64());
         }
-        Command::Compare { scenario, commands: file, model, reference, out } => {
+        Command::Compare { scenario, commands: file, model, reference, out, threads } => {
             let command = commands::CompareCommand {
                 scenario,
                 commands: file,
@@ -382,6 +389,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 reference,
                 out,
                 overrides: overrides.to_vec(),
+                threads,
             };
             let c = commands::compare(&command).map_err(text)?;
             println!(
@@ -424,9 +432,9 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             hexopt::plot::plot_arm(&out, scenario.linkage.as_ref(), &poses, &scenario.task.obstacles).map_err(text)?;
             println!("drawing in {}", out.display());
         }
-        Command::Validate { scenarios } => {
+        Command::Validate { scenarios, threads } => {
             let mut failed = 0;
-            for line in commands::validate(&scenarios, overrides) {
+            for line in commands::validate(&scenarios, overrides, threads).map_err(text)? {
                 match line {
                     Ok(ok) => println!("{ok}"),
                     Err(e) => {

@@ -27,6 +27,9 @@ pub struct CompareCommand {
     pub out: Option<PathBuf>,
     /// `--set` overrides of the scenario.
     pub overrides: Vec<Override>,
+    /// Threads: with two or more, the model's and the reference's replays run side by side (the
+    /// same result with any number).
+    pub threads: usize,
 }
 
 /// What `hexopt compare` measured: the tip error against the tip's distance from the boom foot.
@@ -64,8 +67,13 @@ pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
             .clone();
         Ok((scenario, rollout))
     };
-    let (scenario, model) = replay(command.model.as_deref())?;
-    let (_, reference) = replay(Some(&command.reference))?;
+    let (model, reference) = if command.threads > 1 {
+        super::thread_pool(2)?
+            .install(|| rayon::join(|| replay(command.model.as_deref()), || replay(Some(&command.reference))))
+    } else {
+        (replay(command.model.as_deref()), replay(Some(&command.reference)))
+    };
+    let ((scenario, model), (_, reference)) = (model?, reference?);
     let default = Path::new("results").join(scenario.name()).join("compare");
     let dir = super::output_dir(Some(command.out.as_deref().unwrap_or(&default)), &scenario)?;
     let joints = scenario.joints();

@@ -38,8 +38,6 @@ use std::path::{Path, PathBuf};
 
 use hexopt_core::{HexoptError, Scenario};
 
-/// `results/<scenario name>` unless `out` says otherwise; created if missing.
-/// The output directory, created and checked writable before any work is done.
 /// The `--set` override that drives the machine open loop with the spool sequence in `file` (the
 /// replay controller in place of the scenario's); the path is made absolute, so that it is not
 /// read relative to the scenario.
@@ -52,6 +50,16 @@ pub fn replay_override(file: &Path) -> Result<hexopt_core::scenario::Override, H
     hexopt_core::scenario::Override::parse(&text).map_err(|e| HexoptError::Input(e.to_string()))
 }
 
+/// A pool of `threads` worker threads (at least one) for a command's independent pieces of work.
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, HexoptError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| HexoptError::Input(format!("--threads {threads}: {e}")))
+}
+
+/// The output directory, `results/<scenario name>` unless `out` says otherwise: created if
+/// missing and checked writable before any work is done.
 fn output_dir(out: Option<&Path>, scenario: &Scenario) -> Result<PathBuf, HexoptError> {
     let dir = out.map_or_else(|| Path::new("results").join(scenario.name()), Path::to_path_buf);
     std::fs::create_dir_all(&dir).map_err(|e| HexoptError::io(&dir, e))?;

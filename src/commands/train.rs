@@ -144,10 +144,7 @@ fn fit_and_write(
 ) -> Result<Vec<Table>, HexoptError> {
     use rayon::prelude::*;
     std::fs::create_dir_all(out).map_err(|e| HexoptError::io(out, e))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| HexoptError::Input(format!("--threads {threads}: {e}")))?;
+    let pool = super::thread_pool(threads)?;
     let fitted: Vec<Result<Table, String>> = pool.install(|| {
         TableKind::ALL
             .par_iter()

@@ -148,6 +148,9 @@ fn eval_rejects_a_bad_line_naming_it() {
 fn validate_accepts_the_shipped_scenarios_and_rejects_a_broken_one() {
     let out = hexopt().arg("validate").args(super::support::shipped_scenarios()).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // Side by side on two threads: the same lines in the files' order.
+    let two = hexopt().args(["validate", "--threads", "2"]).args(super::support::shipped_scenarios()).output().unwrap();
+    assert!(two.status.success() && two.stdout == out.stdout, "{}", String::from_utf8_lossy(&two.stdout));
     let dir = temp_dir("validate");
     let broken = dir.join("broken.toml");
     std::fs::write(&broken, std::fs::read_to_string(default_scenario()).unwrap().replace("knots = 1", "knots = -1"))

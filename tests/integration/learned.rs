@@ -154,6 +154,7 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
         reference: r#"{ type = "hydraulic" }"#.to_string(),
         out: Some(out.clone()),
         overrides: Vec::new(),
+        threads: 1,
     };
     // A model against itself: no error anywhere.
     let same = compare(&command(r#"{ type = "hydraulic" }"#)).unwrap();
@@ -162,6 +163,11 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
     let learned = compare(&command(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#)).unwrap();
     assert!(learned.mean_error > 0.0 && learned.mean_error.is_finite() && learned.worst_error >= learned.mean_error);
     let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
+    // The two replays side by side: the same figures and the same file.
+    let learned_command = command(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#);
+    let side_by_side = compare(&CompareCommand { threads: 2, ..learned_command }).unwrap();
+    assert_eq!(side_by_side, learned);
+    assert_eq!(std::fs::read_to_string(out.join("comparison.csv")).unwrap(), csv);
     let header = csv.lines().next().unwrap();
     assert!(header.starts_with("t,swing_reference,swing_model,swing_tip_error") && header.ends_with("tip_error,reach"));
     // Three cycles of 11.5 s at 20 ms steps.
