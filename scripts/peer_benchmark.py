@@ -22,6 +22,11 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import warnings
+
+# The peers' own warnings (pycma without matplotlib, SciPy's finite differences at a bound) would
+# land in the tables this script prints.
+warnings.simplefilter("ignore")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HEXOPT = os.path.join(ROOT, "target", "release", "hexopt")

@@ -278,7 +278,7 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
         outputs.push(f64::from(s.output(kind) as f32));
     }
     let neighbours = 40;
-    let stride = (samples.len() / 1500).max(1);
+    let stride = (samples.len() / 4000).max(1);
     let (parameters, leave_one_out_rms) = choose_parameters(&inputs, &outputs, neighbours, stride);
     let regression = Regression::new(&inputs, &outputs, parameters.clone());
     let range =
