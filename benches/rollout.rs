@@ -61,10 +61,21 @@ fn obstacle_checks(c: &mut Criterion) {
     group.finish();
 }
 
+/// The least wall time of five runs of `work`, s: a shared machine only ever slows a timing down.
+fn least_of_five(mut work: impl FnMut()) -> f64 {
+    (0..5)
+        .map(|_| {
+            let clock = Instant::now();
+            work();
+            clock.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// The three actuator models of the complete machine on one task: the swing–stick coupling test's
 /// direct command under the joint servos, through the learned tables, the analytic hydraulics in
-/// steady state and in dynamic mode. Each model's speed against real time, and the learned
-/// model's speed-up over the other two, measured in this one run.
+/// steady state and in dynamic mode. Each model's speed against real time (the least of five
+/// timings), and the learned model's speed-up over the other two, measured in this one run.
 fn machine_models(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/coupling_swing_stick.toml");
     let models = [
@@ -81,11 +92,11 @@ fn machine_models(c: &mut Criterion) {
         group.sample_size(10);
         group.bench_function(name, |b| b.iter(|| black_box(evaluator.rollout(None).unwrap().len())));
         group.finish();
-        let clock = Instant::now();
-        for _ in 0..runs {
-            black_box(evaluator.rollout(None).unwrap().len());
-        }
-        let wall = clock.elapsed().as_secs_f64();
+        let wall = least_of_five(|| {
+            for _ in 0..runs {
+                black_box(evaluator.rollout(None).unwrap().len());
+            }
+        });
         let multiple = f64::from(runs) * simulated / wall;
         println!(
             "machine model {name}: {multiple:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s, {:.1} us a step)",
@@ -109,30 +120,32 @@ fn machine_models(c: &mut Criterion) {
         let commands = [0.011, 0.0, 0.011, 0.0];
         let (mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4]);
         let steps = if name == "dynamic" { 200 } else { 20_000 };
-        let clock = Instant::now();
-        for _ in 0..steps {
-            let mut state = start.clone();
-            let input = hexopt::core::traits::ActuatorStep {
-                commands: &commands,
-                loads: Some(&loads),
-                linkage: machine.linkage.as_ref(),
-                dt: scenario.file.machine.time_step,
-            };
-            let mut out = hexopt::core::traits::ActuatorOutput { force: &mut force, displacement: &mut displacement };
-            machine.actuator.step(&input, &mut state, &mut out).unwrap();
-            black_box(&state);
-        }
-        per_step.push(clock.elapsed().as_secs_f64() / f64::from(steps));
+        let wall = least_of_five(|| {
+            for _ in 0..steps {
+                let mut state = start.clone();
+                let input = hexopt::core::traits::ActuatorStep {
+                    commands: &commands,
+                    loads: Some(&loads),
+                    linkage: machine.linkage.as_ref(),
+                    dt: scenario.file.machine.time_step,
+                };
+                let mut out =
+                    hexopt::core::traits::ActuatorOutput { force: &mut force, displacement: &mut displacement };
+                machine.actuator.step(&input, &mut state, &mut out).unwrap();
+                black_box(&state);
+            }
+        });
+        per_step.push(wall / f64::from(steps));
     }
     let scenario = hexopt::load_scenario(&path).unwrap();
     let start = hexopt::core::MachineState::at_rest(&scenario.task.start);
     let mut loads = vec![0.0; 4];
-    let clock = Instant::now();
-    for _ in 0..20_000 {
-        scenario.linkage.actuator_loads(black_box(&start), &mut loads);
-        black_box(&loads);
-    }
-    let linkage = clock.elapsed().as_secs_f64() / 20_000.0;
+    let linkage = least_of_five(|| {
+        for _ in 0..20_000 {
+            scenario.linkage.actuator_loads(black_box(&start), &mut loads);
+            black_box(&loads);
+        }
+    }) / 20_000.0;
     println!(
         "actuator step alone: lwr {:.2} us, steady_state {:.2} us ({:.1}x), dynamic {:.1} us ({:.0}x); linkage loads {:.2} us a step",
         1e6 * per_step[0],

@@ -169,8 +169,8 @@ impl Grid {
     }
 }
 
-/// The most axes a grid interpolates over (the swing table has five).
-pub const MAX_AXES: usize = 5;
+/// The most axes a grid interpolates over (every table has four).
+pub const MAX_AXES: usize = 4;
 
 /// A grid's interpolation worked out for one slope axis (see [`Grid::plan`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
