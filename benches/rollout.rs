@@ -31,15 +31,16 @@ fn rollouts(c: &mut Criterion) {
     real_time_multiple(&mut evaluator, &x0);
 }
 
-/// Simulated seconds per second of computation on one core, over repeated rollouts of `v`.
+/// Simulated seconds per second of computation on one core, over repeated rollouts of `v` (the
+/// least of five timings).
 fn real_time_multiple(evaluator: &mut hexopt::core::Evaluator, v: &[f64]) {
     let simulated = evaluator.evaluate(v).time_s;
     let runs = 2000;
-    let clock = Instant::now();
-    for _ in 0..runs {
-        black_box(evaluator.cost(black_box(v)));
-    }
-    let wall = clock.elapsed().as_secs_f64();
+    let wall = least_of_five(|| {
+        for _ in 0..runs {
+            black_box(evaluator.cost(black_box(v)));
+        }
+    });
     println!(
         "toy rollout: {:.0}x real time ({} rollouts of {simulated:.2} s simulated in {wall:.3} s)",
         f64::from(runs) * simulated / wall,

@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use hexopt_core::output::write_text;
+use hexopt_core::run::thread_pool;
 use hexopt_core::scenario::Override;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
@@ -68,7 +69,7 @@ pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
         Ok((scenario, rollout))
     };
     let (model, reference) = if command.threads > 1 {
-        super::thread_pool(2)?
+        thread_pool(2)?
             .install(|| rayon::join(|| replay(command.model.as_deref()), || replay(Some(&command.reference))))
     } else {
         (replay(command.model.as_deref()), replay(Some(&command.reference)))

@@ -50,14 +50,6 @@ pub fn replay_override(file: &Path) -> Result<hexopt_core::scenario::Override, H
     hexopt_core::scenario::Override::parse(&text).map_err(|e| HexoptError::Input(e.to_string()))
 }
 
-/// A pool of `threads` worker threads (at least one) for a command's independent pieces of work.
-fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, HexoptError> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| HexoptError::Input(format!("--threads {threads}: {e}")))
-}
-
 /// The output directory, `results/<scenario name>` unless `out` says otherwise: created if
 /// missing and checked writable before any work is done.
 fn output_dir(out: Option<&Path>, scenario: &Scenario) -> Result<PathBuf, HexoptError> {

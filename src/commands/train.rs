@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use hexopt_core::output::write_text;
+use hexopt_core::run::thread_pool;
 use hexopt_core::scenario::Override;
 use hexopt_core::traits::LinkageModel;
 use hexopt_core::{HexoptError, Scenario, rng};
@@ -144,7 +145,7 @@ fn fit_and_write(
 ) -> Result<Vec<Table>, HexoptError> {
     use rayon::prelude::*;
     std::fs::create_dir_all(out).map_err(|e| HexoptError::io(out, e))?;
-    let pool = super::thread_pool(threads)?;
+    let pool = thread_pool(threads)?;
     let fitted: Vec<Result<Table, String>> = pool.install(|| {
         TableKind::ALL
             .par_iter()

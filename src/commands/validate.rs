@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use hexopt_core::HexoptError;
+use hexopt_core::run::thread_pool;
 use hexopt_core::scenario::Override;
 
 /// Checks each file with `overrides` applied, on up to `threads` threads; returns one line per
@@ -13,7 +14,7 @@ pub fn validate(
     threads: usize,
 ) -> Result<Vec<Result<String, HexoptError>>, HexoptError> {
     use rayon::prelude::*;
-    Ok(super::thread_pool(threads)?.install(|| paths.par_iter().map(|path| check(path.as_ref(), overrides)).collect()))
+    Ok(thread_pool(threads)?.install(|| paths.par_iter().map(|path| check(path.as_ref(), overrides)).collect()))
 }
 
 /// One file's line: its joints, search coordinates, and the costs of its initial point and of

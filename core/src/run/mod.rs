@@ -5,7 +5,7 @@ mod objective;
 mod optimization;
 
 pub use checkpoint::EvaluationLog;
-pub use objective::Workers;
+pub use objective::{Workers, thread_pool};
 pub use optimization::{
     Motions, RunControl, RunOptions, RunOutput, RunResult, evaluate_motions, optimize, optimize_with, replay_motions,
 };

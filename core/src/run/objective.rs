@@ -30,10 +30,7 @@ impl Workers {
         if evaluators.len() < 2 {
             return Ok(None);
         }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(evaluators.len())
-            .build()
-            .map_err(|e| HexoptError::Input(format!("--threads {}: {e}", evaluators.len())))?;
+        let pool = thread_pool(evaluators.len())?;
         Ok(Some(Workers { pool, evaluators: evaluators.into_iter().map(Mutex::new).collect() }))
     }
 
@@ -65,6 +62,14 @@ impl Workers {
     fn costs(&self, points: &[&[f64]]) -> Vec<Costed> {
         self.map(points, costed)
     }
+}
+
+/// A pool of `threads` worker threads (at least one), for `--threads`.
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, HexoptError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| HexoptError::Input(format!("--threads {threads}: {e}")))
 }
 
 /// `x`'s cost on `evaluator`, with the reason when the evaluation failed.

@@ -1,7 +1,7 @@
 //! `lwr`: the actuator model learned by locally weighted regression from the analytic one (or from
 //! a real machine's logs), as the proposal built it (Sec 6.2): four tables, stepped in the serial
 //! scheme. Each step takes the actuator loads from the linkage (Step #1), looks up the cylinders'
-//! steady velocities and the swing's net torque (Step #2), and integrates them (Step #3). The
+//! steady velocities and the swing motor's torque (Step #2), and integrates them (Step #3). The
 //! tables are files that `hexopt train` writes; a scenario names their folder relative to itself.
 
 mod grid;

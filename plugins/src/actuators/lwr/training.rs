@@ -98,9 +98,9 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
 /// the swing and stick's) on the 1 mm lattice over the stroke for `steps` steps of `dt` at a
 /// random pose, from rest (the swing already turning at a random speed for the swing–stick
 /// pairs), with the other pump's spools anywhere in `other_pump` of their stroke; `motions`
-/// motions for every spool pair. The pose is
-/// held through the motion, as if it were made infinitely slowly, so that the cylinders reach
-/// the steady velocities the tables map while the swing runs through its acceleration. The
+/// motions for every spool pair. The pose is held through the motion, as if it were made
+/// infinitely slowly, so that the cylinders reach the steady velocities the tables map while
+/// the swing runs through its acceleration. The
 /// cylinder tables learn from the one step `settled`, when the cylinders have reached their
 /// steady velocities, the swing table from one step drawn from `swing_window` (one sample per
 /// motion and table: more from one motion would be near-duplicates, which leave-one-out
