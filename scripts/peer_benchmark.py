@@ -9,12 +9,14 @@ median number of evaluations it needed to come within 1 % of the best cost any r
 
     python3 scripts/peer_benchmark.py                      # every scenario below, 5 seeds
     python3 scripts/peer_benchmark.py --seeds 3 --only two_joint_swing_temporal
+    python3 scripts/peer_benchmark.py --seeds 10 --jobs 2  # two seeds at a time (same figures)
 
 The peers are installed from PyPI into their own environment (target/peer-venv) on first use.
 Run from the repository root after `cargo build --release`.
 """
 
 import argparse
+from concurrent.futures import ThreadPoolExecutor
 import json
 import math
 import os
@@ -181,6 +183,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--only", help="run only the scenario with this label")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="seeds run at once (each run is one process; its figures do not depend on this)")
     args = parser.parse_args()
     ensure_peers()
     for label, scenario, overrides in SCENARIOS:
@@ -188,10 +192,12 @@ def main():
             continue
         d, budget = dimension_and_budget(scenario, overrides)
         results = {}
-        for name, extra in HEXOPT_OPTIMIZERS:
-            results[name] = [hexopt_run(scenario, overrides, extra, seed) for seed in range(1, args.seeds + 1)]
-        for name, run in PEERS:
-            results[name] = [peer_run(scenario, overrides, run, d, budget, seed) for seed in range(1, args.seeds + 1)]
+        seeds = range(1, args.seeds + 1)
+        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            for name, extra in HEXOPT_OPTIMIZERS:
+                results[name] = list(pool.map(lambda s: hexopt_run(scenario, overrides, extra, s), seeds))
+            for name, run in PEERS:
+                results[name] = list(pool.map(lambda s: peer_run(scenario, overrides, run, d, budget, s), seeds))
         best_known = min(best for runs in results.values() for best, _ in runs)
         print(f"\n### {label} ({d} coordinates, budget {budget}; best known {best_known:.4f})\n")
         print("| optimizer | median best | worst best | median evaluations to within 1 % |")

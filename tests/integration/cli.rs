@@ -42,17 +42,28 @@ fn run_default(seed: u64, budget: usize, dir: &std::path::Path) -> std::process:
 }
 
 #[test]
+fn an_annealing_run_draws_its_cooling_curve() {
+    let dir = temp_dir("cooling");
+    let scenario = scenarios_dir().join("two_joint_swing_annealing.toml");
+    let args = ["run", scenario.to_str().unwrap(), "--budget", "600", "--quiet", "--out"];
+    assert!(hexopt().args(args).arg(&dir).output().unwrap().status.success());
+    assert!(dir.join("cooling_curve.svg").metadata().is_ok_and(|m| m.len() > 0), "no cooling curve");
+}
+
+#[test]
 fn run_writes_every_result_file() {
     let dir = temp_dir("run");
     assert!(run_default(1, 600, &dir).status.success());
-    // The toy model has no spools, pumps or engine, so it has no actuator or machine plot.
-    let conditional = [hexopt::commands::CHECKPOINT, "actuators.svg", "machine.svg"];
+    // The toy model has no spools, pumps or engine, so it has no actuator or machine plot; CMA-ES
+    // has no temperature, so no cooling curve.
+    let conditional = [hexopt::commands::CHECKPOINT, "actuators.svg", "machine.svg", "cooling_curve.svg"];
     for file in hexopt::commands::OUTPUT_FILES.iter().filter(|f| !conditional.contains(f)) {
         let path = dir.join(file);
         assert!(path.metadata().is_ok_and(|m| m.len() > 0), "{file} missing");
     }
     assert!(!dir.join("machine.svg").exists(), "a model without pumps gets no machine plot");
     assert!(!dir.join("actuators.svg").exists(), "a model without spools gets no actuator plot");
+    assert!(!dir.join("cooling_curve.svg").exists(), "an optimizer without a temperature gets no cooling curve");
     assert!(!dir.join(hexopt::commands::CHECKPOINT).exists(), "a finished run removes its checkpoint");
     let result: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
@@ -441,7 +452,8 @@ fn messages_blame_the_right_place_in_a_user_s_words() {
     // A misspelt key inside a plugin's table is not shown at the table's header.
     let dir = temp_dir("inner-key");
     let file = dir.join("scenario.toml");
-    std::fs::write(&file, std::fs::read_to_string(&scenario).unwrap().replacen("polish = true", "polsh = true", 1))
+    let annealing = scenarios_dir().join("two_joint_swing_annealing.toml");
+    std::fs::write(&file, std::fs::read_to_string(annealing).unwrap().replacen("polish = true", "polsh = true", 1))
         .unwrap();
     let e = stderr(&["validate", file.to_str().unwrap()]);
     assert!(e.contains("at `optimizer.inner.polsh`") && !e.contains("[optimizer]"), "{e}");

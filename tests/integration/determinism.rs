@@ -50,7 +50,7 @@ fn any_number_of_threads_gives_the_same_result_bit_for_bit() {
     }
     // Restarts side by side: each round's points, one per run, as one batch.
     let scenario = hexopt::load_scenario_with(
-        &super::support::scenarios_dir().join("two_joint_swing.toml"),
+        &super::support::scenarios_dir().join("two_joint_swing_annealing.toml"),
         &[set("optimizer.parallel=true")],
     )
     .unwrap();

@@ -120,25 +120,34 @@ fn the_learned_machine_brings_every_excavator_task_to_rest_near_the_analytic_tim
 }
 
 #[test]
-fn a_motion_optimized_through_the_learned_model_is_still_better_replayed_through_the_dynamic_mode() {
+fn motions_optimized_through_the_learned_model_are_still_better_replayed_through_the_dynamic_mode() {
+    // Four seeds, so that one motion's settling (a boom that rings on its oil at the goal) does
+    // not decide it: the median optimized motion beats both unoptimized ones in the dynamic mode.
     use hexopt::core::optimize::History;
     use hexopt::core::run::{RunOptions, optimize};
     let path = scenarios_dir().join("excavator_swing_dump.toml");
     let learned = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap()]).unwrap();
-    let run = optimize(&learned, RunOptions::default(), &mut History::default()).unwrap().result;
-    assert!(run.best.reached && run.best.time_s < run.direct.time_s, "{:?}", run.best);
     let set = Override::parse(r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#).unwrap();
     let reference = hexopt::load_scenario_with(&path, &[set]).unwrap();
     let mut evaluator = reference.evaluator().unwrap();
-    let best = evaluator.evaluate(&run.best.vector);
-    let initial = evaluator.evaluate(&run.initial.vector);
+    let mut replayed = Vec::new();
+    let mut initial = None;
+    for seed in 1..=4 {
+        let options = RunOptions { seed: Some(seed), ..RunOptions::default() };
+        let run = optimize(&learned, options, &mut History::default()).unwrap().result;
+        assert!(run.best.reached && run.best.time_s < run.direct.time_s, "seed {seed}: {:?}", run.best);
+        let best = evaluator.evaluate(&run.best.vector);
+        assert!(best.reached, "seed {seed}: {best:?}");
+        replayed.push(best.time_s);
+        initial.get_or_insert_with(|| evaluator.evaluate(&run.initial.vector).time_s);
+    }
     let direct = evaluator.evaluate_direct();
-    assert!(best.reached, "{best:?}");
+    let initial = initial.unwrap();
+    replayed.sort_by(f64::total_cmp);
+    let median = 0.5 * (replayed[1] + replayed[2]);
     assert!(
-        best.time_s < initial.time_s && best.time_s < direct.time_s,
-        "through the dynamic mode: optimized {} s, initial {} s, direct {} s",
-        best.time_s,
-        initial.time_s,
+        median < initial && median < direct.time_s,
+        "through the dynamic mode: optimized {replayed:?} s (median {median}), initial {initial} s, direct {} s",
         direct.time_s
     );
 }

@@ -3,12 +3,12 @@
 
 use std::path::Path;
 
-use super::support::default_text;
+use super::support::annealing_text;
 
 /// The error for the default scenario with `from` replaced by `to`.
 fn error_for(from: &str, to: &str) -> String {
-    let text = default_text();
-    assert!(text.contains(from), "test setup: `{from}` not in the default scenario");
+    let text = annealing_text();
+    assert!(text.contains(from), "test setup: `{from}` not in the annealing scenario");
     let text = text.replacen(from, to, 1);
     match hexopt::scenario_from_toml(&text, Path::new("scenarios/broken.toml")) {
         Ok(_) => panic!("`{to}` was accepted"),
@@ -119,7 +119,7 @@ fn missing_sections_and_broken_syntax_are_reported() {
     );
     let e = error_for("[machine]", "[machine");
     assert_mentions(&e, &["not valid TOML", "line"]);
-    let text = default_text();
+    let text = annealing_text();
     let no_costs = text[..text.find("[[costs]]").unwrap()].to_string() + &text[text.find("[optimizer]").unwrap()..];
     let e = hexopt::scenario_from_toml(&format!("costs = []\n{no_costs}"), Path::new("scenarios/broken.toml"))
         .err()

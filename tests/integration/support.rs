@@ -25,6 +25,12 @@ pub fn default_text() -> String {
     std::fs::read_to_string(scenarios_dir().join("two_joint_swing.toml")).expect("default scenario")
 }
 
+/// The text of the default task with the proposal's optimizer (nested `restarts` and `annealing`
+/// tables).
+pub fn annealing_text() -> String {
+    std::fs::read_to_string(scenarios_dir().join("two_joint_swing_annealing.toml")).expect("annealing scenario")
+}
+
 /// Loads a shipped scenario by file stem.
 pub fn shipped(name: &str) -> Scenario {
     hexopt::load_scenario(&scenarios_dir().join(format!("{name}.toml"))).expect("shipped scenario loads")

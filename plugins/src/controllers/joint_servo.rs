@@ -35,7 +35,8 @@ pub struct JointServoConfig {
     /// Full spool stroke, mm.
     pub stroke: f64,
     /// The spools' own time constant, s: each follows its command with this first-order lag, as
-    /// a pilot-operated spool does; 0 moves it within the step.
+    /// a pilot-operated spool does (without it the servos limit-cycle at the sample rate near a
+    /// stop); 0 moves it within the step.
     pub spool_lag: f64,
 }
 
@@ -49,7 +50,7 @@ impl Default for JointServoConfig {
             swing_brake_torque: 74_000.0,
             brake_margin: 0.7,
             stroke: 11.0,
-            spool_lag: 0.0,
+            spool_lag: 0.05,
         }
     }
 }
@@ -65,7 +66,7 @@ deceleration = [0.0, 40.0, 60.0, 120.0]    # deg/s2 each joint can stop at; 0: f
 swing_brake_torque = 74000.0               # N m: the swing's relief-limited braking torque (CAT 320 sheet)
 brake_margin = 0.7                         # share of that deceleration the profile plans for
 stroke = 11.0                              # mm, full spool stroke
-spool_lag = 0.0                            # s: the spools' time constant (0.05 damps a servo that chatters at the dead band)
+spool_lag = 0.05                           # s: the spools' time constant, a pilot-operated spool's (0: within the step; the servos then chatter near a stop)
 "#,
     impl ControllerConfig for JointServoConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {

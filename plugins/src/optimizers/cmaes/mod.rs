@@ -2,10 +2,13 @@
 //! tutorial gives it ("The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772, 2016, Table 1
 //! and Sec. B.3), on the unit box, with IPOP restarts (Auger and Hansen, CEC 2005): when a run
 //! stops by its own rules the next starts from a random point of the box with twice the
-//! population. A sample outside the box is mirrored back into it, and the mirrored point is the
-//! one evaluated and learned from. Each generation's λ points are evaluated as one batch
-//! ([`Problem::evaluate_batch`]).
+//! population. The strategy samples and learns in an unbounded space that [`box_transform`] maps
+//! onto the box (pycma's default bound handling). Each generation's λ points are evaluated as one
+//! batch ([`Problem::evaluate_batch`]).
 
+mod box_transform;
+
+use box_transform::{into_box, out_of_box};
 use hexopt_core::Rng;
 use hexopt_core::error::BuildError;
 use hexopt_core::optimize::Problem;
@@ -28,23 +31,27 @@ pub struct CmaesConfig {
     pub tol_fun: f64,
     /// ... or when its step size times the widest axis is below this.
     pub tol_x: f64,
+    /// Active covariance update: the worse half of each generation gets negative weights
+    /// (tutorial eq. 53), as in pycma's default; `false` for the positive-weights-only update.
+    pub active: bool,
 }
 
 impl Default for CmaesConfig {
     fn default() -> Self {
-        CmaesConfig { sigma0: 0.3, population: 0, ipop: true, tol_fun: 1e-6, tol_x: 1e-6 }
+        CmaesConfig { sigma0: 0.3, population: 0, ipop: true, tol_fun: 1e-6, tol_x: 1e-6, active: true }
     }
 }
 
 hexopt_core::plugin! {
     name: "cmaes",
-    summary: "CMA-ES (Hansen's tutorial) on the unit box, mirrored bounds, IPOP restarts",
+    summary: "CMA-ES (Hansen's tutorial) on the unit box, bounds by a smooth periodic map, IPOP restarts",
     example: r#"type = "cmaes"
 sigma0 = 0.3        # initial step size, unit-box coordinates
 population = 0      # first run's population; 0: 4 + floor(3 ln n)
 ipop = true         # restart with twice the population when a run stops
 tol_fun = 1e-6      # a run stops when its recent best costs lie within this ...
 tol_x = 1e-6        # ... or its step size times the widest axis is below this
+active = true       # negative weights for the worse half of each generation
 "#,
     impl OptimizerConfig for CmaesConfig {
         fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
@@ -64,6 +71,8 @@ tol_x = 1e-6        # ... or its step size times the widest axis is below this
 #[derive(Debug, Clone)]
 struct Constants {
     lambda: usize,
+    /// One weight per rank, best first: the positive ones sum to 1 and recombine the mean; the
+    /// rest are negative (active update) or zero.
     weights: Vec<f64>,
     mu_eff: f64,
     c_sigma: f64,
@@ -75,19 +84,39 @@ struct Constants {
 }
 
 impl Constants {
-    fn new(n: usize, lambda: usize) -> Constants {
+    fn new(n: usize, lambda: usize, active: bool) -> Constants {
         let nf = n as f64;
-        let mu = lambda / 2;
-        let raw: Vec<f64> = (1..=mu).map(|i| f64::midpoint(lambda as f64, 1.0).ln() - (i as f64).ln()).collect();
-        let total: f64 = raw.iter().sum();
-        let weights: Vec<f64> = raw.iter().map(|w| w / total).collect();
-        let mu_eff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
+        let raw: Vec<f64> = (1..=lambda).map(|i| f64::midpoint(lambda as f64, 1.0).ln() - (i as f64).ln()).collect();
+        let positive: f64 = raw.iter().filter(|w| **w > 0.0).sum();
+        let mu_eff = positive * positive / raw.iter().filter(|w| **w > 0.0).map(|w| w * w).sum::<f64>();
         let c_sigma = (mu_eff + 2.0) / (nf + mu_eff + 5.0);
         let d_sigma = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let c_1 = 2.0 / ((nf + 1.3).powi(2) + mu_eff);
         let c_mu = (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
+        // The negative weights' total (eq. 53): the least of what keeps the update's decay at
+        // most 1, the negative selection's strength, and the covariance positive definite.
+        let negative: f64 = raw.iter().filter(|w| **w < 0.0).map(|w| -w).sum();
+        let mu_eff_negative = if negative > 0.0 {
+            negative * negative / raw.iter().filter(|w| **w < 0.0).map(|w| w * w).sum::<f64>()
+        } else {
+            0.0
+        };
+        let negative_total =
+            (1.0 + c_1 / c_mu).min(1.0 + 2.0 * mu_eff_negative / (mu_eff + 2.0)).min((1.0 - c_1 - c_mu) / (nf * c_mu));
+        let weights = raw
+            .iter()
+            .map(|&w| {
+                if w >= 0.0 {
+                    w / positive
+                } else if active {
+                    negative_total * w / negative
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         Constants { lambda, weights, mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, chi_n }
     }
 }
@@ -112,9 +141,9 @@ struct State {
 }
 
 impl State {
-    fn new(n: usize, lambda: usize, mean: &[f64], sigma: f64) -> State {
+    fn new(n: usize, lambda: usize, active: bool, mean: &[f64], sigma: f64) -> State {
         State {
-            k: Constants::new(n, lambda),
+            k: Constants::new(n, lambda, active),
             mean: DVector::from_column_slice(mean),
             sigma,
             cov: DMatrix::identity(n, n),
@@ -152,10 +181,9 @@ fn normal(rng: &mut Rng) -> f64 {
     }
 }
 
-/// `x` mirrored into [0, 1] (a period-2 reflection, so any real lands inside).
-fn mirror(x: f64) -> f64 {
-    let r = x.rem_euclid(2.0);
-    if r > 1.0 { 2.0 - r } else { r }
+/// The unbounded point that stands for the box's point `x`.
+fn unbounded(x: &[f64]) -> Vec<f64> {
+    x.iter().map(|&v| out_of_box(v)).collect()
 }
 
 impl Cmaes {
@@ -188,7 +216,7 @@ impl Optimizer for Cmaes {
         problem.evaluate(x0);
         self.run = 0;
         self.termination = None;
-        self.state = Some(State::new(self.n, self.lambda(), x0, self.config.sigma0));
+        self.state = Some(State::new(self.n, self.lambda(), self.config.active, &unbounded(x0), self.config.sigma0));
     }
 
     fn step(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> StepReport {
@@ -197,15 +225,14 @@ impl Optimizer for Cmaes {
             return StepReport { current: f64::INFINITY, best: problem.best().1, accepted: 0, run: self.run };
         };
         let lambda = s.k.lambda;
-        // Sample λ points (mirrored into the box) and their steps y = (x − m)/σ.
+        // Sample λ steps y ~ N(0, C) and evaluate the points of the box that m + σy stand for.
         let mut points: Vec<Vec<f64>> = Vec::with_capacity(lambda);
         let mut steps: Vec<DVector<f64>> = Vec::with_capacity(lambda);
         for _ in 0..lambda {
             let z = DVector::from_fn(n, |_, _| normal(rng));
             let y = &s.basis * z.component_mul(&s.scales);
-            let x: Vec<f64> = (0..n).map(|i| mirror(s.mean[i] + s.sigma * y[i])).collect();
-            steps.push(DVector::from_fn(n, |i, _| (x[i] - s.mean[i]) / s.sigma));
-            points.push(x);
+            points.push((0..n).map(|i| into_box(s.mean[i] + s.sigma * y[i])).collect());
+            steps.push(y);
         }
         let costs = problem.evaluate_batch(&points);
         let mut order: Vec<usize> = (0..lambda).collect();
@@ -214,13 +241,10 @@ impl Optimizer for Cmaes {
         // Recombination and the evolution paths (tutorial eqs. 39–45).
         let k = &s.k;
         let mut y_w = DVector::zeros(n);
-        for (w, &i) in k.weights.iter().zip(&order) {
+        for (w, &i) in k.weights.iter().zip(&order).filter(|(w, _)| **w > 0.0) {
             y_w += &steps[i] * *w;
         }
         s.mean += &y_w * s.sigma;
-        for i in 0..n {
-            s.mean[i] = s.mean[i].clamp(0.0, 1.0);
-        }
         let inv_sqrt = &s.basis * DMatrix::from_diagonal(&s.scales.map(|d| 1.0 / d)) * s.basis.transpose();
         s.p_sigma =
             &s.p_sigma * (1.0 - k.c_sigma) + (&inv_sqrt * &y_w) * (k.c_sigma * (2.0 - k.c_sigma) * k.mu_eff).sqrt();
@@ -230,11 +254,15 @@ impl Optimizer for Cmaes {
             < (1.4 + 2.0 / (n as f64 + 1.0)) * k.chi_n;
         let h = if h_sigma { 1.0 } else { 0.0 };
         s.p_c = &s.p_c * (1.0 - k.c_c) + &y_w * (h * (k.c_c * (2.0 - k.c_c) * k.mu_eff).sqrt());
+        // Rank-μ update over all λ steps; a negative weight is scaled by n/‖C^(-1/2) y‖² so that a
+        // long bad step cannot take the covariance's positive definiteness (eq. 46).
         let mut rank_mu = DMatrix::zeros(n, n);
-        for (w, &i) in k.weights.iter().zip(&order) {
-            rank_mu += &steps[i] * steps[i].transpose() * *w;
+        for (w, &i) in k.weights.iter().zip(&order).filter(|(w, _)| **w != 0.0) {
+            let scale = if *w > 0.0 { 1.0 } else { n as f64 / (&inv_sqrt * &steps[i]).norm_squared().max(1e-300) };
+            rank_mu += &steps[i] * steps[i].transpose() * (*w * scale);
         }
-        let decay = 1.0 - k.c_1 - k.c_mu + (1.0 - h) * k.c_1 * k.c_c * (2.0 - k.c_c);
+        let weight_total: f64 = k.weights.iter().sum();
+        let decay = 1.0 - k.c_1 - k.c_mu * weight_total + (1.0 - h) * k.c_1 * k.c_c * (2.0 - k.c_c);
         s.cov = &s.cov * decay + &s.p_c * s.p_c.transpose() * k.c_1 + rank_mu * k.c_mu;
         s.sigma *= ((k.c_sigma / k.d_sigma) * (norm / k.chi_n - 1.0)).exp();
         // The eigendecomposition every so many generations (tutorial Sec. B.2), symmetrized.
@@ -254,7 +282,7 @@ impl Optimizer for Cmaes {
             self.run += 1;
             let start: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
             problem.begin_run();
-            self.state = Some(State::new(n, self.lambda(), &start, self.config.sigma0));
+            self.state = Some(State::new(n, self.lambda(), self.config.active, &unbounded(&start), self.config.sigma0));
         } else if stopped {
             self.termination = Some(Termination::finished("converged"));
             self.state = Some(s);
@@ -302,13 +330,6 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
-
-        #[test]
-        fn mirrored_points_stay_in_the_box_and_points_inside_stay_put(x in -10.0f64..10.0, inside in 0.0f64..=1.0) {
-            let m = mirror(x);
-            prop_assert!((0.0..=1.0).contains(&m));
-            prop_assert!((mirror(inside) - inside).abs() < 1e-15);
-        }
 
         #[test]
         fn the_same_seed_gives_the_same_run(seed in 0u64..1000, n in 1usize..6) {
