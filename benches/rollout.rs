@@ -75,8 +75,9 @@ fn least_of_five(mut work: impl FnMut()) -> f64 {
 
 /// The three actuator models of the complete machine on one task: the swing–stick coupling test's
 /// direct command under the joint servos, through the learned tables, the analytic hydraulics in
-/// steady state and in dynamic mode. Each model's speed against real time (the least of five
-/// timings), and the learned model's speed-up over the other two, measured in this one run.
+/// steady state and in dynamic mode. Each model's speed against real time (its least time over
+/// fifteen interleaved rounds), and the learned model's speed-up over the other two, measured in
+/// this one run.
 fn machine_models(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/coupling_swing_stick.toml");
     let models = [
@@ -84,7 +85,7 @@ fn machine_models(c: &mut Criterion) {
         ("steady_state", r#"machine.actuator.mode="steady_state""#, 50),
         ("dynamic", r#"machine.actuator.mode="dynamic""#, 3),
     ];
-    let mut real_time = Vec::new();
+    let mut timed = Vec::new();
     for (name, set, runs) in models {
         let scenario = hexopt::load_scenario_with(&path, &[Override::parse(set).unwrap()]).unwrap();
         let mut evaluator = scenario.evaluator().unwrap();
@@ -93,15 +94,25 @@ fn machine_models(c: &mut Criterion) {
         group.sample_size(10);
         group.bench_function(name, |b| b.iter(|| black_box(evaluator.rollout(None).unwrap().len())));
         group.finish();
-        let wall = least_of_five(|| {
-            for _ in 0..runs {
+        timed.push((name, runs, simulated, scenario.file.machine.time_step, evaluator, f64::INFINITY));
+    }
+    // The three models' batches take turns, fifteen rounds, each model's least time kept: a load
+    // that comes and goes on a shared machine then slows all three alike instead of one.
+    for _ in 0..15 {
+        for (_, runs, _, _, evaluator, least) in &mut timed {
+            let clock = Instant::now();
+            for _ in 0..*runs {
                 black_box(evaluator.rollout(None).unwrap().len());
             }
-        });
-        let multiple = f64::from(runs) * simulated / wall;
+            *least = least.min(clock.elapsed().as_secs_f64());
+        }
+    }
+    let mut real_time = Vec::new();
+    for (name, runs, simulated, time_step, _, wall) in &timed {
+        let multiple = f64::from(*runs) * simulated / wall;
         println!(
-            "machine model {name}: {multiple:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s, {:.1} us a step)",
-            1e6 * wall / f64::from(runs) / (simulated / scenario.file.machine.time_step)
+            "machine model {name}: {multiple:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s, {:.2} us a step)",
+            1e6 * wall / f64::from(*runs) / (simulated / time_step)
         );
         real_time.push(multiple);
     }

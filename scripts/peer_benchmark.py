@@ -5,7 +5,8 @@ Drives `hexopt eval SCENARIO` (one search vector in, one cost out, per line) wit
 sigma0 0.3 from the box centre, IPOP restarts), SciPy's dual_annealing and restarted Nelder-Mead,
 all at the scenario's own evaluation budget, and runs hexopt's optimizers (`hexopt run`) on the same
 scenario; prints, per scenario, each optimizer's median and worst best cost over the seeds and the
-median number of evaluations it needed to come within 1 % of the best cost any run found.
+median number of evaluations it needed to come within 1 % of the best cost any run found (over all
+runs: a run that never got there counts as slower than any that did).
 
     python3 scripts/peer_benchmark.py                      # every scenario below, 5 seeds
     python3 scripts/peer_benchmark.py --seeds 3 --only two_joint_swing_temporal
@@ -16,7 +17,8 @@ Run from the repository root after `cargo build --release`.
 """
 
 import argparse
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 import json
 import math
 import os
@@ -34,20 +36,22 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HEXOPT = os.path.join(ROOT, "target", "release", "hexopt")
 VENV = os.environ.get("HEXOPT_PEER_VENV", os.path.join(ROOT, "target", "peer-venv"))
 
-# (label, scenario file, --set overrides)
-SCENARIOS = [
-    ("two_joint_swing_temporal", "two_joint_swing_temporal.toml", []),
-    ("two_joint_swing, 3 knots", "two_joint_swing.toml", ["search.knots=3"]),
-    ("two_joint_swing, 6 knots", "two_joint_swing.toml", ["search.knots=6"]),
-    ("two_joint_swing_spatial", "two_joint_swing_spatial.toml", []),
-    ("two_joint_obstacle", "two_joint_obstacle.toml", []),
-    ("excavator_swing_dump", "excavator_swing_dump.toml", []),
-    ("excavator_truck_loading", "excavator_truck_loading.toml", []),
-]
+# The restarted annealing each scenario whose default is CMA-ES had as its default before.
+ANNEALING_4 = 'optimizer={ type = "restarts", runs = 4, inner = { type = "annealing", polish = true } }'
+ANNEALING_4_LOCAL = ('optimizer={ type = "restarts", runs = 4, inner = { type = "annealing", moves = "local",'
+                     ' polish = true } }')
+ANNEALING_2_LOCAL = ('optimizer={ type = "restarts", runs = 2, inner = { type = "annealing", moves = "local",'
+                     ' polish = true, polish_budget = 200 } }')
 
-HEXOPT_OPTIMIZERS = [
-    ("hexopt default", []),
-    ("hexopt cmaes", ['optimizer={ type = "cmaes" }']),
+# (label, scenario file, --set overrides, the restarted annealing where the default is another)
+SCENARIOS = [
+    ("two_joint_swing_temporal", "two_joint_swing_temporal.toml", [], ANNEALING_4_LOCAL),
+    ("two_joint_swing, 3 knots", "two_joint_swing.toml", ["search.knots=3"], ANNEALING_4),
+    ("two_joint_swing, 6 knots", "two_joint_swing.toml", ["search.knots=6"], ANNEALING_4),
+    ("two_joint_swing_spatial", "two_joint_swing_spatial.toml", [], None),
+    ("two_joint_obstacle", "two_joint_obstacle.toml", [], ANNEALING_4),
+    ("excavator_swing_dump", "excavator_swing_dump.toml", [], ANNEALING_2_LOCAL),
+    ("excavator_truck_loading", "excavator_truck_loading.toml", [], None),
 ]
 
 
@@ -187,26 +191,33 @@ def main():
                         help="seeds run at once (each run is one process; its figures do not depend on this)")
     args = parser.parse_args()
     ensure_peers()
-    for label, scenario, overrides in SCENARIOS:
+    for label, scenario, overrides, annealing in SCENARIOS:
         if args.only and args.only != label:
             continue
         d, budget = dimension_and_budget(scenario, overrides)
         results = {}
         seeds = range(1, args.seeds + 1)
-        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-            for name, extra in HEXOPT_OPTIMIZERS:
-                results[name] = list(pool.map(lambda s: hexopt_run(scenario, overrides, extra, s), seeds))
+        # Processes, not threads: pycma draws from numpy's global generator, which threads would share.
+        with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            hexopt = [("hexopt default", []), ("hexopt cmaes (plain)", ['optimizer={ type = "cmaes" }'])]
+            if annealing:
+                hexopt.append(("hexopt restarted annealing (the default before)", [annealing]))
+            for name, extra in hexopt:
+                results[name] = list(pool.map(partial(hexopt_run, scenario, overrides, extra), seeds))
             for name, run in PEERS:
-                results[name] = list(pool.map(lambda s: peer_run(scenario, overrides, run, d, budget, s), seeds))
+                results[name] = list(pool.map(partial(peer_run, scenario, overrides, run, d, budget), seeds))
         best_known = min(best for runs in results.values() for best, _ in runs)
         print(f"\n### {label} ({d} coordinates, budget {budget}; best known {best_known:.4f})\n")
-        print("| optimizer | median best | worst best | median evaluations to within 1 % |")
+        print("| optimizer | median best | worst best | median evaluations to within 1 % (of all runs) |")
         print("| --- | --- | --- | --- |")
         for name, runs in results.items():
             bests = [b for b, _ in runs]
             reach = [to_within(t, best_known * 1.01 if best_known > 0 else best_known + 0.01) for _, t in runs]
-            reached = [r for r in reach if r is not None]
-            median_reach = f"{statistics.median(reached):.0f} ({len(reached)}/{len(runs)} runs)" if reached else "never"
+            # Over all runs, a run that never got there counting as slower than any that did.
+            median = statistics.median([math.inf if r is None else r for r in reach])
+            got_there = sum(r is not None for r in reach)
+            median_reach = "never" if math.isinf(median) else f"{median:.0f}"
+            median_reach += f" ({got_there}/{len(runs)} runs got there)"
             print(f"| {name} | {statistics.median(bests):.4f} | {max(bests):.4f} | {median_reach} |")
         sys.stdout.flush()
 

@@ -119,7 +119,7 @@ impl Simulator {
                 break;
             }
             previous = Some((ratio, final_active));
-            let has_loads = linkage.actuator_loads(&self.state, &mut self.loads);
+            let has_loads = machine.actuator.needs_loads() && linkage.actuator_loads(&self.state, &mut self.loads);
             let input = ActuatorStep {
                 commands: &self.command,
                 loads: has_loads.then_some(self.loads.as_slice()),

@@ -58,7 +58,8 @@ pub struct ActuatorChannels {
 pub struct ActuatorStep<'a> {
     /// One command per joint, of the model's `CommandKind`.
     pub commands: &'a [f64],
-    /// Actuator loads from the linkage dynamics (Step #1 of the proposal's scheme), when it has them.
+    /// Actuator loads from the linkage dynamics (Step #1 of the proposal's scheme), when it has
+    /// them and the model [needs them](ActuatorModel::needs_loads) worked out for it.
     pub loads: Option<&'a [f64]>,
     /// The linkage, for models that couple to its dynamics themselves.
     pub linkage: &'a dyn LinkageModel,
@@ -128,6 +129,13 @@ pub trait ActuatorModel: Send {
     /// The engine power of the last step, W, where `channels().power`.
     fn power(&self) -> f64 {
         0.0
+    }
+
+    /// Whether the simulator works out the linkage's actuator loads before each step
+    /// ([`ActuatorStep::loads`]); a model that works them out itself, from the actuator geometry
+    /// it keeps, says no and gets `None`.
+    fn needs_loads(&self) -> bool {
+        true
     }
 
     /// Resets internal state for a new rollout starting at `state`.

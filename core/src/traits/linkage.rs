@@ -149,6 +149,13 @@ pub trait LinkageModel: Send + Sync {
     fn actuator_loads(&self, _state: &MachineState, _out: &mut [f64]) -> bool {
         false
     }
+
+    /// [`LinkageModel::actuator_loads`] for a caller that already has the state's `dlength` (as
+    /// [`LinkageModel::actuator_geometry`] gives it at `state.q`): a linkage whose loads are its
+    /// joint torques through ∂C/∂θ may skip working the map out again. The default ignores it.
+    fn actuator_loads_with(&self, state: &MachineState, _dlength: &[f64], out: &mut [f64]) -> bool {
+        self.actuator_loads(state, out)
+    }
 }
 
 /// Scenario configuration of a linkage (`[machine.linkage]`).

@@ -169,6 +169,9 @@ impl Controller for JointServo {
     }
 
     fn command(&mut self, target: &[f64], state: &MachineState, dt: f64, out: &mut [f64]) {
+        // The share of the way to its command a lagging spool covers in a step held over `dt`
+        // (exact for a first-order lag), taken once per step rather than once per joint.
+        let share = if self.spool_lag > 0.0 { 1.0 - (-dt / self.spool_lag).exp() } else { 1.0 };
         for (j, o) in out.iter_mut().enumerate() {
             let wanted = self.desired_velocity(j, target[j] - state.q[j]);
             let proportional = self.velocity_gain[j] * (wanted - state.qd[j]);
@@ -177,8 +180,7 @@ impl Controller for JointServo {
                 (self.integral[j] + self.integral_gain[j] * proportional * dt).clamp(-self.stroke, self.stroke);
             let commanded = (proportional + self.integral[j]).clamp(-self.stroke, self.stroke);
             *o = if self.spool_lag > 0.0 {
-                // Exact for a command held over the step.
-                self.spool[j] += (1.0 - (-dt / self.spool_lag).exp()) * (commanded - self.spool[j]);
+                self.spool[j] += share * (commanded - self.spool[j]);
                 self.spool[j]
             } else {
                 commanded

@@ -137,23 +137,30 @@ impl Grid {
     /// gathered, then halved one axis at a time by linear interpolation, the slope's axis last:
     /// its two remaining values give the value and the slope.
     pub fn interpolate_with(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64) {
-        let dims = self.axes.len();
-        let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; MAX_AXES], 0);
-        for (d, axis) in self.axes.iter().enumerate() {
-            let (cell, f) = axis.locate(x[d]);
+        // One body per axis count, so that the loops over axes and corners are unrolled.
+        match self.axes.len() {
+            4 => self.interpolate_in::<4, 16>(plan, x),
+            3 => self.interpolate_in::<3, 8>(plan, x),
+            2 => self.interpolate_in::<2, 4>(plan, x),
+            _ => self.interpolate_in::<1, 2>(plan, x),
+        }
+    }
+
+    /// [`Grid::interpolate_with`] on a grid of `D` axes and `C` = 2^D cell corners.
+    fn interpolate_in<const D: usize, const C: usize>(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64) {
+        let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; D], 0);
+        for d in 0..D {
+            let (cell, f) = self.axes[d].locate(x[d]);
             base += cell * plan.stride[d];
             fraction[d] = f;
             if d == plan.slope_axis {
                 slope_cell = cell;
             }
         }
-        let mut corners = [0.0f64; 1 << MAX_AXES];
-        let count = 1 << dims;
-        for (corner, offset) in corners[..count].iter_mut().zip(&plan.offsets[..count]) {
-            *corner = f64::from(self.values[base + offset]);
-        }
-        let mut len = count;
-        for &d in &plan.order[..dims - 1] {
+        let cell = &self.values[base..];
+        let mut corners: [f64; C] = std::array::from_fn(|c| f64::from(cell[plan.offsets[c]]));
+        let mut len = C;
+        for &d in &plan.order[..D - 1] {
             len /= 2;
             let f = fraction[d];
             for k in 0..len {

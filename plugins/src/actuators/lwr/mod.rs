@@ -201,6 +201,10 @@ impl ActuatorModel for Lwr {
         ActuatorChannels { force: true, displacement: true, power: false }
     }
 
+    fn needs_loads(&self) -> bool {
+        false
+    }
+
     fn reset(&mut self, _state: &MachineState) {
         // A new rollout may start with another payload than the last one ended with (a loading
         // cycle ends empty at the dig and starts there full).
@@ -214,13 +218,19 @@ impl ActuatorModel for Lwr {
 
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
-        let loads = input.loads.ok_or_else(|| fail(state.t, "the linkage gives no actuator loads".into()))?;
         let inertia = self
             .swing_inertia(input.linkage, &state.q)
             .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the swing's inertia".into()))?;
         if !self.geometry(input.linkage, &state.q) {
             return Err(fail(state.t, "the linkage has no actuator map".into()));
         }
+        // Step #1, the loads, through the actuator map this model keeps from its last step.
+        let mut own = [0.0; 4];
+        let loads = match input.loads {
+            Some(loads) => loads,
+            None if input.linkage.actuator_loads_with(state, &self.dlength, &mut own) => &own[..],
+            None => return Err(fail(state.t, "the linkage gives no actuator loads".into())),
+        };
         let features = Features {
             spool: std::array::from_fn(|j| input.commands[j]),
             force: std::array::from_fn(|j| loads[j]),

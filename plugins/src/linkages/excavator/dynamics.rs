@@ -68,8 +68,14 @@ const FRAME_OF: [usize; 5] = [0, 1, 2, 3, 3];
 impl Arm {
     /// Forward kinematics at q = (swing, boom, stick, bucket).
     pub fn pose(&self, q: &[f64]) -> Pose {
-        let carriage = Rotation3::from_axis_angle(&Vector3::y_axis(), q[0]);
-        let planar = |a: f64| carriage * Rotation3::from_axis_angle(&Vector3::z_axis(), a);
+        // The carriage turns about y by the swing, each arm body about the carriage's z by the
+        // sum of its planar joints: R = Ry(q0)·Rz(a), written out.
+        let (s0, c0) = q[0].sin_cos();
+        let carriage = Rotation3::from_matrix_unchecked(Matrix3::new(c0, 0.0, s0, 0.0, 1.0, 0.0, -s0, 0.0, c0));
+        let planar = |a: f64| {
+            let (sa, ca) = a.sin_cos();
+            Rotation3::from_matrix_unchecked(Matrix3::new(c0 * ca, -c0 * sa, s0, sa, ca, 0.0, -s0 * ca, s0 * sa, c0))
+        };
         let rotation = [carriage, planar(q[1]), planar(q[1] + q[2]), planar(q[1] + q[2] + q[3])];
         let x = Vector3::x();
         let p0 = self.bearing;
@@ -143,9 +149,11 @@ impl Arm {
             let body = &self.bodies[b];
             let f = FRAME_OF[b];
             let force = (a_com[b] - g) * body.mass;
+            // Euler's equation in the body's frame, where its inertia is constant, turned back
+            // to the world: R·(I·Rᵀα + Rᵀω × I·Rᵀω).
             let r = pose.rotation[f].matrix();
-            let inertia = r * body.inertia * r.transpose();
-            let moment = inertia * alpha[f] + omega[f].cross(&(inertia * omega[f]));
+            let (w, a) = (r.tr_mul(&omega[f]), r.tr_mul(&alpha[f]));
+            let moment = r * (body.inertia * a + w.cross(&(body.inertia * w)));
             (force, moment)
         });
         // Joint k carries every body outboard of it: the moment of their wrenches about the
@@ -187,6 +195,22 @@ impl Arm {
         let bias = self.inverse_dynamics_at(&pose, qd, &zero, 1.0);
         let gravity = self.inverse_dynamics_at(&pose, &zero, &zero, 1.0);
         (DVector::from_row_slice(&bias), DVector::from_row_slice(&gravity))
+    }
+
+    /// The swing's inertia M₀₀(q), kg·m²: each body's moment about the vertical swing axis,
+    /// its own (yᵀ·R·I·Rᵀ·y) plus its mass at its centre's distance from the axis; the same as
+    /// inverse dynamics with a unit swing acceleration, at a fraction of its cost.
+    pub fn swing_inertia(&self, q: &[f64]) -> f64 {
+        let pose = self.pose(q);
+        let axis = pose.joint[0];
+        (0..5)
+            .map(|b| {
+                let body = &self.bodies[b];
+                let up = pose.rotation[FRAME_OF[b]].matrix().tr_mul(&Vector3::y());
+                let r = pose.com[b] - axis;
+                up.dot(&(body.inertia * up)) + body.mass * (r.x * r.x + r.z * r.z)
+            })
+            .sum()
     }
 
     /// Kinetic energy from the bodies' own velocities, J (independent of the mass matrix).

@@ -74,7 +74,11 @@ impl BucketLinkage {
     /// The middle pin P at bucket angle θ3 (the branch on the cylinder's side of the links),
     /// or `None` where the links cannot close.
     pub fn middle_pin(&self, theta: f64) -> Option<V2> {
-        let b = add(self.pivot, rotate(self.bucket_pin, theta));
+        self.middle_pin_at(add(self.pivot, rotate(self.bucket_pin, theta)))
+    }
+
+    /// The middle pin P with the bucket's link pin at `b` (stick coordinates).
+    fn middle_pin_at(&self, b: V2) -> Option<V2> {
         let d = sub(b, self.link_pin);
         let dist = norm(d);
         if dist > self.link1 + self.link2 || dist < (self.link1 - self.link2).abs() || dist == 0.0 {
@@ -94,9 +98,9 @@ impl BucketLinkage {
     /// Cylinder length and its derivative with respect to θ3, or `None` where the links
     /// cannot close or are at a dead point.
     pub fn length(&self, theta: f64) -> Option<(f64, f64)> {
-        let p = self.middle_pin(theta)?;
         let arm = rotate(self.bucket_pin, theta);
         let b = add(self.pivot, arm);
+        let p = self.middle_pin_at(b)?;
         let b_dot = perp(arm);
         // P stays on the circle about the link pin: Ṗ = s·perp(P − link pin), with s from the
         // second link's constraint (P − B)·(Ṗ − Ḃ) = 0.

@@ -196,6 +196,9 @@ impl LinkageModel for Excavator {
 
     /// One inverse-dynamics pass with a unit acceleration of joint `j` and no gravity.
     fn joint_inertia(&self, q: &[f64], j: usize) -> Option<f64> {
+        if j == 0 {
+            return Some(self.arm.swing_inertia(q));
+        }
         let mut unit = [0.0; 4];
         *unit.get_mut(j)? = 1.0;
         Some(self.arm.inverse_dynamics(q, &[0.0; 4], &unit, 0.0)[j])
@@ -216,10 +219,14 @@ impl LinkageModel for Excavator {
     /// Cylinder forces (N) and swing motor torque (N·m) that hold the current state with no
     /// joint acceleration: τ = V(q, q̇) + G(q), mapped through τ = f·∂C/∂θ.
     fn actuator_loads(&self, state: &MachineState, out: &mut [f64]) -> bool {
-        let tau = self.arm.inverse_dynamics(&state.q, &state.qd, &[0.0; 4], 1.0);
         let (_, dl) = self.actuators(&state.q);
+        self.actuator_loads_with(state, &dl, out)
+    }
+
+    fn actuator_loads_with(&self, state: &MachineState, dlength: &[f64], out: &mut [f64]) -> bool {
+        let tau = self.arm.inverse_dynamics(&state.q, &state.qd, &[0.0; 4], 1.0);
         for j in 0..4 {
-            out[j] = tau[j] / dl[j];
+            out[j] = tau[j] / dlength[j];
         }
         true
     }
