@@ -186,7 +186,7 @@ fn full_run(c: &mut Criterion) {
 }
 
 /// The loaded swing-to-dump optimized by CMA-ES with one thread and with two, in one run: the
-/// same result, and the wall-time ratio.
+/// same result, and the wall-time ratio (from interleaved runs).
 fn parallel_run(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/excavator_swing_dump.toml");
     let set = Override::parse(r#"optimizer={ type = "cmaes" }"#).unwrap();
@@ -217,11 +217,21 @@ fn parallel_run(c: &mut Criterion) {
         return;
     }
     assert_eq!(run(1).best.cost.to_bits(), run(2).best.cost.to_bits(), "the same result on two threads");
+    // The ratio from one and two threads taking turns, five rounds, each one's least time: a
+    // neighbour's load on the shared machine then slows both alike.
+    let mut least = [f64::INFINITY; 2];
+    for _ in 0..5 {
+        for (i, threads) in [1, 2].into_iter().enumerate() {
+            let clock = Instant::now();
+            black_box(run(threads).best.cost);
+            least[i] = least[i].min(clock.elapsed().as_secs_f64());
+        }
+    }
     println!(
         "parallel optimization: {:.2} s on one thread, {:.2} s on two: {:.2}x faster",
-        seconds[0],
-        seconds[1],
-        seconds[0] / seconds[1]
+        least[0],
+        least[1],
+        least[0] / least[1]
     );
 }
 

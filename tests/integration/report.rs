@@ -108,8 +108,13 @@ fn the_report_plays_offline_in_chromium_and_shows_the_arm_over_the_truck() {
     browser.eval(&key("Home"));
     assert_eq!(number(&browser.eval("hexoptReport.state().t")), 0.0);
     browser.eval(&key(" "));
-    let played = browser.eval("new Promise(r => setTimeout(() => r(hexoptReport.state().t), 500))");
-    assert!(number(&played) > 0.05, "half a second of play moved the clock to {played}");
+    // Frames come slower in a headless browser on a loaded machine: wait up to five seconds.
+    let played = browser.eval(
+        "new Promise(r => { const t0 = performance.now(); (function poll() { \
+         const t = hexoptReport.state().t; \
+         if (t > 0.05 || performance.now() - t0 > 5000) { r(t); } else { setTimeout(poll, 50); } })(); })",
+    );
+    assert!(number(&played) > 0.05, "five seconds of play moved the clock to {played}");
     browser.eval(&key(" "));
     browser.eval(&key("End"));
     assert_eq!(number(&browser.eval("hexoptReport.state().t")), duration);

@@ -16,24 +16,36 @@ fn commanding_the_goal_at_once_takes_about_6_75_s() {
 }
 
 #[test]
-fn annealing_beats_the_direct_command_by_10_percent_for_seeds_1_to_5_by_pulling_the_stick_in() {
-    let scenario = shipped("two_joint_swing");
+fn cmaes_and_the_annealing_beat_the_direct_command_by_10_percent_for_seeds_1_to_5_by_pulling_the_stick_in() {
+    // The default scenario (CMA-ES) and the same task with the proposal's annealing.
+    for name in ["two_joint_swing", "two_joint_swing_annealing"] {
+        seeds_1_to_5_find_the_stick_pulled_in(name);
+    }
+}
+
+fn seeds_1_to_5_find_the_stick_pulled_in(name: &str) {
+    let scenario = shipped(name);
     let mut best_times = Vec::new();
     for seed in 1..=5 {
         let r = optimize(&scenario, RunOptions { seed: Some(seed), budget: None, threads: 1 }, &mut History::default())
             .unwrap()
             .result;
-        assert!(r.best.reached, "seed {seed}");
-        assert!(r.best.time_s <= 0.9 * r.direct.time_s, "seed {seed}: {} s vs {} s", r.best.time_s, r.direct.time_s);
+        assert!(r.best.reached, "{name}, seed {seed}");
+        assert!(
+            r.best.time_s <= 0.9 * r.direct.time_s,
+            "{name}, seed {seed}: {} s vs {} s",
+            r.best.time_s,
+            r.direct.time_s
+        );
         let mut evaluator = scenario.evaluator().unwrap();
         let rollout = evaluator.rollout(Some(&r.best.vector)).unwrap();
         let deepest_stick = rollout.series(&rollout.q, 1).fold(f64::INFINITY, f64::min).to_degrees();
-        assert!(deepest_stick < -120.0, "seed {seed}: the stick only went to {deepest_stick}°");
+        assert!(deepest_stick < -120.0, "{name}, seed {seed}: the stick only went to {deepest_stick}°");
         best_times.push(r.best.time_s);
     }
     let best = best_times.iter().copied().fold(f64::INFINITY, f64::min);
     for (seed, t) in best_times.iter().enumerate() {
-        assert!(*t <= 1.01 * best, "seed {}: {t} s vs the best {best} s", seed + 1);
+        assert!(*t <= 1.01 * best, "{name}, seed {}: {t} s vs the best {best} s", seed + 1);
     }
 }
 
