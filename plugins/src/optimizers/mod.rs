@@ -15,8 +15,9 @@ mod tests {
     use crate::test_functions::{rosenbrock_on_box, run};
 
     /// Every optimizer, with and without the restart wrapper and the annealing's polish.
-    const CONFIGS: [&str; 8] = [
+    const CONFIGS: [&str; 9] = [
         r#"type = "cmaes""#,
+        "type = \"cmaes\"\nactive = false",
         r#"type = "simplex""#,
         "type = \"simplex\"\nadaptive = true",
         r#"type = "annealing""#,
