@@ -64,13 +64,22 @@ fn obstacle_checks(c: &mut Criterion) {
 
 /// The least wall time of five runs of `work`, s: a shared machine only ever slows a timing down.
 fn least_of_five(mut work: impl FnMut()) -> f64 {
-    (0..5)
-        .map(|_| {
+    least_taking_turns(5, 1, |_| work())[0]
+}
+
+/// The least wall time, s, of each of `items` pieces of work over `rounds` rounds in which they
+/// take turns (`work(i)` runs piece `i`): a load that comes and goes on a shared machine then
+/// slows all of them alike instead of one.
+fn least_taking_turns(rounds: usize, items: usize, mut work: impl FnMut(usize)) -> Vec<f64> {
+    let mut least = vec![f64::INFINITY; items];
+    for _ in 0..rounds {
+        for (i, least) in least.iter_mut().enumerate() {
             let clock = Instant::now();
-            work();
-            clock.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
+            work(i);
+            *least = least.min(clock.elapsed().as_secs_f64());
+        }
+    }
+    least
 }
 
 /// The three actuator models of the complete machine on one task: the swing–stick coupling test's
@@ -94,21 +103,17 @@ fn machine_models(c: &mut Criterion) {
         group.sample_size(10);
         group.bench_function(name, |b| b.iter(|| black_box(evaluator.rollout(None).unwrap().len())));
         group.finish();
-        timed.push((name, runs, simulated, scenario.file.machine.time_step, evaluator, f64::INFINITY));
+        timed.push((name, runs, simulated, scenario.file.machine.time_step, evaluator));
     }
-    // The three models' batches take turns, fifteen rounds, each model's least time kept: a load
-    // that comes and goes on a shared machine then slows all three alike instead of one.
-    for _ in 0..15 {
-        for (_, runs, _, _, evaluator, least) in &mut timed {
-            let clock = Instant::now();
-            for _ in 0..*runs {
-                black_box(evaluator.rollout(None).unwrap().len());
-            }
-            *least = least.min(clock.elapsed().as_secs_f64());
+    // The three models' batches take turns, fifteen rounds, each model's least time kept.
+    let walls = least_taking_turns(15, timed.len(), |i| {
+        let (_, runs, _, _, evaluator) = &mut timed[i];
+        for _ in 0..*runs {
+            black_box(evaluator.rollout(None).unwrap().len());
         }
-    }
+    });
     let mut real_time = Vec::new();
-    for (name, runs, simulated, time_step, _, wall) in &timed {
+    for ((name, runs, simulated, time_step, _), wall) in timed.iter().zip(&walls) {
         let multiple = f64::from(*runs) * simulated / wall;
         println!(
             "machine model {name}: {multiple:.0}x real time ({runs} rollouts of {simulated:.2} s simulated in {wall:.3} s, {:.2} us a step)",
@@ -217,16 +222,10 @@ fn parallel_run(c: &mut Criterion) {
         return;
     }
     assert_eq!(run(1).best.cost.to_bits(), run(2).best.cost.to_bits(), "the same result on two threads");
-    // The ratio from one and two threads taking turns, five rounds, each one's least time: a
-    // neighbour's load on the shared machine then slows both alike.
-    let mut least = [f64::INFINITY; 2];
-    for _ in 0..5 {
-        for (i, threads) in [1, 2].into_iter().enumerate() {
-            let clock = Instant::now();
-            black_box(run(threads).best.cost);
-            least[i] = least[i].min(clock.elapsed().as_secs_f64());
-        }
-    }
+    // The ratio from one and two threads taking turns, five rounds, each one's least time.
+    let least = least_taking_turns(5, 2, |i| {
+        black_box(run(i + 1).best.cost);
+    });
     println!(
         "parallel optimization: {:.2} s on one thread, {:.2} s on two: {:.2}x faster",
         least[0],

@@ -194,7 +194,8 @@ impl LinkageModel for Excavator {
         Some(LinkageDynamics { mass, bias, gravity })
     }
 
-    /// One inverse-dynamics pass with a unit acceleration of joint `j` and no gravity.
+    /// The swing's from its closed form ([`Arm::swing_inertia`]); any other joint's from one
+    /// inverse-dynamics pass with a unit acceleration of joint `j` and no gravity.
     fn joint_inertia(&self, q: &[f64], j: usize) -> Option<f64> {
         if j == 0 {
             return Some(self.arm.swing_inertia(q));

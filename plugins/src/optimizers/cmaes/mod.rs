@@ -74,6 +74,8 @@ struct Constants {
     /// One weight per rank, best first: the positive ones sum to 1 and recombine the mean; the
     /// rest are negative (active update) or zero.
     weights: Vec<f64>,
+    /// The weights' sum, which the covariance's decay is scaled by (1 without the active update).
+    weight_total: f64,
     mu_eff: f64,
     c_sigma: f64,
     d_sigma: f64,
@@ -116,8 +118,9 @@ impl Constants {
                     0.0
                 }
             })
-            .collect();
-        Constants { lambda, weights, mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, chi_n }
+            .collect::<Vec<f64>>();
+        let weight_total = weights.iter().sum();
+        Constants { lambda, weights, weight_total, mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, chi_n }
     }
 }
 
@@ -261,8 +264,7 @@ impl Optimizer for Cmaes {
             let scale = if *w > 0.0 { 1.0 } else { n as f64 / (&inv_sqrt * &steps[i]).norm_squared().max(1e-300) };
             rank_mu += &steps[i] * steps[i].transpose() * (*w * scale);
         }
-        let weight_total: f64 = k.weights.iter().sum();
-        let decay = 1.0 - k.c_1 - k.c_mu * weight_total + (1.0 - h) * k.c_1 * k.c_c * (2.0 - k.c_c);
+        let decay = 1.0 - k.c_1 - k.c_mu * k.weight_total + (1.0 - h) * k.c_1 * k.c_c * (2.0 - k.c_c);
         s.cov = &s.cov * decay + &s.p_c * s.p_c.transpose() * k.c_1 + rank_mu * k.c_mu;
         s.sigma *= ((k.c_sigma / k.d_sigma) * (norm / k.chi_n - 1.0)).exp();
         // The eigendecomposition every so many generations (tutorial Sec. B.2), symmetrized.
