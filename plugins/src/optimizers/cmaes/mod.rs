@@ -34,11 +34,23 @@ pub struct CmaesConfig {
     /// Active covariance update: the worse half of each generation gets negative weights
     /// (tutorial eq. 53), as in pycma's default; `false` for the positive-weights-only update.
     pub active: bool,
+    /// Added to the numerator of the rank-μ learning rate c_μ = 2(offset + μ_eff − 2 + 1/μ_eff) /
+    /// ((n + 2)² + μ_eff): 0 is the tutorial's rate, pycma's default adds 0.25 (a faster
+    /// covariance, which pays on smooth tasks and can converge early on rugged ones).
+    pub rank_mu_offset: f64,
 }
 
 impl Default for CmaesConfig {
     fn default() -> Self {
-        CmaesConfig { sigma0: 0.3, population: 0, ipop: true, tol_fun: 1e-6, tol_x: 1e-6, active: true }
+        CmaesConfig {
+            sigma0: 0.3,
+            population: 0,
+            ipop: true,
+            tol_fun: 1e-6,
+            tol_x: 1e-6,
+            active: true,
+            rank_mu_offset: 0.0,
+        }
     }
 }
 
@@ -52,6 +64,7 @@ ipop = true         # restart with twice the population when a run stops
 tol_fun = 1e-6      # a run stops when its recent best costs lie within this ...
 tol_x = 1e-6        # ... or its step size times the widest axis is below this
 active = true       # negative weights for the worse half of each generation
+rank_mu_offset = 0.0  # added to the rank-mu learning rate's numerator: 0 the tutorial's, 0.25 pycma's
 "#,
     impl OptimizerConfig for CmaesConfig {
         fn build(&self, dimension: usize) -> Result<Box<dyn Optimizer>, BuildError> {
@@ -59,6 +72,7 @@ active = true       # negative weights for the worse half of each generation
             BuildError::check_count_range("population", self.population, 0, 100_000)?;
             BuildError::check_non_negative("tol_fun", self.tol_fun)?;
             BuildError::check_non_negative("tol_x", self.tol_x)?;
+            BuildError::check_range("rank_mu_offset", self.rank_mu_offset, 0.0, 1.0)?;
             if dimension == 0 {
                 return Err(BuildError::new("type", "CMA-ES needs one search coordinate or more"));
             }
@@ -86,7 +100,7 @@ struct Constants {
 }
 
 impl Constants {
-    fn new(n: usize, lambda: usize, active: bool) -> Constants {
+    fn new(n: usize, lambda: usize, active: bool, rank_mu_offset: f64) -> Constants {
         let nf = n as f64;
         let raw: Vec<f64> = (1..=lambda).map(|i| f64::midpoint(lambda as f64, 1.0).ln() - (i as f64).ln()).collect();
         let positive: f64 = raw.iter().filter(|w| **w > 0.0).sum();
@@ -95,7 +109,8 @@ impl Constants {
         let d_sigma = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let c_1 = 2.0 / ((nf + 1.3).powi(2) + mu_eff);
-        let c_mu = (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
+        let c_mu =
+            (1.0 - c_1).min(2.0 * (rank_mu_offset + mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
         // The negative weights' total (eq. 53): the least of what keeps the update's decay at
         // most 1, the negative selection's strength, and the covariance positive definite.
@@ -144,11 +159,13 @@ struct State {
 }
 
 impl State {
-    fn new(n: usize, lambda: usize, active: bool, mean: &[f64], sigma: f64) -> State {
+    /// A fresh run of population `lambda` from the unbounded point `mean`, at `config`'s
+    /// initial step size and learning rates.
+    fn new(n: usize, lambda: usize, config: &CmaesConfig, mean: &[f64]) -> State {
         State {
-            k: Constants::new(n, lambda, active),
+            k: Constants::new(n, lambda, config.active, config.rank_mu_offset),
             mean: DVector::from_column_slice(mean),
-            sigma,
+            sigma: config.sigma0,
             cov: DMatrix::identity(n, n),
             basis: DMatrix::identity(n, n),
             scales: DVector::from_element(n, 1.0),
@@ -219,7 +236,7 @@ impl Optimizer for Cmaes {
         problem.evaluate(x0);
         self.run = 0;
         self.termination = None;
-        self.state = Some(State::new(self.n, self.lambda(), self.config.active, &unbounded(x0), self.config.sigma0));
+        self.state = Some(State::new(self.n, self.lambda(), &self.config, &unbounded(x0)));
     }
 
     fn step(&mut self, problem: &mut Problem<'_>, rng: &mut Rng) -> StepReport {
@@ -284,7 +301,7 @@ impl Optimizer for Cmaes {
             self.run += 1;
             let start: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
             problem.begin_run();
-            self.state = Some(State::new(n, self.lambda(), self.config.active, &unbounded(&start), self.config.sigma0));
+            self.state = Some(State::new(n, self.lambda(), &self.config, &unbounded(&start)));
         } else if stopped {
             self.termination = Some(Termination::finished("converged"));
             self.state = Some(s);
@@ -317,9 +334,11 @@ mod tests {
             let outcome = run(cma.as_mut(), &mut sphere, &vec![0.5; n], 20_000, 1);
             assert!(outcome.best_f < 1e-10, "sphere n = {n}: {}", outcome.best_f);
         }
-        let mut cma = CmaesConfig::default().build(4).unwrap();
-        let outcome = run(cma.as_mut(), &mut rosenbrock_on_box, &[0.5; 4], 20_000, 2);
-        assert!(outcome.best_f < 1e-8, "rosenbrock: {}", outcome.best_f);
+        for rank_mu_offset in [0.0, 0.25] {
+            let mut cma = CmaesConfig { rank_mu_offset, ..CmaesConfig::default() }.build(4).unwrap();
+            let outcome = run(cma.as_mut(), &mut rosenbrock_on_box, &[0.5; 4], 20_000, 2);
+            assert!(outcome.best_f < 1e-8, "rosenbrock, rank-mu offset {rank_mu_offset}: {}", outcome.best_f);
+        }
     }
 
     #[test]
