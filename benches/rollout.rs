@@ -202,22 +202,16 @@ fn parallel_run(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("parallel optimization");
     group.sample_size(10);
-    let mut seconds = [0.0; 2];
+    // Whether criterion ran each: the ratio below is only worth its time when both were asked for.
+    let mut ran = [false; 2];
     for (i, threads) in [1, 2].into_iter().enumerate() {
         group.bench_function(format!("excavator_swing_dump, CMA-ES, 600 evaluations, {threads} thread(s)"), |b| {
-            b.iter_custom(|iterations| {
-                let clock = Instant::now();
-                for _ in 0..iterations {
-                    black_box(run(threads).best.cost);
-                }
-                let elapsed = clock.elapsed();
-                seconds[i] = elapsed.as_secs_f64() / iterations as f64;
-                elapsed
-            });
+            ran[i] = true;
+            b.iter(|| black_box(run(threads).best.cost));
         });
     }
     group.finish();
-    if seconds.contains(&0.0) {
+    if ran.contains(&false) {
         // Left out by the command line's filter.
         return;
     }
