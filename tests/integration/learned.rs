@@ -224,3 +224,126 @@ fn a_learned_rollout_does_not_inherit_the_payload_of_the_one_before() {
     assert!(empty_swing > fresh, "the empty bucket swings off faster: {empty_swing} vs {fresh}");
     assert_eq!(after.to_bits(), fresh.to_bits(), "after an empty rollout {after}, fresh {fresh}");
 }
+
+/// The learned machine of `excavator_swing_dump` with a bucket payload of `payload` kg.
+fn learned_machine(payload: f64) -> hexopt::core::simulate::Machine {
+    let path = scenarios_dir().join("excavator_swing_dump.toml");
+    let payload = Override::parse(&format!("machine.linkage.payload_mass={payload:.1}")).unwrap();
+    let scenario = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap(), payload]).unwrap();
+    scenario.machine().unwrap()
+}
+
+/// Steps `machine`'s actuators from rest at `pose` (rad) with joint-frame spools `commands` (m)
+/// for `steps` steps of 20 ms; returns the state after every step.
+fn learned_steps(
+    machine: &mut hexopt::core::simulate::Machine,
+    pose: &[f64],
+    commands: [f64; 4],
+    steps: usize,
+) -> Vec<hexopt::core::MachineState> {
+    use hexopt::core::MachineState;
+    use hexopt::core::traits::{ActuatorOutput, ActuatorStep};
+    let linkage = machine.linkage.clone();
+    let mut state = MachineState::at_rest(pose);
+    machine.actuator.reset(&state);
+    let (mut loads, mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
+    (0..steps)
+        .map(|_| {
+            assert!(linkage.actuator_loads(&state, &mut loads));
+            let input = ActuatorStep { commands: &commands, loads: Some(&loads), linkage: linkage.as_ref(), dt: 0.02 };
+            let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
+            machine.actuator.step(&input, &mut state, &mut out).unwrap();
+            state.t += 0.02;
+            state.clone()
+        })
+        .collect()
+}
+
+/// Poses over the working range (rad): swing 0, boom, stick and bucket on a lattice within their
+/// stops.
+fn working_poses() -> Vec<Vec<f64>> {
+    let mut poses = Vec::new();
+    for boom in [-10.0f64, 5.0, 20.0, 35.0] {
+        for stick in [-125.0f64, -105.0, -85.0, -65.0] {
+            for bucket in [0.0f64, 45.0, 100.0] {
+                poses.push(vec![0.0, boom.to_radians(), stick.to_radians(), bucket.to_radians()]);
+            }
+        }
+    }
+    poses
+}
+
+#[test]
+fn a_learned_cylinder_whose_spool_is_closed_holds_whatever_its_pump_partner_does() {
+    // The closed spool blocks the cylinder's ports: its table's fit, smoothed across the dead
+    // band, must not creep it. The boom held while the bucket moves at full lever either way, the
+    // bucket while the boom does, the stick while the swing does; empty and full.
+    let closed = 0.0004; // m: inside the valve's 1 mm dead band
+    for payload in [0.0, 2000.0] {
+        let mut machine = learned_machine(payload);
+        for pose in working_poses() {
+            for lever in [-0.011, 0.011] {
+                for (commands, held) in
+                    [([0.0, closed, 0.0, lever], 1), ([0.0, lever, 0.0, -closed], 3), ([lever, 0.0, closed, 0.0], 2)]
+                {
+                    let states = learned_steps(&mut machine, &pose, commands, 40);
+                    let drift = (states.last().unwrap().q[held] - pose[held]).abs();
+                    assert!(
+                        drift == 0.0,
+                        "pose {pose:?}, {payload} kg, spools {commands:?}: joint {held} moved {drift} rad"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_learned_swing_gets_more_of_its_pump_while_the_stick_takes_up_its_flow() {
+    // Both levers opened at once from rest: while the stick is still coming up to its speed it
+    // draws less of pump 2's flow, the pump stays at a higher pressure and the swing accelerates
+    // faster than once the stick runs at its steady velocity (the dynamic mode's behaviour at the
+    // start of every return swing).
+    let mut machine = learned_machine(2000.0);
+    for pose in working_poses().into_iter().step_by(5) {
+        let states = learned_steps(&mut machine, &pose, [-0.011, 0.0, -0.009, 0.0], 40);
+        let acceleration = |k: usize| (states[k + 1].qd[0] - states[k].qd[0]) / 0.02;
+        let early = acceleration(1).abs();
+        let late = acceleration(30).abs();
+        assert!(early > late, "pose {pose:?}: swing acceleration {early} rad/s² at first, {late} later");
+    }
+}
+
+#[test]
+fn the_learned_swing_responds_the_same_turning_either_way() {
+    // The swing circuit is the same both ways, so the swing table is odd in the swing's spool and
+    // speed and the stick table even: mirrored motions are trained alongside the recorded ones.
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let folder = scenarios_dir().join("tables/excavator_25t");
+    for (kind, sign) in [(TableKind::Swing, -1.0), (TableKind::Stick, 1.0)] {
+        let table = Table::read(&folder.join(format!("{}.json", kind.name())), kind).unwrap();
+        let axes = &table.grid.axes;
+        let n: Vec<usize> = axes.iter().map(|a| a.nodes).collect();
+        for d in [0, 3] {
+            assert!(
+                (axes[d].node(0) + axes[d].node(n[d] - 1)).abs() < 1e-9,
+                "{}: axis {d} is not symmetric",
+                kind.name()
+            );
+        }
+        let index = |i: [usize; 4]| ((i[0] * n[1] + i[1]) * n[2] + i[2]) * n[3] + i[3];
+        let mut worst = 0.0f64;
+        for i0 in 0..n[0] {
+            for i1 in 0..n[1] {
+                for i2 in 0..n[2] {
+                    for i3 in 0..n[3] {
+                        let here = f64::from(table.grid.values[index([i0, i1, i2, i3])]);
+                        let mirror = f64::from(table.grid.values[index([n[0] - 1 - i0, i1, i2, n[3] - 1 - i3])]);
+                        worst = worst.max((here - sign * mirror).abs());
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-3 * table.output_rms, "{}: mirrored nodes differ by up to {worst}", kind.name());
+    }
+}

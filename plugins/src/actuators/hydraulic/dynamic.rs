@@ -44,6 +44,10 @@ pub struct DynamicParameters {
     pub end_stop: [f64; 2],
     /// Largest sub-step, s.
     pub sub_step: f64,
+    /// Area of the swing motor's rebound damping (anti-reaction) valve, m²: with the swing spool in
+    /// neutral it joins the motor's ports while their pressure drives the motor (the oil a brake
+    /// trapped springing the upper structure back), and stays shut while they brake it.
+    pub rebound_damping: f64,
 }
 
 impl Default for DynamicParameters {
@@ -58,6 +62,7 @@ impl Default for DynamicParameters {
             coulomb_speed: 0.005,
             end_stop: [5.0e7, 5.0e5],
             sub_step: 1.0e-4,
+            rebound_damping: 1.0e-5,
         }
     }
 }
@@ -238,6 +243,17 @@ impl DynamicHydraulic {
                         flow[i] -= q;
                         slope[i] -= s;
                         self.to_tank += h * q;
+                    }
+                    // The rebound damping valve: ports blocked and the motor driven by its own
+                    // trapped oil (the torque along the turning), the ports are joined.
+                    let area = self.params.rebound_damping;
+                    if a_in <= 0.0 && (pa - pb) * rates[f] > 0.0 && area > 0.0 {
+                        let q = oil.orifice(area, pa - pb);
+                        let s = orifice_slope(&oil, area, pa - pb);
+                        flow[ia] -= q;
+                        slope[ia] -= s;
+                        flow[ib] += q;
+                        slope[ib] -= s;
                     }
                 }
             }

@@ -156,27 +156,69 @@ mod dynamic_mode {
         payload: f64,
         commands: [f64; 4],
         steps: usize,
+        check: impl FnMut(&DynamicHydraulic, &MachineState),
+    ) -> MachineState {
+        run_lever(DynamicParameters::default(), payload, |_| commands, steps, check)
+    }
+
+    /// Runs the dynamic model with `params` and the joint-frame spools `commands(t)` (m).
+    fn run_lever(
+        params: DynamicParameters,
+        payload: f64,
+        commands: impl Fn(f64) -> [f64; 4],
+        steps: usize,
         mut check: impl FnMut(&DynamicHydraulic, &MachineState),
     ) -> MachineState {
         let linkage = ExcavatorConfig { payload_mass: payload, ..Default::default() }.excavator().unwrap();
-        let mut model = DynamicHydraulic::new(
-            excavator_circuits(),
-            DynamicParameters::default(),
-            106.0,
-            [BOOM_STROKE, BUCKET_STROKE, STICK_STROKE],
-        );
+        let mut model =
+            DynamicHydraulic::new(excavator_circuits(), params, 106.0, [BOOM_STROKE, BUCKET_STROKE, STICK_STROKE]);
         let q0 = [0.0, (-5f64).to_radians(), (-110f64).to_radians(), 10f64.to_radians()];
         let mut state = MachineState::at_rest(&q0);
         model.reset(&state);
         let (mut loads, mut f, mut d) = ([0.0; 4], [0.0; 4], [0.0; 4]);
         for k in 0..steps {
             linkage.actuator_loads(&state, &mut loads);
-            let input = ActuatorStep { commands: &commands, loads: Some(&loads), linkage: &linkage, dt: 0.01 };
+            let spools = commands(state.t);
+            let input = ActuatorStep { commands: &spools, loads: Some(&loads), linkage: &linkage, dt: 0.01 };
             model.step(&input, &mut state, &mut ActuatorOutput { force: &mut f, displacement: &mut d }).unwrap();
             state.t = (k + 1) as f64 * 0.01;
             check(&model, &state);
         }
         state
+    }
+
+    /// How far the swing turns back after a swing at full lever for `lever` s, released to
+    /// neutral so that its port relief brakes it to rest, deg.
+    fn swing_back(params: DynamicParameters, payload: f64, lever: f64) -> f64 {
+        let (mut stopped_at, mut least) = (None, f64::INFINITY);
+        run_lever(
+            params,
+            payload,
+            |t| [if t < lever { 0.011 } else { 0.0 }, 0.0, 0.0, 0.0],
+            800,
+            |_, s| {
+                if s.t > lever && s.qd[0] <= 0.0 && stopped_at.is_none() {
+                    stopped_at = Some(s.q[0]);
+                }
+                if stopped_at.is_some() {
+                    least = least.min(s.q[0]);
+                }
+            },
+        );
+        let stopped_at = stopped_at.expect("the brake stops the swing");
+        (stopped_at - least).to_degrees()
+    }
+
+    #[test]
+    fn the_rebound_damping_valve_keeps_a_braked_swing_from_springing_back() {
+        // Braked by its port relief, the motor stops on oil compressed to the relief pressure;
+        // without the valve that oil springs the upper structure back and it rings on it.
+        for (payload, lever) in [(0.0, 1.0), (2000.0, 2.0), (2000.0, 3.5)] {
+            let damped = swing_back(DynamicParameters::default(), payload, lever);
+            let undamped = swing_back(DynamicParameters { rebound_damping: 0.0, ..Default::default() }, payload, lever);
+            assert!(damped < 0.3, "payload {payload} kg, {lever} s of lever: {damped}° back with the valve");
+            assert!(undamped > 3.0 * damped.max(0.1), "payload {payload} kg, {lever} s: {undamped}° back without it");
+        }
     }
 
     #[test]

@@ -65,11 +65,13 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
             let mut lookups = Vec::with_capacity(4);
             let mut speed_limit = [0.0; 4];
             let mut response_time = [0.0; 4];
+            let mut closed_band = [0.0; 4];
             for kind in TableKind::ALL {
                 let path = folder.join(format!("{}.json", kind.name()));
                 let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
                 speed_limit[kind.joint()] = table.joint_speed_limit;
                 response_time[kind.joint()] = table.response_time;
+                closed_band[kind.joint()] = table.closed_band(kind);
                 // The swing's step needs its table's slope along the swing's speed; the
                 // cylinders' need none, and take it along the first input.
                 let slope_axis = if kind == TableKind::Swing { 3 } else { 0 };
@@ -95,11 +97,13 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 swing_velocity_limit: 1.5 * swing_velocity_limit,
                 speed_limit,
                 response_time,
+                closed_band,
                 length: [0.0; 4],
                 dlength: [0.0; 4],
                 at: None,
                 lag: None,
                 inertia: None,
+                taking_up: [0.0; 4],
             }))
         }
     }
@@ -141,6 +145,9 @@ pub struct Lwr {
     speed_limit: [f64; 4],
     /// Each cylinder's first-order lag toward its table's steady velocity, s.
     response_time: [f64; 4],
+    /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
+    /// it (`Table::closed_band`), m.
+    closed_band: [f64; 4],
     length: [f64; 4],
     dlength: [f64; 4],
     /// The joint positions `length` and `dlength` belong to.
@@ -152,6 +159,10 @@ pub struct Lwr {
     /// depend on the swing angle and changes by a fraction of a percent over 0.01 rad of the
     /// others, so it is recomputed only when one of them has moved that far.
     inertia: Option<(f64, [f64; 3])>,
+    /// Each cylinder's spool as the joint sharing its pump sees it: the command followed with
+    /// the cylinder's response time, since a cylinder still taking up its flow draws less of the
+    /// pump's than its spool's steady share, m.
+    taking_up: [f64; 4],
 }
 
 impl Lwr {
@@ -179,6 +190,15 @@ impl Lwr {
         let inertia = linkage.joint_inertia(q, 0)?;
         self.inertia = Some((inertia, arm));
         Some(inertia)
+    }
+
+    /// Table `kind`'s inputs at `features`, with the spool of the cylinder sharing its pump as
+    /// that cylinder is taking it up.
+    fn inputs_of(&self, kind: TableKind, features: &Features, x: &mut [f64; 4]) {
+        kind.inputs_of(features, x);
+        if let Some((input, joint)) = kind.partner_spool() {
+            x[input] = self.taking_up[joint];
+        }
     }
 
     fn geometry(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> bool {
@@ -209,6 +229,8 @@ impl ActuatorModel for Lwr {
         // A new rollout may start with another payload than the last one ended with (a loading
         // cycle ends empty at the dig and starts there full).
         self.inertia = None;
+        // The machine starts at rest, its spools closed.
+        self.taking_up = [0.0; 4];
     }
 
     fn linkage_changed(&mut self) {
@@ -236,18 +258,26 @@ impl ActuatorModel for Lwr {
             force: std::array::from_fn(|j| loads[j]),
             swing_velocity: state.qd[0],
         };
+        for j in 1..4 {
+            let share = self.lag_share(input.dt, j);
+            self.taking_up[j] += share * (input.commands[j] - self.taking_up[j]);
+        }
         let mut x = [0.0; 4];
         for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
-            kind.inputs_of(&features, &mut x);
+            self.inputs_of(kind, &features, &mut x);
             let j = kind.joint();
-            let velocity = self.lookups[j].value(&x).0;
-            let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
+            let steady = if input.commands[j].abs() < self.closed_band[j] {
+                0.0
+            } else {
+                let velocity = self.lookups[j].value(&x).0;
+                (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j])
+            };
             state.qd[j] += self.lag_share(input.dt, j) * (steady - state.qd[j]);
         }
         // The swing's torque falls steeply where its pump's flow runs out: the step is a
         // linearised backward Euler on the table's own slope there, so it settles on the speed
         // the flow allows instead of chattering about it.
-        TableKind::Swing.inputs_of(&features, &mut x);
+        self.inputs_of(TableKind::Swing, &features, &mut x);
         let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value(&x);
         let acceleration = (torque - self.dlength[0] * loads[0]) / inertia;
         let slope = torque_slope / inertia;

@@ -107,6 +107,25 @@ impl TableKind {
         };
     }
 
+    /// The input that is the joint's own spool.
+    pub fn own_spool(self) -> usize {
+        match self {
+            TableKind::Boom | TableKind::Swing => 0,
+            TableKind::Bucket | TableKind::Stick => 1,
+        }
+    }
+
+    /// The input that is the spool of the cylinder sharing the joint's pump, and that cylinder's
+    /// joint (the stick's partner, the swing, is seen through its velocity instead).
+    pub fn partner_spool(self) -> Option<(usize, usize)> {
+        match self {
+            TableKind::Boom => Some((1, 3)),
+            TableKind::Bucket => Some((0, 1)),
+            TableKind::Swing => Some((1, 2)),
+            TableKind::Stick => None,
+        }
+    }
+
     /// Whether input `input` is the swing's velocity.
     pub fn is_swing_velocity(self, input: usize) -> bool {
         matches!(self, TableKind::Stick | TableKind::Swing) && input == 3
@@ -214,6 +233,27 @@ impl Table {
             self.samples.inputs.iter().map(|row| row.iter().map(|v| f64::from(*v)).collect()).collect();
         let outputs: Vec<f64> = self.samples.outputs.iter().map(|v| f64::from(*v)).collect();
         Regression::new(&inputs, &outputs, self.parameters.clone())
+    }
+
+    /// The spool band about neutral within which every training sample of a cylinder's table was
+    /// still (its output within 1 % of the output's RMS), m: the valve's dead band as the data
+    /// show it, where the closed spool holds the cylinder. A local linear fit smooths the step at
+    /// the band's edge into it, so the learned model holds the cylinder there itself. 0 for the
+    /// swing, whose motor brakes on its reliefs with the spool closed.
+    pub fn closed_band(&self, kind: TableKind) -> f64 {
+        if kind == TableKind::Swing {
+            return 0.0;
+        }
+        let still = 0.01 * self.output_rms;
+        let own = kind.own_spool();
+        self.samples
+            .inputs
+            .iter()
+            .zip(&self.samples.outputs)
+            .filter(|(_, v)| f64::from(v.abs()) > still)
+            .map(|(x, _)| f64::from(x[own].abs()))
+            .fold(f64::INFINITY, f64::min)
+            .min(self.inputs[own].max.abs().max(self.inputs[own].min.abs()))
     }
 
     /// Reads and checks the table of `kind` from `path`.

@@ -49,6 +49,19 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// The same step with the swing turned the other way: its spool and speed reversed, and
+    /// the motor's torque with them; the stick's velocity is unchanged (the swing's valve
+    /// section and motor are the same both ways, and the stick sees only how much flow the motor
+    /// takes).
+    pub fn swing_mirrored(&self) -> Sample {
+        let mut mirror = *self;
+        mirror.features.spool[0] = -self.features.spool[0];
+        mirror.features.swing_velocity = -self.features.swing_velocity;
+        mirror.swing_torque = -self.swing_torque;
+        mirror.joint_velocity[0] = -self.joint_velocity[0];
+        mirror
+    }
+
     /// What table `kind` learns from this sample.
     pub fn output(&self, kind: TableKind) -> f64 {
         match kind {
@@ -144,8 +157,8 @@ impl Default for MotionPlan {
 
 /// The teacher's motions on `linkage` (one payload): every boom–bucket and every swing–stick
 /// spool pair of `plan`, each from a random pose drawn with `rng`. Returns the kept samples of
-/// the boom–bucket motions (for the boom and bucket tables) and of the swing–stick motions (for
-/// the stick and swing tables).
+/// the boom–bucket motions (for the boom and bucket tables) and of the swing–stick motions with
+/// their mirror images (for the stick and swing tables).
 pub fn teacher_samples(
     teacher: &mut dyn ActuatorModel,
     linkage: &dyn LinkageModel,
@@ -199,6 +212,11 @@ pub fn teacher_samples(
             }
         }
     }
+    // The swing circuit is symmetric, so every swing–stick motion also teaches its mirror image:
+    // the tables learn the same response turning either way, instead of two estimates of it
+    // from different poses, whose difference carried an out-and-back cycle's swings apart.
+    let mirrored: Vec<Sample> = by_pair[1].iter().map(Sample::swing_mirrored).collect();
+    by_pair[1].extend(mirrored);
     Ok(by_pair)
 }
 
