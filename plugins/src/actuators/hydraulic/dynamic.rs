@@ -48,6 +48,9 @@ pub struct DynamicParameters {
     /// neutral it joins the motor's ports while their pressure drives the motor (the oil a brake
     /// trapped springing the upper structure back), and stays shut while they brake it.
     pub rebound_damping: f64,
+    /// The swing motor's leakage from each port to its case drain, m³/s per Pa: what bleeds away
+    /// the oil its closed ports trap after a brake.
+    pub swing_leakage: f64,
 }
 
 impl Default for DynamicParameters {
@@ -63,6 +66,8 @@ impl Default for DynamicParameters {
             end_stop: [5.0e7, 5.0e5],
             sub_step: 1.0e-4,
             rebound_damping: 1.0e-5,
+            // 5 % of a pump's full flow at the 29.4 MPa swing relief: volumetric efficiency 0.95.
+            swing_leakage: 6.0e-12,
         }
     }
 }
@@ -243,6 +248,13 @@ impl DynamicHydraulic {
                         flow[i] -= q;
                         slope[i] -= s;
                         self.to_tank += h * q;
+                    }
+                    // Leakage past the pistons to the motor's case drain.
+                    let leak = self.params.swing_leakage;
+                    for (i, p) in [(ia, pa), (ib, pb)] {
+                        flow[i] -= leak * p;
+                        slope[i] -= leak;
+                        self.to_tank += h * leak * p;
                     }
                     // The rebound damping valve: ports blocked and the motor driven by its own
                     // trapped oil (the torque along the turning), the ports are joined.

@@ -222,6 +222,30 @@ mod dynamic_mode {
     }
 
     #[test]
+    fn the_oil_a_brake_traps_in_the_swing_motor_leaks_away() {
+        // Braked to rest and its ports joined by the rebound valve, the motor's ports hold the
+        // relief's oil between them until the case-drain leakage bleeds it off: seconds later it
+        // no longer pushes a swing that starts off.
+        let trapped = |params: DynamicParameters| {
+            let mut ports = [0.0; 2];
+            run_lever(
+                params,
+                2000.0,
+                |t| [if t < 2.0 { 0.011 } else { 0.0 }, 0.0, 0.0, 0.0],
+                800,
+                |m, _| {
+                    ports = m.pressures().1[3];
+                },
+            );
+            ports[0].max(ports[1])
+        };
+        let leaky = trapped(DynamicParameters::default());
+        let tight = trapped(DynamicParameters { swing_leakage: 0.0, ..Default::default() });
+        assert!(leaky < 0.5e6, "{leaky} Pa left in the motor's ports 6 s after the stop");
+        assert!(tight > 5.0e6, "without leakage {tight} Pa stays trapped");
+    }
+
+    #[test]
     fn pressures_stay_below_the_reliefs_and_the_engine_is_never_overloaded() {
         let c = excavator_circuits();
         let p = DynamicParameters::default();
