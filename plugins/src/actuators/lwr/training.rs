@@ -296,7 +296,10 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
         outputs.push(f64::from(s.output(kind) as f32));
     }
     let neighbours = 40;
-    let stride = (samples.len() / 4000).max(1);
+    // The search scores every third point (of a large set; a small one, every point): on every
+    // ninth, the choices moved with the training poses and one seed's tables strayed twice as far
+    // in the replayed loading cycles.
+    let stride = if samples.len() >= 3_000 { 3 } else { 1 };
     let (parameters, leave_one_out_rms) = choose_parameters(&inputs, &outputs, neighbours, stride);
     let regression = Regression::new(&inputs, &outputs, parameters.clone());
     let range =
