@@ -241,20 +241,17 @@ impl DynamicHydraulic {
                     flow[ia] -= displacement * rates[f];
                     flow[ib] += displacement * rates[f];
                     // Port reliefs, from each port to the return line (the make-up valves
-                    // refill the other port from tank).
+                    // refill the other port from tank), and leakage past the pistons to the
+                    // motor's case drain.
                     let gain = power.max_flow / power.relief_override;
+                    let leak = self.params.swing_leakage;
                     for (i, p) in [(ia, pa), (ib, pb)] {
                         let (q, s) = valve(p, relief, gain);
                         flow[i] -= q;
                         slope[i] -= s;
-                        self.to_tank += h * q;
-                    }
-                    // Leakage past the pistons to the motor's case drain.
-                    let leak = self.params.swing_leakage;
-                    for (i, p) in [(ia, pa), (ib, pb)] {
                         flow[i] -= leak * p;
                         slope[i] -= leak;
-                        self.to_tank += h * leak * p;
+                        self.to_tank += h * q + h * leak * p;
                     }
                     // The rebound damping valve: ports blocked and the motor driven by its own
                     // trapped oil (the torque along the turning), the ports are joined.

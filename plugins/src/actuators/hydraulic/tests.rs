@@ -187,24 +187,23 @@ mod dynamic_mode {
         state
     }
 
+    /// The swing's lever full for `seconds`, then released to neutral; the other levers neutral.
+    fn swing_lever_for(seconds: f64) -> impl Fn(f64) -> [f64; 4] {
+        move |t| [if t < seconds { 0.011 } else { 0.0 }, 0.0, 0.0, 0.0]
+    }
+
     /// How far the swing turns back after a swing at full lever for `lever` s, released to
     /// neutral so that its port relief brakes it to rest, deg.
     fn swing_back(params: DynamicParameters, payload: f64, lever: f64) -> f64 {
         let (mut stopped_at, mut least) = (None, f64::INFINITY);
-        run_lever(
-            params,
-            payload,
-            |t| [if t < lever { 0.011 } else { 0.0 }, 0.0, 0.0, 0.0],
-            800,
-            |_, s| {
-                if s.t > lever && s.qd[0] <= 0.0 && stopped_at.is_none() {
-                    stopped_at = Some(s.q[0]);
-                }
-                if stopped_at.is_some() {
-                    least = least.min(s.q[0]);
-                }
-            },
-        );
+        run_lever(params, payload, swing_lever_for(lever), 800, |_, s| {
+            if s.t > lever && s.qd[0] <= 0.0 && stopped_at.is_none() {
+                stopped_at = Some(s.q[0]);
+            }
+            if stopped_at.is_some() {
+                least = least.min(s.q[0]);
+            }
+        });
         let stopped_at = stopped_at.expect("the brake stops the swing");
         (stopped_at - least).to_degrees()
     }
@@ -228,15 +227,9 @@ mod dynamic_mode {
         // no longer pushes a swing that starts off.
         let trapped = |params: DynamicParameters| {
             let mut ports = [0.0; 2];
-            run_lever(
-                params,
-                2000.0,
-                |t| [if t < 2.0 { 0.011 } else { 0.0 }, 0.0, 0.0, 0.0],
-                800,
-                |m, _| {
-                    ports = m.pressures().1[3];
-                },
-            );
+            run_lever(params, 2000.0, swing_lever_for(2.0), 800, |m, _| {
+                ports = m.pressures().1[3];
+            });
             ports[0].max(ports[1])
         };
         let leaky = trapped(DynamicParameters::default());

@@ -166,15 +166,15 @@ pub struct Lwr {
 }
 
 impl Lwr {
-    /// The share of the way to its table's steady velocity cylinder joint `j` covers in a step
+    /// The share of the way to its table's steady velocity each cylinder joint covers in a step
     /// of `dt` under its first-order lag.
-    fn lag_share(&mut self, dt: f64, j: usize) -> f64 {
+    fn lag_shares(&mut self, dt: f64) -> [f64; 4] {
         match self.lag {
-            Some((at, share)) if at.to_bits() == dt.to_bits() => share[j],
+            Some((at, share)) if at.to_bits() == dt.to_bits() => share,
             _ => {
                 let share = self.response_time.map(|tau| if tau > 0.0 { 1.0 - (-dt / tau).exp() } else { 1.0 });
                 self.lag = Some((dt, share));
-                share[j]
+                share
             }
         }
     }
@@ -258,9 +258,9 @@ impl ActuatorModel for Lwr {
             force: std::array::from_fn(|j| loads[j]),
             swing_velocity: state.qd[0],
         };
-        for j in 1..4 {
-            let share = self.lag_share(input.dt, j);
-            self.taking_up[j] += share * (input.commands[j] - self.taking_up[j]);
+        let share = self.lag_shares(input.dt);
+        for ((taking_up, command), share) in self.taking_up.iter_mut().zip(input.commands).zip(share).skip(1) {
+            *taking_up += share * (command - *taking_up);
         }
         let mut x = [0.0; 4];
         for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
@@ -272,7 +272,7 @@ impl ActuatorModel for Lwr {
                 let velocity = self.lookups[j].value(&x).0;
                 (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j])
             };
-            state.qd[j] += self.lag_share(input.dt, j) * (steady - state.qd[j]);
+            state.qd[j] += share[j] * (steady - state.qd[j]);
         }
         // The swing's torque falls steeply where its pump's flow runs out: the step is a
         // linearised backward Euler on the table's own slope there, so it settles on the speed
