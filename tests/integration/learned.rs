@@ -195,6 +195,34 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
 }
 
 #[test]
+fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
+    // The validation chapter's figure: the operator's three loading cycles, open loop, through
+    // the learned model and through the dynamic mode (the testbed's stand-in). The stick strays
+    // least when its table's load holds the other links' accelerations: a bucket snapped out to
+    // dump pulls on the stick that carries it (without them its share of the tip error was
+    // 0.36 m, with them 0.13 m).
+    use hexopt::commands::{CompareCommand, compare};
+    let out = temp_dir("replay-dynamic");
+    let replay = compare(&CompareCommand {
+        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+        commands: scenarios_dir().join("commands/loading_cycles.csv"),
+        model: Some(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()),
+        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+        out: Some(out.clone()),
+        overrides: Vec::new(),
+        threads: 2,
+    })
+    .unwrap();
+    assert!(replay.mean_relative < 0.085, "mean tip error {:.1} % of the reach", 100.0 * replay.mean_relative);
+    let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let column = header.iter().position(|c| *c == "stick_tip_error").unwrap();
+    let rows: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').nth(column).unwrap().parse().unwrap()).collect();
+    let stick = rows.iter().sum::<f64>() / rows.len() as f64;
+    assert!(stick < 0.2, "the stick's mean share of the tip error: {stick:.3} m");
+}
+
+#[test]
 fn a_learned_rollout_does_not_inherit_the_payload_of_the_one_before() {
     // Set II ends at the dig with the bucket empty and the next cycle starts there full: a reset
     // learned model must step the full bucket as a fresh one does, not with the empty bucket's

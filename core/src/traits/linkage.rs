@@ -129,6 +129,20 @@ pub trait LinkageModel: Send + Sync {
         self.dynamics(q, &zero).map(|d| d.mass[(j, j)])
     }
 
+    /// Every joint's inertia with the others held, the diagonal of M(q), into `out`; `false` for a
+    /// kinematics-only linkage (and `out` untouched). The default asks
+    /// [`LinkageModel::joint_inertia`] joint by joint; a linkage with a closed form does it in one
+    /// pass.
+    fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
+        for (j, o) in out.iter_mut().enumerate() {
+            match self.joint_inertia(q, j) {
+                Some(inertia) => *o = inertia,
+                None => return false,
+            }
+        }
+        true
+    }
+
     /// The actuator map x = C(θ) (proposal Eq. 5): each joint's actuator displacement (cylinder
     /// length, m, or motor angle, rad) into `length` and ∂C/∂θ into `dlength`. Returns `false`
     /// for a linkage without actuator geometry, and then leaves both untouched.
@@ -155,6 +169,22 @@ pub trait LinkageModel: Send + Sync {
     /// joint torques through ∂C/∂θ may skip working the map out again. The default ignores it.
     fn actuator_loads_with(&self, state: &MachineState, _dlength: &[f64], out: &mut [f64]) -> bool {
         self.actuator_loads(state, out)
+    }
+
+    /// The actuator loads that hold the current state while the joints accelerate at `qdd`:
+    /// τ = M(q)·q̈ + V(q, q̇) + G(q), mapped through τ = f·∂C/∂θ with `dlength` as
+    /// [`LinkageModel::actuator_geometry`] gives it at `state.q`. Returns `false` when the linkage
+    /// has no dynamics, and then `out` is untouched. The default takes M and the bias from
+    /// [`LinkageModel::dynamics`]; a linkage with inverse dynamics does it in one pass.
+    fn actuator_loads_accelerating(&self, state: &MachineState, qdd: &[f64], dlength: &[f64], out: &mut [f64]) -> bool {
+        let Some(d) = self.dynamics(&state.q, &state.qd) else {
+            return false;
+        };
+        let tau = &d.mass * DVector::from_column_slice(qdd) + &d.bias;
+        for ((o, t), dl) in out.iter_mut().zip(tau.iter()).zip(dlength) {
+            *o = t / dl;
+        }
+        true
     }
 }
 

@@ -102,8 +102,9 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 dlength: [0.0; 4],
                 at: None,
                 lag: None,
-                inertia: None,
+                inertias: None,
                 taking_up: [0.0; 4],
+                acceleration: [0.0; 4],
             }))
         }
     }
@@ -155,14 +156,18 @@ pub struct Lwr {
     /// The share of the way to its steady velocity each cylinder covers in a step, and the step
     /// it is for (the step is the scenario's, so the exponentials are taken once).
     lag: Option<(f64, [f64; 4])>,
-    /// The swing's inertia and the boom, stick and bucket angles it was computed at: it does not
-    /// depend on the swing angle and changes by a fraction of a percent over 0.01 rad of the
-    /// others, so it is recomputed only when one of them has moved that far.
-    inertia: Option<(f64, [f64; 3])>,
+    /// Each joint's inertia with the others held (the mass matrix's diagonal) and the boom,
+    /// stick and bucket angles it was computed at: it does not depend on the swing angle and
+    /// changes by a fraction of a percent over 0.01 rad of the others, so it is recomputed only
+    /// when one of them has moved that far.
+    inertias: Option<([f64; 4], [f64; 3])>,
     /// Each cylinder's spool as the joint sharing its pump sees it: the command followed with
     /// the cylinder's response time, since a cylinder still taking up its flow draws less of the
     /// pump's than its spool's steady share, m.
     taking_up: [f64; 4],
+    /// Each joint's acceleration over the last step, rad/s²: the other links' inertial reactions
+    /// in this step's loads.
+    acceleration: [f64; 4],
 }
 
 impl Lwr {
@@ -179,17 +184,41 @@ impl Lwr {
         }
     }
 
-    /// The swing's inertia at `q`, within 0.01 rad of the arm's angles.
-    fn swing_inertia(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> Option<f64> {
+    /// Each joint's inertia at `q`, within 0.01 rad of the arm's angles.
+    fn inertias(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> Option<[f64; 4]> {
         let arm = [q[1], q[2], q[3]];
-        if let Some((inertia, at)) = self.inertia {
+        if let Some((inertias, at)) = self.inertias {
             if arm.iter().zip(&at).all(|(a, b)| (a - b).abs() < 0.01) {
-                return Some(inertia);
+                return Some(inertias);
             }
         }
-        let inertia = linkage.joint_inertia(q, 0)?;
-        self.inertia = Some((inertia, arm));
-        Some(inertia)
+        let mut inertias = [0.0; 4];
+        if !linkage.joint_inertias(q, &mut inertias) {
+            return None;
+        }
+        self.inertias = Some((inertias, arm));
+        Some(inertias)
+    }
+
+    /// Step #1: each actuator's load (cylinder force, N; the swing motor's torque in motor terms)
+    /// at `state`: what holds the linkage there, V(q, q̇) + G(q), plus the reaction of the other
+    /// links' accelerations over the last step, Σₖ≠ⱼ Mⱼₖ·q̈ₖ: a bucket snapped out to dump pulls
+    /// on the stick that carries it. A joint's own inertia is not a load on its table (its lag
+    /// stands for it).
+    fn loads(
+        &self,
+        linkage: &dyn hexopt_core::traits::LinkageModel,
+        state: &MachineState,
+        inertias: &[f64; 4],
+        out: &mut [f64; 4],
+    ) -> bool {
+        if !linkage.actuator_loads_accelerating(state, &self.acceleration, &self.dlength, out) {
+            return false;
+        }
+        for j in 0..4 {
+            out[j] -= inertias[j] * self.acceleration[j] / self.dlength[j];
+        }
+        true
     }
 
     /// Table `kind`'s inputs at `features`, with the spool of the cylinder sharing its pump as
@@ -228,31 +257,33 @@ impl ActuatorModel for Lwr {
     fn reset(&mut self, _state: &MachineState) {
         // A new rollout may start with another payload than the last one ended with (a loading
         // cycle ends empty at the dig and starts there full).
-        self.inertia = None;
+        self.inertias = None;
         // The machine starts at rest, its spools closed.
         self.taking_up = [0.0; 4];
+        self.acceleration = [0.0; 4];
     }
 
     fn linkage_changed(&mut self) {
-        // The swing's inertia changes with the payload.
-        self.inertia = None;
+        // The inertias change with the payload.
+        self.inertias = None;
     }
 
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
-        let inertia = self
-            .swing_inertia(input.linkage, &state.q)
-            .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the swing's inertia".into()))?;
+        let inertias = self
+            .inertias(input.linkage, &state.q)
+            .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the joints' inertias".into()))?;
+        let inertia = inertias[0];
         if !self.geometry(input.linkage, &state.q) {
             return Err(fail(state.t, "the linkage has no actuator map".into()));
         }
-        // Step #1, the loads, through the actuator map this model keeps from its last step.
-        let mut own = [0.0; 4];
-        let loads = match input.loads {
-            Some(loads) => loads,
-            None if input.linkage.actuator_loads_with(state, &self.dlength, &mut own) => &own[..],
-            None => return Err(fail(state.t, "the linkage gives no actuator loads".into())),
-        };
+        // Step #1, the loads, through the actuator map this model keeps from its last step. The
+        // model works them out itself (loads passed in hold no accelerations).
+        let mut loads = [0.0; 4];
+        if !self.loads(input.linkage, state, &inertias, &mut loads) {
+            return Err(fail(state.t, "the linkage gives no actuator loads".into()));
+        }
+        let before: [f64; 4] = std::array::from_fn(|j| state.qd[j]);
         let features = Features {
             spool: std::array::from_fn(|j| input.commands[j]),
             force: std::array::from_fn(|j| loads[j]),
@@ -305,8 +336,11 @@ impl ActuatorModel for Lwr {
         }
         // Each actuator's own force: the cylinders' loads; the swing motor's torque, its load
         // plus what accelerates the upper structure, in motor terms.
-        out.force.copy_from_slice(loads);
+        out.force.copy_from_slice(&loads);
         out.force[0] = loads[0] + inertia * alpha / self.dlength[0];
+        for ((a, v), v0) in self.acceleration.iter_mut().zip(&state.qd).zip(before) {
+            *a = (v - v0) / dt;
+        }
         if !self.geometry(input.linkage, &state.q) {
             return Err(fail(state.t, "the linkage has no actuator map".into()));
         }

@@ -197,20 +197,25 @@ impl Arm {
         (DVector::from_row_slice(&bias), DVector::from_row_slice(&gravity))
     }
 
-    /// The swing's inertia M₀₀(q), kg·m²: each body's moment about the vertical swing axis,
-    /// its own (yᵀ·R·I·Rᵀ·y) plus its mass at its centre's distance from the axis; the same as
-    /// inverse dynamics with a unit swing acceleration, at a fraction of its cost.
-    pub fn swing_inertia(&self, q: &[f64]) -> f64 {
+    /// The inertia each joint sees with the others held, the diagonal Mⱼⱼ(q) of the mass matrix,
+    /// kg·m²: for each body the joint moves, its own moment about the joint's axis a (aᵀ·R·I·Rᵀ·a)
+    /// plus its mass at its centre's distance from that axis (the parallel-axis theorem); the same
+    /// as inverse dynamics with a unit acceleration of each joint in turn, at a fraction of its
+    /// cost.
+    pub fn joint_inertias(&self, q: &[f64]) -> [f64; 4] {
         let pose = self.pose(q);
-        let axis = pose.joint[0];
-        (0..5)
-            .map(|b| {
-                let body = &self.bodies[b];
-                let up = pose.rotation[FRAME_OF[b]].matrix().tr_mul(&Vector3::y());
-                let r = pose.com[b] - axis;
-                up.dot(&(body.inertia * up)) + body.mass * (r.x * r.x + r.z * r.z)
-            })
-            .sum()
+        std::array::from_fn(|j| {
+            let axis = if j == 0 { Vector3::y() } else { pose.planar_axis };
+            (0..5)
+                .filter(|&b| FRAME_OF[b] >= j)
+                .map(|b| {
+                    let body = &self.bodies[b];
+                    let own = pose.rotation[FRAME_OF[b]].matrix().tr_mul(&axis);
+                    let arm = (pose.com[b] - pose.joint[j]).cross(&axis);
+                    own.dot(&(body.inertia * own)) + body.mass * arm.norm_squared()
+                })
+                .sum()
+        })
     }
 
     /// Kinetic energy from the bodies' own velocities, J (independent of the mass matrix).

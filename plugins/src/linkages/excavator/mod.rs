@@ -194,15 +194,14 @@ impl LinkageModel for Excavator {
         Some(LinkageDynamics { mass, bias, gravity })
     }
 
-    /// The swing's from its closed form ([`Arm::swing_inertia`]); any other joint's from one
-    /// inverse-dynamics pass with a unit acceleration of joint `j` and no gravity.
+    /// From the closed form of the mass matrix's diagonal ([`Arm::joint_inertias`]).
     fn joint_inertia(&self, q: &[f64], j: usize) -> Option<f64> {
-        if j == 0 {
-            return Some(self.arm.swing_inertia(q));
-        }
-        let mut unit = [0.0; 4];
-        *unit.get_mut(j)? = 1.0;
-        Some(self.arm.inverse_dynamics(q, &[0.0; 4], &unit, 0.0)[j])
+        self.arm.joint_inertias(q).get(j).copied()
+    }
+
+    fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
+        out.copy_from_slice(&self.arm.joint_inertias(q));
+        true
     }
 
     fn actuator_geometry(&self, q: &[f64], length: &mut [f64], dlength: &mut [f64]) -> bool {
@@ -225,7 +224,12 @@ impl LinkageModel for Excavator {
     }
 
     fn actuator_loads_with(&self, state: &MachineState, dlength: &[f64], out: &mut [f64]) -> bool {
-        let tau = self.arm.inverse_dynamics(&state.q, &state.qd, &[0.0; 4], 1.0);
+        self.actuator_loads_accelerating(state, &[0.0; 4], dlength, out)
+    }
+
+    /// One inverse-dynamics pass: τ = M(q)·q̈ + V(q, q̇) + G(q).
+    fn actuator_loads_accelerating(&self, state: &MachineState, qdd: &[f64], dlength: &[f64], out: &mut [f64]) -> bool {
+        let tau = self.arm.inverse_dynamics(&state.q, &state.qd, qdd, 1.0);
         for j in 0..4 {
             out[j] = tau[j] / dlength[j];
         }

@@ -110,6 +110,35 @@ proptest! {
             prop_assert!((inertia - m[(j, j)]).abs() <= 1e-9 * m[(j, j)].abs().max(1.0), "joint {}: {} vs {}", j, inertia, m[(j, j)]);
         }
         prop_assert!(e.joint_inertia(&q, 4).is_none());
+        let mut all = [0.0; 4];
+        prop_assert!(e.joint_inertias(&q, &mut all));
+        for j in 0..4 {
+            prop_assert!((all[j] - m[(j, j)]).abs() <= 1e-9 * m[(j, j)].abs().max(1.0), "joint {}: {} vs {}", j, all[j], m[(j, j)]);
+        }
+    }
+
+    #[test]
+    fn the_loads_of_an_accelerating_linkage_are_its_equation_of_motion(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0), qdd in proptest::array::uniform4(-5.0f64..5.0), payload in 0.0f64..2000.0) {
+        // One inverse-dynamics pass against M(q)·q̈ + V(q, q̇) + G(q) from the mass matrix, through
+        // the actuator map; with q̈ = 0 they are the loads that hold the state.
+        let e = machine(payload);
+        let q = at(&e, u);
+        let state = MachineState { t: 0.0, q: q.clone(), qd: qd.to_vec() };
+        let (_, dl) = e.actuators(&q);
+        let d = e.dynamics(&q, &qd).unwrap();
+        let tau = &d.mass * DVector::from_row_slice(&qdd) + &d.bias;
+        let mut loads = [0.0; 4];
+        prop_assert!(e.actuator_loads_accelerating(&state, &qdd, &dl, &mut loads));
+        for j in 0..4 {
+            let expected = tau[j] / dl[j];
+            prop_assert!((loads[j] - expected).abs() <= 1e-7 * expected.abs().max(1.0), "joint {}: {} vs {}", j, loads[j], expected);
+        }
+        let mut held = [0.0; 4];
+        prop_assert!(e.actuator_loads(&state, &mut held));
+        let mut still = [0.0; 4];
+        prop_assert!(e.actuator_loads_accelerating(&state, &[0.0; 4], &dl, &mut still));
+        // The same pass: bit for bit.
+        prop_assert_eq!(held.map(f64::to_bits), still.map(f64::to_bits));
     }
 
     #[test]
