@@ -129,11 +129,14 @@ pub trait LinkageModel: Send + Sync {
         self.dynamics(q, &zero).map(|d| d.mass[(j, j)])
     }
 
-    /// Every joint's inertia with the others held, the diagonal of M(q), into `out`; `false` for a
-    /// kinematics-only linkage (and `out` untouched). The default asks
-    /// [`LinkageModel::joint_inertia`] joint by joint; a linkage with a closed form does it in one
-    /// pass.
+    /// Every joint's inertia with the others held, the diagonal of M(q), into `out` (one entry per
+    /// joint); `false` for a kinematics-only linkage or an `out` of another length. The default
+    /// asks [`LinkageModel::joint_inertia`] joint by joint; a linkage with a closed form does it in
+    /// one pass.
     fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
+        if out.len() != self.joints().len() {
+            return false;
+        }
         for (j, o) in out.iter_mut().enumerate() {
             match self.joint_inertia(q, j) {
                 Some(inertia) => *o = inertia,

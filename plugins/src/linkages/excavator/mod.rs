@@ -200,6 +200,9 @@ impl LinkageModel for Excavator {
     }
 
     fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
+        if out.len() != 4 {
+            return false;
+        }
         out.copy_from_slice(&self.arm.joint_inertias(q));
         true
     }

@@ -118,6 +118,43 @@ proptest! {
     }
 
     #[test]
+    fn the_trait_defaults_from_the_dynamics_agree_with_the_excavator_s_own_passes(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0), qdd in proptest::array::uniform4(-5.0f64..5.0)) {
+        // A linkage that gives only its dynamics gets its inertias and accelerating loads from
+        // `LinkageModel`'s defaults; the excavator's closed form and single pass must agree.
+        struct DynamicsOnly(Excavator);
+        impl LinkageModel for DynamicsOnly {
+            fn joints(&self) -> &[Joint] {
+                self.0.joints()
+            }
+            fn tip(&self, q: &[f64]) -> nalgebra::Point3<f64> {
+                self.0.tip(q)
+            }
+            fn link_points(&self, q: &[f64], out: &mut Vec<nalgebra::Point3<f64>>) {
+                self.0.link_points(q, out);
+            }
+            fn dynamics(&self, q: &[f64], qd: &[f64]) -> Option<LinkageDynamics> {
+                self.0.dynamics(q, qd)
+            }
+        }
+        let plain = DynamicsOnly(machine(1000.0));
+        let e = machine(1000.0);
+        let q = at(&e, u);
+        let state = MachineState { t: 0.0, q: q.clone(), qd: qd.to_vec() };
+        let (_, dl) = e.actuators(&q);
+        let (mut own, mut default) = ([0.0; 4], [0.0; 4]);
+        prop_assert!(e.joint_inertias(&q, &mut own) && plain.joint_inertias(&q, &mut default));
+        prop_assert!(!plain.joint_inertias(&q, &mut [0.0; 3]), "an `out` of another length is refused");
+        for j in 0..4 {
+            prop_assert!((own[j] - default[j]).abs() <= 1e-9 * own[j].abs(), "inertia {}: {} vs {}", j, own[j], default[j]);
+        }
+        prop_assert!(e.actuator_loads_accelerating(&state, &qdd, &dl, &mut own));
+        prop_assert!(plain.actuator_loads_accelerating(&state, &qdd, &dl, &mut default));
+        for j in 0..4 {
+            prop_assert!((own[j] - default[j]).abs() <= 1e-7 * own[j].abs().max(1.0), "load {}: {} vs {}", j, own[j], default[j]);
+        }
+    }
+
+    #[test]
     fn the_loads_of_an_accelerating_linkage_are_its_equation_of_motion(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0), qdd in proptest::array::uniform4(-5.0f64..5.0), payload in 0.0f64..2000.0) {
         // One inverse-dynamics pass against M(q)·q̈ + V(q, q̇) + G(q) from the mass matrix, through
         // the actuator map; with q̈ = 0 they are the loads that hold the state.
