@@ -127,6 +127,8 @@ fn machine_models(c: &mut Criterion) {
         real_time[0] / real_time[2]
     );
     // The parts: one actuator step of each model alone, and the linkage loads every model needs.
+    // The learned step works out its own loads (with the links' accelerations) and ignores those
+    // passed in, so its figure includes them; the analytic modes' do not.
     let mut per_step = Vec::new();
     for (name, set, _) in models {
         let scenario = hexopt::load_scenario_with(&path, &[Override::parse(set).unwrap()]).unwrap();
@@ -164,7 +166,7 @@ fn machine_models(c: &mut Criterion) {
         }
     }) / 20_000.0;
     println!(
-        "actuator step alone: lwr {:.2} us, steady_state {:.2} us ({:.1}x), dynamic {:.1} us ({:.0}x); linkage loads {:.2} us a step",
+        "actuator step alone: lwr {:.2} us (its own loads included), steady_state {:.2} us ({:.1}x), dynamic {:.1} us ({:.0}x); linkage loads {:.2} us a step",
         1e6 * per_step[0],
         1e6 * per_step[1],
         per_step[1] / per_step[0],

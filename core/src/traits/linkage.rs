@@ -120,28 +120,20 @@ pub trait LinkageModel: Send + Sync {
         None
     }
 
-    /// The inertia joint `j` sees at `q` with the other joints held: the diagonal M(q)ⱼⱼ of the
-    /// mass matrix (kg·m² for a revolute joint, kg for a prismatic one), or `None` for a
-    /// kinematics-only linkage. The default takes it from `dynamics`; a linkage with a cheaper
-    /// way (one inverse-dynamics pass) overrides it.
-    fn joint_inertia(&self, q: &[f64], j: usize) -> Option<f64> {
-        let zero = vec![0.0; q.len()];
-        self.dynamics(q, &zero).map(|d| d.mass[(j, j)])
-    }
-
-    /// Every joint's inertia with the others held, the diagonal of M(q), into `out` (one entry per
-    /// joint); `false` for a kinematics-only linkage or an `out` of another length. The default
-    /// asks [`LinkageModel::joint_inertia`] joint by joint; a linkage with a closed form does it in
-    /// one pass.
+    /// Every joint's inertia with the others held, the diagonal M(q)ⱼⱼ of the mass matrix (kg·m²
+    /// for a revolute joint, kg for a prismatic one), into `out` (one entry per joint); `false` for
+    /// a kinematics-only linkage or an `out` of another length, and then `out` is untouched. The
+    /// default takes the diagonal from `dynamics`; a linkage with a closed form overrides it.
     fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
         if out.len() != self.joints().len() {
             return false;
         }
+        let zero = vec![0.0; q.len()];
+        let Some(d) = self.dynamics(q, &zero) else {
+            return false;
+        };
         for (j, o) in out.iter_mut().enumerate() {
-            match self.joint_inertia(q, j) {
-                Some(inertia) => *o = inertia,
-                None => return false,
-            }
+            *o = d.mass[(j, j)];
         }
         true
     }
@@ -165,13 +157,6 @@ pub trait LinkageModel: Send + Sync {
     /// dynamics, and then `out` is untouched.
     fn actuator_loads(&self, _state: &MachineState, _out: &mut [f64]) -> bool {
         false
-    }
-
-    /// [`LinkageModel::actuator_loads`] for a caller that already has the state's `dlength` (as
-    /// [`LinkageModel::actuator_geometry`] gives it at `state.q`): a linkage whose loads are its
-    /// joint torques through ∂C/∂θ may skip working the map out again. The default ignores it.
-    fn actuator_loads_with(&self, state: &MachineState, _dlength: &[f64], out: &mut [f64]) -> bool {
-        self.actuator_loads(state, out)
     }
 
     /// The actuator loads that hold the current state while the joints accelerate at `qdd`:

@@ -195,10 +195,6 @@ impl LinkageModel for Excavator {
     }
 
     /// From the closed form of the mass matrix's diagonal ([`Arm::joint_inertias`]).
-    fn joint_inertia(&self, q: &[f64], j: usize) -> Option<f64> {
-        self.arm.joint_inertias(q).get(j).copied()
-    }
-
     fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
         if out.len() != 4 {
             return false;
@@ -223,11 +219,7 @@ impl LinkageModel for Excavator {
     /// joint acceleration: τ = V(q, q̇) + G(q), mapped through τ = f·∂C/∂θ.
     fn actuator_loads(&self, state: &MachineState, out: &mut [f64]) -> bool {
         let (_, dl) = self.actuators(&state.q);
-        self.actuator_loads_with(state, &dl, out)
-    }
-
-    fn actuator_loads_with(&self, state: &MachineState, dlength: &[f64], out: &mut [f64]) -> bool {
-        self.actuator_loads_accelerating(state, &[0.0; 4], dlength, out)
+        self.actuator_loads_accelerating(state, &[0.0; 4], &dl, out)
     }
 
     /// One inverse-dynamics pass: τ = M(q)·q̈ + V(q, q̇) + G(q).

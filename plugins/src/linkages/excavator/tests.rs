@@ -105,11 +105,7 @@ proptest! {
         let e = machine(payload);
         let q = at(&e, u);
         let m = e.dynamics(&q, &[0.0; 4]).unwrap().mass;
-        for j in 0..4 {
-            let inertia = e.joint_inertia(&q, j).unwrap();
-            prop_assert!((inertia - m[(j, j)]).abs() <= 1e-9 * m[(j, j)].abs().max(1.0), "joint {}: {} vs {}", j, inertia, m[(j, j)]);
-        }
-        prop_assert!(e.joint_inertia(&q, 4).is_none());
+        prop_assert!(!e.joint_inertias(&q, &mut [0.0; 5]), "no fifth joint");
         let mut all = [0.0; 4];
         prop_assert!(e.joint_inertias(&q, &mut all));
         for j in 0..4 {
