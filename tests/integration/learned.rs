@@ -236,10 +236,9 @@ fn a_learned_rollout_does_not_inherit_the_payload_of_the_one_before() {
     let swing_after_a_step = |machine: &mut Machine, linkage: &dyn LinkageModel| {
         let mut state = MachineState::at_rest(&start);
         machine.actuator.reset(&state);
-        let mut loads = vec![0.0; 4];
-        assert!(linkage.actuator_loads(&state, &mut loads));
+        // The learned step works out its own loads (`needs_loads` is false).
         let (mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4]);
-        let input = ActuatorStep { commands: &[0.011, 0.0, 0.0, 0.0], loads: Some(&loads), linkage, dt: 0.02 };
+        let input = ActuatorStep { commands: &[0.011, 0.0, 0.0, 0.0], loads: None, linkage, dt: 0.02 };
         let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
         machine.actuator.step(&input, &mut state, &mut out).unwrap();
         state.qd[0]
@@ -274,11 +273,12 @@ fn learned_steps(
     let linkage = machine.linkage.clone();
     let mut state = MachineState::at_rest(pose);
     machine.actuator.reset(&state);
-    let (mut loads, mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
+    // The learned step works out its own loads (`needs_loads` is false).
+    assert!(!machine.actuator.needs_loads());
+    let (mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4]);
     (0..steps)
         .map(|_| {
-            assert!(linkage.actuator_loads(&state, &mut loads));
-            let input = ActuatorStep { commands: &commands, loads: Some(&loads), linkage: linkage.as_ref(), dt: 0.02 };
+            let input = ActuatorStep { commands: &commands, loads: None, linkage: linkage.as_ref(), dt: 0.02 };
             let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
             machine.actuator.step(&input, &mut state, &mut out).unwrap();
             state.t += 0.02;
