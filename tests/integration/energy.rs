@@ -139,3 +139,53 @@ fn the_hydraulic_scenarios_do_no_more_work_than_the_engine_delivers_for_any_comm
         }
     }
 }
+
+#[test]
+fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
+    // The learned tables know nothing of the engine, but they learned from a teacher whose two
+    // pumps share one engine: at no step may the learned actuators together deliver more
+    // mechanical power than that engine's pumps give the oil (each one's positive F·ẋ: an
+    // open-centre machine does not return a lowered load's power to the others).
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let tables = scenarios_dir().join("tables/excavator_25t");
+    let table = Table::read(&tables.join("swing.json"), TableKind::Swing).unwrap();
+    // The teacher's resolved `[machine.actuator]` table, as an inline table.
+    let teacher: toml::Table = format!("teacher = {}", table.trained_from.teacher).parse().unwrap();
+    let power = &teacher["teacher"]["power"];
+    // What the engine's pumps can give the oil, W: the engine's power times their efficiency.
+    let pumps = power["engine_power"].as_float().unwrap() * power["efficiency"].as_float().unwrap();
+    let mut most: f64 = 0.0;
+    let mut checked = 0;
+    for path in shipped_scenarios() {
+        let label = path.file_stem().unwrap().to_string_lossy().into_owned();
+        if hexopt::load_scenario(&path).unwrap().actuator.name != "hydraulic" {
+            continue;
+        }
+        let learned = load(&label, &[super::hydraulics::LEARNED]);
+        let mut evaluator = learned.evaluator().unwrap();
+        let n = learned.joints().len();
+        let (mut length, mut dlength) = (vec![0.0; n], vec![0.0; n]);
+        let mut rollouts = vec![evaluator.rollout(None).unwrap().clone()];
+        for v in vectors(&learned) {
+            rollouts.push(evaluator.rollout(Some(&v)).unwrap().clone());
+        }
+        for r in &rollouts {
+            for k in 0..r.len() {
+                assert!(learned.linkage.actuator_geometry(r.q_at(k), &mut length, &mut dlength));
+                let delivered: f64 = (0..n).map(|j| (r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).max(0.0)).sum();
+                assert!(
+                    delivered <= pumps,
+                    "{label}: at {:.2} s the learned actuators deliver {:.1} kW, the pumps have {:.1} kW",
+                    r.t[k],
+                    delivered / 1e3,
+                    pumps / 1e3
+                );
+                most = most.max(delivered);
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 5, "excavator scenarios checked: {checked}");
+    // Somewhere the machine draws a good part of its pumps' power: the bound is not vacuous.
+    assert!(most > 0.3 * pumps, "the most the learned actuators delivered: {:.1} kW", most / 1e3);
+}
