@@ -375,3 +375,44 @@ fn the_learned_swing_responds_the_same_turning_either_way() {
         assert!(worst < 1e-3 * table.output_rms, "{}: mirrored nodes differ by up to {worst}", kind.name());
     }
 }
+
+#[test]
+fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_teacher() {
+    // Twenty sequences like the operator's, every lever's timing, duration and level drawn
+    // afresh (the chapter's "Other cycles"): replayed open loop against the dynamic mode, the
+    // learned model's median tip error is within a point and a half of the reach of its
+    // steady-state teacher's, and under 6 %.
+    use hexopt::commands::{CompareCommand, compare, varied_loading_cycles};
+    let dir = temp_dir("varied-cycles");
+    let replay = |commands: &std::path::Path, model: &str| {
+        compare(&CompareCommand {
+            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+            commands: commands.to_path_buf(),
+            model: Some(model.to_string()),
+            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+            out: Some(dir.join("compare")),
+            overrides: Vec::new(),
+            threads: 2,
+        })
+        .unwrap()
+        .mean_relative
+    };
+    let (mut learned, mut teacher) = (Vec::new(), Vec::new());
+    for seed in 101..121 {
+        let commands = dir.join(format!("cycles_{seed}.csv"));
+        std::fs::write(&commands, varied_loading_cycles(seed)).unwrap();
+        learned.push(replay(&commands, r#"{ type = "lwr", tables = "tables/excavator_25t" }"#));
+        teacher.push(replay(&commands, r#"{ type = "hydraulic" }"#));
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
+    };
+    let (learned, teacher) = (median(&mut learned), median(&mut teacher));
+    assert!(
+        learned < 0.06 && learned - teacher < 0.015,
+        "median tip error: learned {:.1} %, steady state {:.1} % of the reach",
+        100.0 * learned,
+        100.0 * teacher
+    );
+}
