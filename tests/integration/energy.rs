@@ -45,16 +45,15 @@ fn vectors(scenario: &Scenario) -> Vec<Vec<f64>> {
 /// reports one (`actuator_power_kW`).
 fn check_pairs(scenario: &Scenario, r: &Rollout, label: &str) {
     let n = r.joints;
-    let (mut length, mut dlength) = (vec![0.0; n], vec![0.0; n]);
+    let mut length = vec![0.0; n];
     let power_channel = r.extra_names.iter().position(|c| c == "actuator_power_kW");
     for k in 0..r.len() {
-        assert!(scenario.linkage.actuator_geometry(r.q_at(k), &mut length, &mut dlength));
-        let mut pair_power = 0.0;
+        let powers = actuator_powers(scenario, r, k, &mut length);
         for j in 0..n {
             let x = r.displacement[k * n + j];
             assert!((x - length[j]).abs() <= 1e-9 * length[j].abs().max(1.0), "{label}: sample {k} joint {j}: {x}");
-            pair_power += r.force[k * n + j] * dlength[j] * r.qd[k * n + j];
         }
+        let pair_power: f64 = powers.iter().sum();
         if let (Some(c), true) = (power_channel, k > 0) {
             let reported = 1e3 * r.extras[k * r.extra_names.len() + c];
             assert!(
@@ -63,6 +62,15 @@ fn check_pairs(scenario: &Scenario, r: &Rollout, label: &str) {
             );
         }
     }
+}
+
+/// Each actuator's power at sample `k` of `r`, F·(∂C/∂θ)·q̇ (W), with the actuator map's
+/// displacements at that sample's joint positions left in `length`.
+fn actuator_powers(scenario: &Scenario, r: &Rollout, k: usize, length: &mut [f64]) -> Vec<f64> {
+    let n = r.joints;
+    let mut dlength = vec![0.0; n];
+    assert!(scenario.linkage.actuator_geometry(r.q_at(k), length, &mut dlength));
+    (0..n).map(|j| r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).collect()
 }
 
 /// Positive actuator work ≤ the engine's energy, as the two energy terms compute them.
@@ -163,16 +171,14 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
         }
         let learned = load(&label, &[super::hydraulics::LEARNED]);
         let mut evaluator = learned.evaluator().unwrap();
-        let n = learned.joints().len();
-        let (mut length, mut dlength) = (vec![0.0; n], vec![0.0; n]);
+        let mut length = vec![0.0; learned.joints().len()];
         let mut rollouts = vec![evaluator.rollout(None).unwrap().clone()];
         for v in vectors(&learned) {
             rollouts.push(evaluator.rollout(Some(&v)).unwrap().clone());
         }
         for r in &rollouts {
             for k in 0..r.len() {
-                assert!(learned.linkage.actuator_geometry(r.q_at(k), &mut length, &mut dlength));
-                let delivered: f64 = (0..n).map(|j| (r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).max(0.0)).sum();
+                let delivered: f64 = actuator_powers(&learned, r, k, &mut length).iter().map(|p| p.max(0.0)).sum();
                 assert!(
                     delivered <= pumps,
                     "{label}: at {:.2} s the learned actuators deliver {:.1} kW, the pumps have {:.1} kW",
