@@ -49,9 +49,8 @@ fn check_pairs(scenario: &Scenario, r: &Rollout, label: &str) {
     let power_channel = r.extra_names.iter().position(|c| c == "actuator_power_kW");
     for k in 0..r.len() {
         let powers = actuator_powers(scenario, r, k, &mut length);
-        for j in 0..n {
-            let x = r.displacement[k * n + j];
-            assert!((x - length[j]).abs() <= 1e-9 * length[j].abs().max(1.0), "{label}: sample {k} joint {j}: {x}");
+        for (j, (x, l)) in r.displacement[k * n..(k + 1) * n].iter().zip(&length).enumerate() {
+            assert!((x - l).abs() <= 1e-9 * l.abs().max(1.0), "{label}: sample {k} joint {j}: {x}");
         }
         let pair_power: f64 = powers.iter().sum();
         if let (Some(c), true) = (power_channel, k > 0) {
