@@ -222,8 +222,12 @@ impl LinkageModel for Excavator {
         self.actuator_loads_accelerating(state, &[0.0; 4], &dl, out)
     }
 
-    /// One inverse-dynamics pass: τ = M(q)·q̈ + V(q, q̇) + G(q).
+    /// One inverse-dynamics pass: τ = M(q)·q̈ + V(q, q̇) + G(q). Refuses (`false`, `out`
+    /// untouched) any slice that does not hold the four joints.
     fn actuator_loads_accelerating(&self, state: &MachineState, qdd: &[f64], dlength: &[f64], out: &mut [f64]) -> bool {
+        if [state.q.len(), state.qd.len(), qdd.len(), dlength.len(), out.len()].iter().any(|&n| n != 4) {
+            return false;
+        }
         let tau = self.arm.inverse_dynamics(&state.q, &state.qd, qdd, 1.0);
         for j in 0..4 {
             out[j] = tau[j] / dlength[j];

@@ -172,6 +172,12 @@ proptest! {
         prop_assert!(e.actuator_loads_accelerating(&state, &[0.0; 4], &dl, &mut still));
         // The same pass: bit for bit.
         prop_assert_eq!(held.map(f64::to_bits), still.map(f64::to_bits));
+        // Slices that do not hold the four joints are refused, and `out` is left alone.
+        let mut five = [7.0; 5];
+        prop_assert!(!e.actuator_loads_accelerating(&state, &qdd, &dl, &mut five), "an `out` of five");
+        prop_assert_eq!(five, [7.0; 5]);
+        prop_assert!(!e.actuator_loads_accelerating(&state, &qdd[..3], &dl, &mut loads), "three accelerations");
+        prop_assert!(!e.actuator_loads_accelerating(&state, &qdd, &dl[..3], &mut loads), "three actuator rates");
     }
 
     #[test]
