@@ -416,3 +416,54 @@ fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_tea
         100.0 * teacher
     );
 }
+
+#[test]
+fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_through_the_dynamic_mode() {
+    // The chapter's elementary motions of one lever: through the learned model that joint moves
+    // the way its lever says, within 15 % (and a degree) of the dynamic mode's travel, and the
+    // others hold.
+    use hexopt::commands::{CompareCommand, compare};
+    let elementary = [
+        ("swing", 0),
+        ("swing_half_lever", 0),
+        ("boom_up", 1),
+        ("boom_down", 1),
+        ("stick_out", 2),
+        ("stick_out_half_lever", 2),
+        ("stick_in", 2),
+        ("bucket_dump", 3),
+    ];
+    let joints = ["swing", "boom", "stick", "bucket"];
+    for (name, moved) in elementary {
+        let out = temp_dir(&format!("elementary-{name}"));
+        compare(&CompareCommand {
+            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+            commands: scenarios_dir().join(format!("commands/elementary/{name}.csv")),
+            model: Some(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()),
+            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+            out: Some(out.clone()),
+            overrides: Vec::new(),
+            threads: 2,
+        })
+        .unwrap();
+        let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let row = |line: &str| -> Vec<f64> { line.split(',').map(|v| v.parse().unwrap()).collect() };
+        let (first, last) = (row(csv.lines().nth(1).unwrap()), row(csv.lines().last().unwrap()));
+        let travel = |column: String| {
+            let c = header.iter().position(|h| *h == column).unwrap();
+            last[c] - first[c]
+        };
+        let reference = travel(format!("{}_reference", joints[moved]));
+        let learned = travel(format!("{}_model", joints[moved]));
+        assert!(
+            learned * reference > 0.0 && (learned - reference).abs() <= 0.15 * reference.abs() + 1.0,
+            "{name}: the {} moved {learned:.1}° through the learned model, {reference:.1}° through the dynamic mode",
+            joints[moved]
+        );
+        for (j, joint) in joints.iter().enumerate().filter(|(j, _)| *j != moved) {
+            let held = travel(format!("{joint}_model"));
+            assert!(held.abs() < 0.5, "{name}: the {joint} (joint {j}) moved {held:.2}° with its lever closed");
+        }
+    }
+}
