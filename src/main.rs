@@ -162,17 +162,19 @@ enum Command {
         /// The spool sequence: a CSV with `t` (s) and `<joint>_spool` (mm) columns.
         #[arg(long, value_name = "FILE.csv")]
         commands: PathBuf,
-        /// The model's [machine.actuator] table as inline TOML [default: the scenario's].
+        /// The model's [machine.actuator] table as inline TOML [default: the scenario's]. Give it
+        /// again for more models, each measured against one replay of the reference and written
+        /// into its own folder under --out (model_1, model_2, ...).
         #[arg(long)]
-        model: Option<String>,
+        model: Vec<String>,
         /// The reference's [machine.actuator] table as inline TOML.
         #[arg(long, default_value = r#"{ type = "hydraulic", mode = "dynamic" }"#)]
         reference: String,
         /// Output directory [default: results/<scenario name>/compare].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Threads: with two, the model's and the reference's replays run side by side (the same
-        /// result with any number).
+        /// Threads: with two or more, the models' and the reference's replays run side by side
+        /// (the same result with any number).
         #[arg(long, default_value_t = 1)]
         threads: usize,
     },
@@ -385,21 +387,28 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let command = commands::CompareCommand {
                 scenario,
                 commands: file,
-                model,
+                models: model,
                 reference,
                 out,
                 overrides: overrides.to_vec(),
                 threads,
             };
-            let c = commands::compare(&command).map_err(text)?;
-            println!(
-                "tip error: mean {:.3} m ({:.1}% of the mean distance from the boom foot), worst {:.3} m (at worst {:.1}% of that sample's distance); in {}",
-                c.mean_error,
-                100.0 * c.mean_relative,
-                c.worst_error,
-                100.0 * c.worst_relative,
-                c.dir.display()
-            );
+            let comparisons = commands::compare(&command).map_err(text)?;
+            let several = comparisons.len() > 1;
+            for (c, model) in comparisons.iter().zip(command.models.iter().map(Some).chain(std::iter::repeat(None))) {
+                let label = match model {
+                    Some(m) if several => format!("{m}: "),
+                    _ => String::new(),
+                };
+                println!(
+                    "{label}tip error: mean {:.3} m ({:.1}% of the mean distance from the boom foot), worst {:.3} m (at worst {:.1}% of that sample's distance); in {}",
+                    c.mean_error,
+                    100.0 * c.mean_relative,
+                    c.worst_error,
+                    100.0 * c.worst_relative,
+                    c.dir.display()
+                );
+            }
         }
         Command::Bound { scenario, resolution } => {
             let scenario = load(&scenario)?;

@@ -16,24 +16,27 @@ use crate::plot::{plot_comparison, plot_joint_responses};
 /// Options of `hexopt compare`.
 #[derive(Debug, Clone)]
 pub struct CompareCommand {
-    /// The scenario (its machine; the actuator is replaced by `model` and `reference`).
+    /// The scenario (its machine; the actuator is replaced by each model and the reference).
     pub scenario: PathBuf,
     /// The spool sequence, as `hexopt simulate --commands` reads it.
     pub commands: PathBuf,
-    /// The model's `[machine.actuator]` table, inline TOML; the scenario's own when `None`.
-    pub model: Option<String>,
+    /// The models' `[machine.actuator]` tables, inline TOML; none: the scenario's own. Each is
+    /// measured against one replay of the reference.
+    pub models: Vec<String>,
     /// The reference's `[machine.actuator]` table, inline TOML.
     pub reference: String,
-    /// Output directory (default `results/<scenario name>/compare`).
+    /// Output directory (default `results/<scenario name>/compare`); with several models, each
+    /// model's files go into its own folder in it, `model_1`, `model_2`, … in the models' order.
     pub out: Option<PathBuf>,
     /// `--set` overrides of the scenario.
     pub overrides: Vec<Override>,
-    /// Threads: with two or more, the model's and the reference's replays run side by side (the
-    /// same result with any number).
+    /// Threads: with two or more, the replays run side by side (the same result with any
+    /// number).
     pub threads: usize,
 }
 
-/// What `hexopt compare` measured: the tip error against the tip's distance from the boom foot.
+/// What `hexopt compare` measured for one model: the tip error against the tip's distance from
+/// the boom foot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
     /// Mean tip error, m.
@@ -48,9 +51,10 @@ pub struct Comparison {
     pub dir: PathBuf,
 }
 
-/// Replays `command.commands` through both models and writes `comparison.csv`,
-/// `joint_responses.svg`, `joint_tip_errors.svg` and `tip_error.svg`.
-pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
+/// Replays `command.commands` through the reference once and through each model, and writes for
+/// each model `comparison.csv`, `joint_responses.svg`, `joint_tip_errors.svg` and
+/// `tip_error.svg`. Returns one comparison a model, in their order.
+pub fn compare(command: &CompareCommand) -> Result<Vec<Comparison>, HexoptError> {
     let duration = last_time(&command.commands)?;
     let replay = |actuator: Option<&str>| -> Result<(Scenario, Rollout), HexoptError> {
         let mut overrides = command.overrides.clone();
@@ -68,15 +72,43 @@ pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
             .clone();
         Ok((scenario, rollout))
     };
-    let (model, reference) = if command.threads > 1 {
-        thread_pool(2)?
-            .install(|| rayon::join(|| replay(command.model.as_deref()), || replay(Some(&command.reference))))
+    // The reference first, then the models (the scenario's own when none is given): each replay
+    // is its own, so running them side by side changes nothing.
+    let mut actuators: Vec<Option<&str>> = vec![Some(&command.reference)];
+    if command.models.is_empty() {
+        actuators.push(None);
     } else {
-        (replay(command.model.as_deref()), replay(Some(&command.reference)))
+        actuators.extend(command.models.iter().map(|m| Some(m.as_str())));
+    }
+    let replays: Vec<Result<(Scenario, Rollout), HexoptError>> = if command.threads > 1 {
+        use rayon::prelude::*;
+        thread_pool(command.threads.min(actuators.len()))?
+            .install(|| actuators.par_iter().map(|a| replay(*a)).collect())
+    } else {
+        actuators.iter().map(|a| replay(*a)).collect()
     };
-    let ((scenario, model), (_, reference)) = (model?, reference?);
-    let default = Path::new("results").join(scenario.name()).join("compare");
-    let dir = super::output_dir(Some(command.out.as_deref().unwrap_or(&default)), &scenario)?;
+    let mut replays = replays.into_iter();
+    let (_, reference) = replays.next().expect("the reference's replay")?;
+    let models: Vec<(Scenario, Rollout)> = replays.collect::<Result<_, _>>()?;
+    let several = models.len() > 1;
+    let mut comparisons = Vec::with_capacity(models.len());
+    for (k, (scenario, model)) in models.iter().enumerate() {
+        let default = Path::new("results").join(scenario.name()).join("compare");
+        let base = command.out.clone().unwrap_or(default);
+        let dir = if several { base.join(format!("model_{}", k + 1)) } else { base };
+        let dir = super::output_dir(Some(&dir), scenario)?;
+        comparisons.push(write_comparison(&dir, scenario, model, &reference)?);
+    }
+    Ok(comparisons)
+}
+
+/// Writes one model's comparison with the reference into `dir` and measures it.
+fn write_comparison(
+    dir: &Path,
+    scenario: &Scenario,
+    model: &Rollout,
+    reference: &Rollout,
+) -> Result<Comparison, HexoptError> {
     let joints = scenario.joints();
     let samples = model.len().min(reference.len());
     let mut points = Vec::new();
@@ -111,8 +143,8 @@ pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
         reach.push(distance);
     }
     write_text(&dir.join("comparison.csv"), &csv)?;
-    plot_comparison(&dir, &reference.t[..samples], &contributions, &total, &reach)?;
-    plot_joint_responses(&dir, joints, &reference, &model, samples)?;
+    plot_comparison(dir, &reference.t[..samples], &contributions, &total, &reach)?;
+    plot_joint_responses(dir, joints, reference, model, samples)?;
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     let worst_relative = total.iter().zip(&reach).map(|(e, r)| e / r.max(1e-9)).fold(0.0, f64::max);
     Ok(Comparison {
@@ -120,7 +152,7 @@ pub fn compare(command: &CompareCommand) -> Result<Comparison, HexoptError> {
         worst_error: total.iter().copied().fold(0.0, f64::max),
         mean_relative: mean(&total) / mean(&reach).max(1e-9),
         worst_relative,
-        dir,
+        dir: dir.to_path_buf(),
     })
 }
 

@@ -154,29 +154,44 @@ fn motions_optimized_through_the_learned_model_are_still_better_replayed_through
 
 #[test]
 fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_error() {
-    use hexopt::commands::{CompareCommand, compare};
+    use hexopt::commands::{CompareCommand, Comparison, compare};
     let out = temp_dir("compare");
     let command = |model: &str| CompareCommand {
         scenario: scenarios_dir().join("excavator_swing_dump.toml"),
         commands: scenarios_dir().join("commands/loading_cycles.csv"),
-        model: Some(model.to_string()),
+        models: vec![model.to_string()],
         reference: r#"{ type = "hydraulic" }"#.to_string(),
         out: Some(out.clone()),
         overrides: Vec::new(),
         threads: 1,
     };
+    let learned_model = r#"{ type = "lwr", tables = "tables/excavator_25t" }"#;
     // A model against itself: no error anywhere.
-    let same = compare(&command(r#"{ type = "hydraulic" }"#)).unwrap();
+    let same = compare(&command(r#"{ type = "hydraulic" }"#)).unwrap().remove(0);
     assert!(same.worst_error == 0.0 && same.mean_relative == 0.0, "{same:?}");
     // The learned model: the error is measured, against a reach of metres.
-    let learned = compare(&command(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#)).unwrap();
+    let learned = compare(&command(learned_model)).unwrap().remove(0);
     assert!(learned.mean_error > 0.0 && learned.mean_error.is_finite() && learned.worst_error >= learned.mean_error);
     let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
     // The two replays side by side: the same figures and the same file.
-    let learned_command = command(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#);
-    let side_by_side = compare(&CompareCommand { threads: 2, ..learned_command }).unwrap();
+    let side_by_side = compare(&CompareCommand { threads: 2, ..command(learned_model) }).unwrap().remove(0);
     assert_eq!(side_by_side, learned);
     assert_eq!(std::fs::read_to_string(out.join("comparison.csv")).unwrap(), csv);
+    // Both models against one replay of the reference, on three threads: the same figures and
+    // files, each model in its own folder.
+    let both = CompareCommand {
+        models: vec![r#"{ type = "hydraulic" }"#.to_string(), learned_model.to_string()],
+        threads: 3,
+        ..command(learned_model)
+    };
+    let together = compare(&both).unwrap();
+    assert_eq!(together.len(), 2);
+    for (k, (alone, with_other)) in [&same, &learned].into_iter().zip(&together).enumerate() {
+        let folder = out.join(format!("model_{}", k + 1));
+        assert_eq!(with_other.dir, folder);
+        assert_eq!(Comparison { dir: alone.dir.clone(), ..with_other.clone() }, *alone);
+    }
+    assert_eq!(std::fs::read_to_string(out.join("model_2").join("comparison.csv")).unwrap(), csv);
     let header = csv.lines().next().unwrap();
     assert!(header.starts_with("t,swing_reference,swing_model,swing_tip_error") && header.ends_with("tip_error,reach"));
     // Three cycles of 11.5 s at 20 ms steps.
@@ -206,13 +221,14 @@ fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
     let replay = compare(&CompareCommand {
         scenario: scenarios_dir().join("excavator_swing_dump.toml"),
         commands: scenarios_dir().join("commands/loading_cycles.csv"),
-        model: Some(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()),
+        models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
         reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
         out: Some(out.clone()),
         overrides: Vec::new(),
         threads: 2,
     })
-    .unwrap();
+    .unwrap()
+    .remove(0);
     assert!(replay.mean_relative < 0.085, "mean tip error {:.1} % of the reach", 100.0 * replay.mean_relative);
     let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
@@ -384,25 +400,25 @@ fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_tea
     // steady-state teacher's, and under 6 %.
     use hexopt::commands::{CompareCommand, compare, varied_loading_cycles};
     let dir = temp_dir("varied-cycles");
-    let replay = |commands: &std::path::Path, model: &str| {
-        compare(&CompareCommand {
+    let (mut learned, mut teacher) = (Vec::new(), Vec::new());
+    for seed in 101..121 {
+        let commands = dir.join(format!("cycles_{seed}.csv"));
+        std::fs::write(&commands, varied_loading_cycles(seed)).unwrap();
+        let both = compare(&CompareCommand {
             scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: commands.to_path_buf(),
-            model: Some(model.to_string()),
+            commands,
+            models: vec![
+                r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string(),
+                r#"{ type = "hydraulic" }"#.to_string(),
+            ],
             reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
             out: Some(dir.join("compare")),
             overrides: Vec::new(),
             threads: 2,
         })
-        .unwrap()
-        .mean_relative
-    };
-    let (mut learned, mut teacher) = (Vec::new(), Vec::new());
-    for seed in 101..121 {
-        let commands = dir.join(format!("cycles_{seed}.csv"));
-        std::fs::write(&commands, varied_loading_cycles(seed)).unwrap();
-        learned.push(replay(&commands, r#"{ type = "lwr", tables = "tables/excavator_25t" }"#));
-        teacher.push(replay(&commands, r#"{ type = "hydraulic" }"#));
+        .unwrap();
+        learned.push(both[0].mean_relative);
+        teacher.push(both[1].mean_relative);
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -439,7 +455,7 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
         compare(&CompareCommand {
             scenario: scenarios_dir().join("excavator_swing_dump.toml"),
             commands: scenarios_dir().join(format!("commands/elementary/{name}.csv")),
-            model: Some(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()),
+            models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
             reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
             out: Some(out.clone()),
             overrides: Vec::new(),
