@@ -175,7 +175,7 @@ proptest! {
         // Slices that do not hold the four joints are refused, and `out` is left alone.
         let mut five = [7.0; 5];
         prop_assert!(!e.actuator_loads_accelerating(&state, &qdd, &dl, &mut five), "an `out` of five");
-        prop_assert_eq!(five, [7.0; 5]);
+        prop_assert_eq!(five.map(f64::to_bits), [7.0_f64; 5].map(f64::to_bits));
         prop_assert!(!e.actuator_loads_accelerating(&state, &qdd[..3], &dl, &mut loads), "three accelerations");
         prop_assert!(!e.actuator_loads_accelerating(&state, &qdd, &dl[..3], &mut loads), "three actuator rates");
     }
