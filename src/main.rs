@@ -394,12 +394,10 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 threads,
             };
             let comparisons = commands::compare(&command).map_err(text)?;
+            // With several models, each line names its model (one comparison a model, in order).
             let several = comparisons.len() > 1;
-            for (c, model) in comparisons.iter().zip(command.models.iter().map(Some).chain(std::iter::repeat(None))) {
-                let label = match model {
-                    Some(m) if several => format!("{m}: "),
-                    _ => String::new(),
-                };
+            for (k, c) in comparisons.iter().enumerate() {
+                let label = if several { format!("{}: ", command.models[k]) } else { String::new() };
                 println!(
                     "{label}tip error: mean {:.3} m ({:.1}% of the mean distance from the boom foot), worst {:.3} m (at worst {:.1}% of that sample's distance); in {}",
                     c.mean_error,

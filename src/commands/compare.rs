@@ -90,12 +90,12 @@ pub fn compare(command: &CompareCommand) -> Result<Vec<Comparison>, HexoptError>
     let mut replays = replays.into_iter();
     let (_, reference) = replays.next().expect("the reference's replay")?;
     let models: Vec<(Scenario, Rollout)> = replays.collect::<Result<_, _>>()?;
+    // Every model's scenario is the same file, so they share its name and the default folder.
+    let base = command.out.clone().unwrap_or_else(|| Path::new("results").join(models[0].0.name()).join("compare"));
     let several = models.len() > 1;
     let mut comparisons = Vec::with_capacity(models.len());
     for (k, (scenario, model)) in models.iter().enumerate() {
-        let default = Path::new("results").join(scenario.name()).join("compare");
-        let base = command.out.clone().unwrap_or(default);
-        let dir = if several { base.join(format!("model_{}", k + 1)) } else { base };
+        let dir = if several { base.join(format!("model_{}", k + 1)) } else { base.clone() };
         let dir = super::output_dir(Some(&dir), scenario)?;
         comparisons.push(write_comparison(&dir, scenario, model, &reference)?);
     }

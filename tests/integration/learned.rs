@@ -6,7 +6,7 @@ use hexopt::commands::{TrainCommand, train};
 use hexopt::core::scenario::Override;
 
 use super::hydraulics::LEARNED;
-use super::support::{scenarios_dir, temp_dir};
+use super::support::{csv_column, scenarios_dir, temp_dir};
 
 fn command(out: &std::path::Path) -> TrainCommand {
     TrainCommand {
@@ -231,9 +231,7 @@ fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
     .remove(0);
     assert!(replay.mean_relative < 0.085, "mean tip error {:.1} % of the reach", 100.0 * replay.mean_relative);
     let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let column = header.iter().position(|c| *c == "stick_tip_error").unwrap();
-    let rows: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').nth(column).unwrap().parse().unwrap()).collect();
+    let rows = csv_column(&csv, "stick_tip_error");
     let stick = rows.iter().sum::<f64>() / rows.len() as f64;
     assert!(stick < 0.2, "the stick's mean share of the tip error: {stick:.3} m");
 }
@@ -463,12 +461,9 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
         })
         .unwrap();
         let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
-        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-        let row = |line: &str| -> Vec<f64> { line.split(',').map(|v| v.parse().unwrap()).collect() };
-        let (first, last) = (row(csv.lines().nth(1).unwrap()), row(csv.lines().last().unwrap()));
         let travel = |column: String| {
-            let c = header.iter().position(|h| *h == column).unwrap();
-            last[c] - first[c]
+            let values = csv_column(&csv, &column);
+            values[values.len() - 1] - values[0]
         };
         let reference = travel(format!("{}_reference", joints[moved]));
         let learned = travel(format!("{}_model", joints[moved]));

@@ -43,3 +43,11 @@ pub fn temp_dir(test: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
 }
+
+/// The values of column `name` of a CSV file's text (a header line, then numbers).
+pub fn csv_column(text: &str, name: &str) -> Vec<f64> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let column = header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column `{name}`"));
+    lines.map(|l| l.split(',').nth(column).expect("a value in every row").parse().expect("a number")).collect()
+}
