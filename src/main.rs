@@ -145,7 +145,7 @@ enum Command {
         /// Seed of the teacher's random poses [default: the scenario's].
         #[arg(long)]
         seed: Option<u64>,
-        /// Threads that fit the four tables side by side (the same tables with any number).
+        /// Threads that fit the tables side by side (the same tables with any number).
         #[arg(long, default_value_t = 1)]
         threads: usize,
         /// The hydraulic model's mode the teacher's motions run in: `steady_state` (fast, the

@@ -1,5 +1,5 @@
-//! `hexopt train`: fits the learned actuator model's four tables (the `lwr` plugin) to motions of
-//! the analytic hydraulic model, or to recorded logs, and writes them as table files.
+//! `hexopt train`: fits the learned actuator model's tables (the `lwr` plugin) to motions of the
+//! analytic hydraulic model, or to recorded logs, and writes them as table files.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +8,8 @@ use hexopt_core::run::thread_pool;
 use hexopt_core::scenario::Override;
 use hexopt_core::traits::LinkageModel;
 use hexopt_core::{HexoptError, Scenario, rng};
-use hexopt_plugins::actuators::lwr::{self, MotionPlan, Provenance, Sample, Table, TableKind, Trajectory};
+use hexopt_plugins::actuators::hydraulic::HydraulicConfig;
+use hexopt_plugins::actuators::lwr::{self, MotionPlan, Provenance, PumpControl, Sample, Table, TableKind, Trajectory};
 
 /// Options of `hexopt train`.
 #[derive(Debug, Clone)]
@@ -16,7 +17,7 @@ pub struct TrainCommand {
     /// The scenario whose machine is trained (its linkage; its actuator, when hydraulic, is the
     /// teacher).
     pub scenario: PathBuf,
-    /// The folder the four table files go to.
+    /// The folder the table files go to.
     pub out: PathBuf,
     /// Recorded logs to train from instead of the analytic model.
     pub logs: Vec<PathBuf>,
@@ -26,7 +27,7 @@ pub struct TrainCommand {
     pub seed: Option<u64>,
     /// `--set` overrides of the scenario.
     pub overrides: Vec<Override>,
-    /// Threads that fit the four tables side by side (the tables are the same with any number).
+    /// Threads that fit the tables side by side (the tables are the same with any number).
     pub threads: usize,
     /// The hydraulic model's mode the teacher runs in.
     pub teacher: TeacherMode,
@@ -54,7 +55,8 @@ impl TeacherMode {
     }
 }
 
-/// Trains the four tables and writes them into `command.out`; returns them.
+/// Trains the tables (the four, and from the analytic model the two pump pressures) and writes
+/// them into `command.out`; returns them.
 pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
     let base = crate::load_scenario_with(&command.scenario, &command.overrides)?;
     let seed = command.seed.unwrap_or(base.file.seed);
@@ -62,7 +64,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
     // bytes.
     let scenario_name = base.name().to_string();
     let (samples, provenance) = if command.logs.is_empty() {
-        let teacher = teacher_table(&base, command.teacher)?;
+        let (teacher, pump_control) = teacher_table(&base, command.teacher)?;
         let mut samples = [Vec::new(), Vec::new()];
         let mut generator = rng::seeded(seed);
         for &payload in &command.payloads {
@@ -92,6 +94,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             logs: Vec::new(),
             payloads: command.payloads.clone(),
             seed,
+            pump_control: Some(pump_control),
         };
         (samples, provenance)
     } else {
@@ -112,6 +115,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
                 .collect(),
             payloads: Vec::new(),
             seed,
+            pump_control: None,
         };
         (samples, provenance)
     };
@@ -122,9 +126,15 @@ fn parse(text: &str) -> Result<Override, HexoptError> {
     Override::parse(text).map_err(|e| HexoptError::Input(e.to_string()))
 }
 
+/// The engine power the teacher runs with, W: the most the hydraulic model allows, so that no
+/// motion of the training reaches it.
+const UNBOUNDED_ENGINE: f64 = 1e7;
+
 /// The teacher's `[machine.actuator]` table: the scenario's own hydraulic model in `mode`, or the
-/// default hydraulic model when the scenario has another.
-fn teacher_table(scenario: &Scenario, mode: TeacherMode) -> Result<String, HexoptError> {
+/// default hydraulic model when the scenario has another; with its engine's power unbounded, so
+/// that the tables map the circuits at the flow the pumps' displacement asks for. Also returns
+/// that model's own power control, which the learned model applies to the tables.
+fn teacher_table(scenario: &Scenario, mode: TeacherMode) -> Result<(String, PumpControl), HexoptError> {
     let fail = |message: String| HexoptError::Output { what: "the teacher's table".into(), message };
     let own = toml::Value::try_from(&scenario.file.machine.actuator).map_err(|e| fail(e.to_string()))?;
     let mut table = match own.get("type").and_then(toml::Value::as_str) {
@@ -132,7 +142,21 @@ fn teacher_table(scenario: &Scenario, mode: TeacherMode) -> Result<String, Hexop
         _ => toml::Table::from_iter([("type".to_string(), toml::Value::String("hydraulic".into()))]),
     };
     table.insert("mode".into(), toml::Value::String(mode.name().into()));
-    Ok(toml::Value::Table(table).to_string())
+    let mut settings = table.clone();
+    settings.remove("type");
+    let config: HydraulicConfig = toml::Value::Table(settings).try_into().map_err(|e| fail(e.to_string()))?;
+    let control = PumpControl {
+        hydraulic_power: config.power.efficiency * config.power.engine_power,
+        max_flow: config.power.max_flow,
+        idle_fraction: config.power.idle_fraction,
+        stroke: config.valve.stroke,
+        dead_band: config.valve.dead_band,
+    };
+    let mut power = config.power;
+    power.engine_power = UNBOUNDED_ENGINE;
+    let power = toml::Value::try_from(power).map_err(|e| fail(e.to_string()))?;
+    table.insert("power".into(), power);
+    Ok((toml::Value::Table(table).to_string(), control))
 }
 
 /// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
@@ -146,17 +170,17 @@ fn fit_and_write(
     use rayon::prelude::*;
     std::fs::create_dir_all(out).map_err(|e| HexoptError::io(out, e))?;
     let pool = thread_pool(threads)?;
+    // The pumps' pressure tables where the learned model applies the teacher's power control.
+    let pumps: &[TableKind] = if provenance.pump_control.is_some() { &TableKind::PUMPS } else { &[] };
+    let kinds: Vec<TableKind> = TableKind::ALL.iter().chain(pumps).copied().collect();
     let fitted: Vec<Result<Table, String>> = pool.install(|| {
-        TableKind::ALL
+        kinds
             .par_iter()
-            .map(|&kind| {
-                let own = &samples[usize::from(matches!(kind, TableKind::Stick | TableKind::Swing))];
-                lwr::fit_table(kind, own, provenance.clone())
-            })
+            .map(|&kind| lwr::fit_table(kind, &samples[usize::from(kind.is_swing_stick())], provenance.clone()))
             .collect()
     });
     let mut tables = Vec::new();
-    for (kind, table) in TableKind::ALL.into_iter().zip(fitted) {
+    for (kind, table) in kinds.into_iter().zip(fitted) {
         let table = table.map_err(HexoptError::Input)?;
         let text = table.to_json().map_err(|message| HexoptError::Output { what: kind.name().into(), message })?;
         write_text(&out.join(format!("{}.json", kind.name())), &text)?;

@@ -149,18 +149,17 @@ fn the_hydraulic_scenarios_do_no_more_work_than_the_engine_delivers_for_any_comm
 
 #[test]
 fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
-    // The learned tables know nothing of the engine, but they learned from a teacher whose two
-    // pumps share one engine: at no step may the learned actuators together deliver more
-    // mechanical power than that engine's pumps give the oil (each one's positive F·ẋ: an
-    // open-centre machine does not return a lowered load's power to the others).
+    // The learned tables map the circuits at the pumps' demanded flow, and the learned model cuts
+    // that flow to the engine's power as the teacher's pumps do: at no step may the learned
+    // actuators together deliver more mechanical power than that engine's pumps give the oil (each
+    // one's positive F·ẋ: an open-centre machine does not return a lowered load's power to the
+    // others).
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let tables = scenarios_dir().join("tables/excavator_25t");
     let table = Table::read(&tables.join("swing.json"), TableKind::Swing).unwrap();
-    // The teacher's resolved `[machine.actuator]` table, as an inline table.
-    let teacher: toml::Table = format!("teacher = {}", table.trained_from.teacher).parse().unwrap();
-    let power = &teacher["teacher"]["power"];
-    // What the engine's pumps can give the oil, W: the engine's power times their efficiency.
-    let pumps = power["engine_power"].as_float().unwrap() * power["efficiency"].as_float().unwrap();
+    // What the engine's pumps can give the oil, W: the engine's power times their efficiency, as
+    // the tables record the teacher's power control.
+    let pumps = table.trained_from.pump_control.unwrap().hydraulic_power;
     let mut most: f64 = 0.0;
     let mut checked = 0;
     for path in shipped_scenarios() {

@@ -52,7 +52,7 @@ fn the_shipped_tables_are_the_bytes_training_writes_for_their_scenario_and_seed(
 fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     let dir = temp_dir("bad-tables");
     let shipped = scenarios_dir().join("tables/excavator_25t");
-    for name in ["boom", "bucket", "stick", "swing"] {
+    for name in ["boom", "bucket", "stick", "swing", "pump1", "pump2"] {
         std::fs::copy(shipped.join(format!("{name}.json")), dir.join(format!("{name}.json"))).unwrap();
     }
     let scenario = scenarios_dir().join("coupling_swing_stick.toml");
@@ -63,7 +63,7 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
     let swing = dir.join("swing.json");
     let text = std::fs::read_to_string(&swing).unwrap();
-    std::fs::write(&swing, text.replacen("\"version\":2", "\"version\":99", 1)).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":3", "\"version\":99", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
     std::fs::copy(shipped.join("boom.json"), &swing).unwrap();
@@ -71,6 +71,17 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     assert!(e.contains("holds table `boom`") && e.contains("expected `swing`"), "{e}");
     let e = with_tables(&dir.join("missing")).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("boom.json"), "{e}");
+    // The pumps' pressure tables belong with the others: one trained from other motions (here
+    // another seed's, by its provenance) is refused, and so is a folder without them.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let pump2 = dir.join("pump2.json");
+    let text = std::fs::read_to_string(&pump2).unwrap();
+    std::fs::write(&pump2, text.replacen("\"seed\":1", "\"seed\":2", 1)).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("pump2.json") && e.contains("trained from other motions"), "{e}");
+    std::fs::remove_file(&pump2).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("machine.actuator.tables") && e.contains("pump2.json"), "{e}");
 }
 
 #[test]

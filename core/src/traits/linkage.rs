@@ -120,20 +120,20 @@ pub trait LinkageModel: Send + Sync {
         None
     }
 
-    /// Every joint's inertia with the others held, the diagonal M(q)ⱼⱼ of the mass matrix (kg·m²
-    /// for a revolute joint, kg for a prismatic one), into `out` (one entry per joint); `false` for
-    /// a kinematics-only linkage or an `out` of another length, and then `out` is untouched. The
-    /// default takes the diagonal from `dynamics`; a linkage with a closed form overrides it.
-    fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
-        if out.len() != self.joints().len() {
+    /// The mass matrix M(q) into `out`, row by row (n × n entries for n joints); `false` for a
+    /// kinematics-only linkage or an `out` of another length, and then `out` is untouched. The
+    /// default takes it from `dynamics`; a linkage with a closed form overrides it.
+    fn mass_matrix(&self, q: &[f64], out: &mut [f64]) -> bool {
+        let n = self.joints().len();
+        if out.len() != n * n {
             return false;
         }
         let zero = vec![0.0; q.len()];
         let Some(d) = self.dynamics(q, &zero) else {
             return false;
         };
-        for (j, o) in out.iter_mut().enumerate() {
-            *o = d.mass[(j, j)];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = d.mass[(i / n, i % n)];
         }
         true
     }

@@ -3,6 +3,9 @@
 //! scheme. Each step takes the actuator loads from the linkage (Step #1), looks up the cylinders'
 //! steady velocities and the swing motor's torque (Step #2), and integrates them (Step #3). The
 //! tables are files that `hexopt train` writes; a scenario names their folder relative to itself.
+//! Tables trained from the analytic model map its circuits at the pumps' demanded flow; two more
+//! tables give the pumps' pressures, from which the model cuts both pumps' flow to the engine's
+//! power as the teacher's total-horsepower control does.
 
 mod grid;
 mod regression;
@@ -21,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 pub use grid::{Axis, CornerPlan, Grid, Warp};
 pub use regression::{Parameters, Regression};
-pub use table::{Channel, FORMAT, Features, Provenance, Samples, Table, TableKind, VERSION};
+pub use table::{Channel, FORMAT, Features, Provenance, PumpControl, Samples, Table, TableKind, VERSION};
 pub use training::{MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples};
 
 /// How a table is read at run time.
@@ -39,8 +42,9 @@ pub enum Lookup {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LwrConfig {
-    /// The folder of the four table files (`boom.json`, `bucket.json`, `stick.json`,
-    /// `swing.json`), relative to the scenario file.
+    /// The folder of the table files (`boom.json`, `bucket.json`, `stick.json`, `swing.json`,
+    /// and for tables trained from the analytic model `pump1.json` and `pump2.json`), relative
+    /// to the scenario file.
     pub tables: PathBuf,
     /// Grid interpolation or the regression itself.
     #[serde(default = "default_lookup")]
@@ -53,9 +57,9 @@ fn default_lookup() -> Lookup {
 
 hexopt_core::plugin! {
     name: "lwr",
-    summary: "Actuators learned by locally weighted regression: the proposal's four tables, stepped in its serial scheme",
+    summary: "Actuators learned by locally weighted regression: the proposal's four tables and two pump pressures",
     example: r#"type = "lwr"
-tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json (from `hexopt train`), relative to the scenario
+tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json, pump1.json, pump2.json (from `hexopt train`), relative to the scenario
 lookup = "grid"                   # "grid" (interpolated, fast) or "regression" (the local fit at every step)
 "#,
     impl ActuatorConfig for LwrConfig {
@@ -66,9 +70,11 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
             let mut speed_limit = [0.0; 4];
             let mut response_time = [0.0; 4];
             let mut closed_band = [0.0; 4];
+            let mut trained_from = None;
             for kind in TableKind::ALL {
                 let path = folder.join(format!("{}.json", kind.name()));
                 let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
+                trained_from.get_or_insert_with(|| table.trained_from.clone());
                 speed_limit[kind.joint()] = table.joint_speed_limit;
                 response_time[kind.joint()] = table.response_time;
                 closed_band[kind.joint()] = table.closed_band(kind);
@@ -91,8 +97,13 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 TableLookup::Grid(g, _) => g.axes[3].start.abs().max(g.axes[3].node(g.axes[3].nodes - 1).abs()),
                 TableLookup::Regression(r, _) => r.inputs().fold(0.0_f64, |m, x| m.max(x[3].abs())),
             };
+            let pumps = match trained_from.as_ref().map(|p| (p, p.pump_control)) {
+                Some((trained_from, Some(control))) => Some(PumpCut::read(&folder, control, trained_from)?),
+                _ => None,
+            };
             Ok(Box::new(Lwr {
                 lookups,
+                pumps,
                 joints: ctx.linkage.joints().to_vec(),
                 swing_velocity_limit: 1.5 * swing_velocity_limit,
                 speed_limit,
@@ -102,11 +113,52 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 dlength: [0.0; 4],
                 at: None,
                 lag: None,
-                inertias: None,
+                mass: None,
                 taking_up: [0.0; 4],
                 acceleration: [0.0; 4],
             }))
         }
+    }
+}
+
+/// The pumps' total-horsepower control over tables trained at the pumps' demanded flow.
+struct PumpCut {
+    /// Pump 1's and pump 2's pressure tables.
+    pressure: [TableLookup; 2],
+    /// The teacher's power control.
+    control: PumpControl,
+}
+
+impl PumpCut {
+    /// The pump tables in `folder`, which must have been trained with the others (`trained_from`).
+    fn read(folder: &std::path::Path, control: PumpControl, trained_from: &Provenance) -> Result<PumpCut, BuildError> {
+        let read = |kind: TableKind| -> Result<TableLookup, BuildError> {
+            let path = folder.join(format!("{}.json", kind.name()));
+            let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
+            if &table.trained_from != trained_from {
+                return Err(BuildError::new(
+                    "tables",
+                    format!(
+                        "{}: trained from other motions than boom.json (its `trained_from` differs): retrain the folder \
+                         with `hexopt train`",
+                        path.display()
+                    ),
+                ));
+            }
+            let plan = Box::new(table.grid.plan(0));
+            Ok(TableLookup::Grid(table.grid, plan))
+        };
+        Ok(PumpCut { pressure: [read(TableKind::Pump1)?, read(TableKind::Pump2)?], control })
+    }
+
+    /// The share of its demanded flow each pump delivers at `features`.
+    fn flow_shares(&self, features: &Features) -> [f64; 2] {
+        let mut x = [0.0; 4];
+        let pressure: [f64; 2] = std::array::from_fn(|k| {
+            TableKind::PUMPS[k].inputs_of(features, &mut x);
+            self.pressure[k].value(&x).0
+        });
+        self.control.flow_shares(&features.spool, pressure)
     }
 }
 
@@ -139,6 +191,8 @@ impl TableLookup {
 pub struct Lwr {
     /// The tables, by the joint each moves.
     lookups: Vec<TableLookup>,
+    /// The pumps' power control, for tables trained at the pumps' demanded flow.
+    pumps: Option<PumpCut>,
     joints: Vec<Joint>,
     /// Beyond this swing speed the tables know nothing: 1.5 times the fastest in training, rad/s.
     swing_velocity_limit: f64,
@@ -156,11 +210,11 @@ pub struct Lwr {
     /// The share of the way to its steady velocity each cylinder covers in a step, and the step
     /// it is for (the step is the scenario's, so the exponentials are taken once).
     lag: Option<(f64, [f64; 4])>,
-    /// Each joint's inertia with the others held (the mass matrix's diagonal) and the boom,
+    /// The mass matrix (its diagonal each joint's inertia with the others held) and the boom,
     /// stick and bucket angles it was computed at: it does not depend on the swing angle and
     /// changes by a fraction of a percent over 0.01 rad of the others, so it is recomputed only
     /// when one of them has moved that far.
-    inertias: Option<([f64; 4], [f64; 3])>,
+    mass: Option<([[f64; 4]; 4], [f64; 3])>,
     /// Each cylinder's spool as the joint sharing its pump sees it: the command followed with
     /// the cylinder's response time, since a cylinder still taking up its flow draws less of the
     /// pump's than its spool's steady share, m.
@@ -184,39 +238,43 @@ impl Lwr {
         }
     }
 
-    /// Each joint's inertia at `q`, within 0.01 rad of the arm's angles.
-    fn inertias(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> Option<[f64; 4]> {
+    /// The mass matrix at `q`, within 0.01 rad of the arm's angles.
+    fn mass(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> Option<[[f64; 4]; 4]> {
         let arm = [q[1], q[2], q[3]];
-        if let Some((inertias, at)) = self.inertias {
+        if let Some((mass, at)) = self.mass {
             if arm.iter().zip(&at).all(|(a, b)| (a - b).abs() < 0.01) {
-                return Some(inertias);
+                return Some(mass);
             }
         }
-        let mut inertias = [0.0; 4];
-        if !linkage.joint_inertias(q, &mut inertias) {
+        let mut flat = [0.0; 16];
+        if !linkage.mass_matrix(q, &mut flat) {
             return None;
         }
-        self.inertias = Some((inertias, arm));
-        Some(inertias)
+        let mass = std::array::from_fn(|j| std::array::from_fn(|k| flat[4 * j + k]));
+        self.mass = Some((mass, arm));
+        Some(mass)
     }
 
     /// Step #1: each actuator's load (cylinder force, N; the swing motor's torque in motor terms)
     /// at `state`: what holds the linkage there, V(q, q̇) + G(q), plus the reaction of the other
     /// links' accelerations over the last step, Σₖ≠ⱼ Mⱼₖ·q̈ₖ: a bucket snapped out to dump pulls
     /// on the stick that carries it. A joint's own inertia is not a load on its table (its lag
-    /// stands for it).
+    /// stands for it). Also the loads that hold the linkage without the reactions, into
+    /// `holding`: one inverse-dynamics pass, the reactions from the mass matrix `mass`.
     fn loads(
         &self,
         linkage: &dyn hexopt_core::traits::LinkageModel,
         state: &MachineState,
-        inertias: &[f64; 4],
+        mass: &[[f64; 4]; 4],
+        holding: &mut [f64; 4],
         out: &mut [f64; 4],
     ) -> bool {
-        if !linkage.actuator_loads_accelerating(state, &self.acceleration, &self.dlength, out) {
+        if !linkage.actuator_loads_accelerating(state, &[0.0; 4], &self.dlength, holding) {
             return false;
         }
         for j in 0..4 {
-            out[j] -= inertias[j] * self.acceleration[j] / self.dlength[j];
+            let reaction: f64 = (0..4).filter(|&k| k != j).map(|k| mass[j][k] * self.acceleration[k]).sum();
+            out[j] = holding[j] + reaction / self.dlength[j];
         }
         true
     }
@@ -257,7 +315,7 @@ impl ActuatorModel for Lwr {
     fn reset(&mut self, _state: &MachineState) {
         // A new rollout may start with another payload than the last one ended with (a loading
         // cycle ends empty at the dig and starts there full).
-        self.inertias = None;
+        self.mass = None;
         // The machine starts at rest, its spools closed.
         self.taking_up = [0.0; 4];
         self.acceleration = [0.0; 4];
@@ -265,22 +323,24 @@ impl ActuatorModel for Lwr {
 
     fn linkage_changed(&mut self) {
         // The inertias change with the payload.
-        self.inertias = None;
+        self.mass = None;
     }
 
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
         let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
-        let inertias = self
-            .inertias(input.linkage, &state.q)
+        let mass = self
+            .mass(input.linkage, &state.q)
             .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the joints' inertias".into()))?;
-        let inertia = inertias[0];
+        let inertia = mass[0][0];
         if !self.geometry(input.linkage, &state.q) {
             return Err(fail(state.t, "the linkage has no actuator map".into()));
         }
         // Step #1, the loads, through the actuator map this model keeps from its last step. The
         // model works them out itself (loads passed in hold no accelerations).
-        let mut loads = [0.0; 4];
-        if !self.loads(input.linkage, state, &inertias, &mut loads) {
+        // The holding loads are what the teacher's motions, made at held poses, saw where a table
+        // maps its pump's pressure.
+        let (mut loads, mut holding) = ([0.0; 4], [0.0; 4]);
+        if !self.loads(input.linkage, state, &mass, &mut holding, &mut loads) {
             return Err(fail(state.t, "the linkage gives no actuator loads".into()));
         }
         let before: [f64; 4] = std::array::from_fn(|j| state.qd[j]);
@@ -289,29 +349,40 @@ impl ActuatorModel for Lwr {
             force: std::array::from_fn(|j| loads[j]),
             swing_velocity: state.qd[0],
         };
+        let held = Features { force: holding, ..features };
         let share = self.lag_shares(input.dt);
         for ((taking_up, command), share) in self.taking_up.iter_mut().zip(input.commands).zip(share).skip(1) {
             *taking_up += share * (command - *taking_up);
         }
+        // Where the engine cuts the pumps' flow to a share of what their spools ask for, each
+        // function of a pump runs as at its demanded flow slowed by that share: the cylinders'
+        // velocities scale with it, and the swing turning at ω draws what it would at ω / share.
+        let flow_share = self.pumps.as_ref().map_or([1.0; 2], |p| p.flow_shares(&held));
+        let features = Features { swing_velocity: features.swing_velocity / flow_share[1], ..features };
+        let held = Features { swing_velocity: features.swing_velocity, ..held };
         let mut x = [0.0; 4];
         for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
             self.inputs_of(kind, &features, &mut x);
             let j = kind.joint();
-            let steady = if input.commands[j].abs() < self.closed_band[j] {
+            state.qd[j] = if input.commands[j].abs() < self.closed_band[j] {
+                // The closed spool traps the cylinder's oil, which stops it at once, as in the
+                // teacher (its lag is the time a cylinder takes to come to speed).
                 0.0
             } else {
-                let velocity = self.lookups[j].value(&x).0;
-                (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j])
+                let velocity = flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x).0;
+                let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
+                state.qd[j] + share[j] * (steady - state.qd[j])
             };
-            state.qd[j] += share[j] * (steady - state.qd[j]);
         }
         // The swing's torque falls steeply where its pump's flow runs out: the step is a
         // linearised backward Euler on the table's own slope there, so it settles on the speed
         // the flow allows instead of chattering about it.
-        self.inputs_of(TableKind::Swing, &features, &mut x);
+        // The swing's torque follows pump 2's pressure, which the stick's holding load sets (the
+        // stick's own table takes its load with the links' reactions, which move it).
+        self.inputs_of(TableKind::Swing, &held, &mut x);
         let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value(&x);
         let acceleration = (torque - self.dlength[0] * loads[0]) / inertia;
-        let slope = torque_slope / inertia;
+        let slope = torque_slope / flow_share[1] / inertia;
         let dt = input.dt;
         let speed = state.qd[0];
         let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };

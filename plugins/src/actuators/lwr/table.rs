@@ -1,4 +1,4 @@
-//! The four learned tables (proposal Sec 6.2.1) and their file format.
+//! The learned tables (proposal Sec 6.2.1, and the two pump pressures) and their file format.
 //!
 //! | table | inputs | output |
 //! | --- | --- | --- |
@@ -6,6 +6,8 @@
 //! | `bucket` | boom spool, bucket spool, boom force, bucket force | bucket cylinder velocity |
 //! | `stick` | swing spool, stick spool, stick force, swing velocity | stick cylinder velocity |
 //! | `swing` | swing spool, stick spool, stick force, swing velocity | swing motor torque |
+//! | `pump1` | as `boom` | pump 1's pressure |
+//! | `pump2` | as `swing` | pump 2's pressure |
 //!
 //! Spools are in joint terms (positive moves the joint positively), m; forces are the cylinders'
 //! loads, N. The swing motor's torque is taken at the swing joint, N·m. The proposal's stick and
@@ -14,6 +16,12 @@
 //! displacement times its speed, so the speed, not the inertia, sets both the stick's flow and the
 //! motor's torque; the model takes the swing's loads and inertia from the linkage at each step
 //! (`I·ω̇ = τ − load`), so that the table learns only what the hydraulics do.
+//!
+//! The two pressure tables are hexopt's, not the proposal's: the pumps share one engine, whose
+//! power cuts both pumps' flow when their pressures together ask for more (the total-horsepower
+//! control). The tables are trained with the engine's power unbounded, so that each maps its
+//! pump's circuit at the flow its displacement asks for; the learned model applies the cut itself
+//! from the two pressures and the teacher's power control (`PumpControl`).
 
 use std::path::Path;
 
@@ -25,8 +33,10 @@ use super::regression::{Parameters, Regression};
 /// The file format's name, first in every table file.
 pub const FORMAT: &str = "hexopt-lwr-table";
 /// The format version this build reads and writes (2: the stick and swing tables take the swing's
-/// velocity instead of its inertia, and the swing table maps the motor's torque).
-pub const VERSION: u32 = 2;
+/// velocity instead of its inertia, and the swing table maps the motor's torque; 3: the tables
+/// map the circuits at the pumps' demanded flow, with the two pump pressure tables and the
+/// teacher's power control beside them).
+pub const VERSION: u32 = 3;
 
 /// What a table predicts from, per time sample: spools and forces in joint order (swing, boom,
 /// stick, bucket).
@@ -40,7 +50,7 @@ pub struct Features {
     pub swing_velocity: f64,
 }
 
-/// The four tables, in file order.
+/// The tables, in file order: the four that move the joints, then the two pump pressures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TableKind {
     /// Boom cylinder velocity.
@@ -51,11 +61,17 @@ pub enum TableKind {
     Stick,
     /// Swing motor torque.
     Swing,
+    /// Pump 1's pressure (the boom and the bucket's pump).
+    Pump1,
+    /// Pump 2's pressure (the stick and the swing's pump).
+    Pump2,
 }
 
 impl TableKind {
-    /// All four.
+    /// The four that move the joints.
     pub const ALL: [TableKind; 4] = [TableKind::Boom, TableKind::Bucket, TableKind::Stick, TableKind::Swing];
+    /// The two pump pressures, pump 1's first.
+    pub const PUMPS: [TableKind; 2] = [TableKind::Pump1, TableKind::Pump2];
 
     /// The table's name and file stem.
     pub fn name(self) -> &'static str {
@@ -64,16 +80,18 @@ impl TableKind {
             TableKind::Bucket => "bucket",
             TableKind::Stick => "stick",
             TableKind::Swing => "swing",
+            TableKind::Pump1 => "pump1",
+            TableKind::Pump2 => "pump2",
         }
     }
 
     /// Its inputs: name and unit.
     pub fn inputs(self) -> &'static [(&'static str, &'static str)] {
         match self {
-            TableKind::Boom | TableKind::Bucket => {
+            TableKind::Boom | TableKind::Bucket | TableKind::Pump1 => {
                 &[("boom_spool", "m"), ("bucket_spool", "m"), ("boom_force", "N"), ("bucket_force", "N")]
             }
-            TableKind::Stick | TableKind::Swing => {
+            TableKind::Stick | TableKind::Swing | TableKind::Pump2 => {
                 &[("swing_spool", "m"), ("stick_spool", "m"), ("stick_force", "N"), ("swing_velocity", "rad/s")]
             }
         }
@@ -86,31 +104,46 @@ impl TableKind {
             TableKind::Bucket => ("bucket_cylinder_velocity", "m/s"),
             TableKind::Stick => ("stick_cylinder_velocity", "m/s"),
             TableKind::Swing => ("swing_motor_torque", "N m"),
+            TableKind::Pump1 => ("pump1_pressure", "Pa"),
+            TableKind::Pump2 => ("pump2_pressure", "Pa"),
         }
     }
 
-    /// The joint whose motion it predicts.
+    /// The joint whose motion it predicts (a pump's table: the joint of the table whose samples
+    /// it learns from, the boom's or the swing's).
     pub fn joint(self) -> usize {
         match self {
-            TableKind::Swing => 0,
-            TableKind::Boom => 1,
+            TableKind::Swing | TableKind::Pump2 => 0,
+            TableKind::Boom | TableKind::Pump1 => 1,
             TableKind::Stick => 2,
             TableKind::Bucket => 3,
         }
     }
 
+    /// Whether it is a pump's pressure table.
+    pub fn is_pump(self) -> bool {
+        matches!(self, TableKind::Pump1 | TableKind::Pump2)
+    }
+
+    /// Whether it learns from the swing–stick motions (else from the boom–bucket ones).
+    pub fn is_swing_stick(self) -> bool {
+        matches!(self, TableKind::Stick | TableKind::Swing | TableKind::Pump2)
+    }
+
     /// Its input vector for `f`, written into `x`.
     pub fn inputs_of(self, f: &Features, x: &mut [f64; 4]) {
         *x = match self {
-            TableKind::Boom | TableKind::Bucket => [f.spool[1], f.spool[3], f.force[1], f.force[3]],
-            TableKind::Stick | TableKind::Swing => [f.spool[0], f.spool[2], f.force[2], f.swing_velocity],
+            TableKind::Boom | TableKind::Bucket | TableKind::Pump1 => [f.spool[1], f.spool[3], f.force[1], f.force[3]],
+            TableKind::Stick | TableKind::Swing | TableKind::Pump2 => {
+                [f.spool[0], f.spool[2], f.force[2], f.swing_velocity]
+            }
         };
     }
 
     /// The input that is the joint's own spool.
     pub fn own_spool(self) -> usize {
         match self {
-            TableKind::Boom | TableKind::Swing => 0,
+            TableKind::Boom | TableKind::Swing | TableKind::Pump1 | TableKind::Pump2 => 0,
             TableKind::Bucket | TableKind::Stick => 1,
         }
     }
@@ -122,13 +155,13 @@ impl TableKind {
             TableKind::Boom => Some((1, 3)),
             TableKind::Bucket => Some((0, 1)),
             TableKind::Swing => Some((1, 2)),
-            TableKind::Stick => None,
+            TableKind::Stick | TableKind::Pump1 | TableKind::Pump2 => None,
         }
     }
 
     /// Whether input `input` is the swing's velocity.
     pub fn is_swing_velocity(self, input: usize) -> bool {
-        matches!(self, TableKind::Stick | TableKind::Swing) && input == 3
+        self.is_swing_stick() && input == 3
     }
 
     /// How the grid spaces input `input`: the swing velocity's nodes crowd towards 0, where a
@@ -176,6 +209,53 @@ pub struct Provenance {
     pub payloads: Vec<f64>,
     /// The seed of the training motions' poses.
     pub seed: u64,
+    /// The teacher's total-horsepower control, which the learned model applies to the tables
+    /// (trained at the pumps' demanded flow); `None` for tables from logs, which learned the
+    /// machine with its pumps' cut as the logs ran.
+    pub pump_control: Option<PumpControl>,
+}
+
+/// The pumps' total-horsepower control (the `hydraulic` model's power unit and valve): both
+/// pumps deliver the flow their spools ask for, cut to the same flow where their pressures
+/// together would draw more than the engine gives.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PumpControl {
+    /// The engine's power at the pumps' shafts times their efficiency, W.
+    pub hydraulic_power: f64,
+    /// Each pump's largest flow, m³/s.
+    pub max_flow: f64,
+    /// The flow with every spool in neutral, as a share of the largest.
+    pub idle_fraction: f64,
+    /// The spools' stroke each way, m.
+    pub stroke: f64,
+    /// The spools' dead band each way, m.
+    pub dead_band: f64,
+}
+
+impl PumpControl {
+    /// The share of its demanded flow each pump delivers (1 where the engine has the power)
+    /// with spools `spool` (joint order, joint terms, m) and pump pressures `pressure`, Pa. A
+    /// pump's displacement follows the widest opening of its spools (pump 1: boom and bucket;
+    /// pump 2: swing and stick).
+    pub fn flow_shares(&self, spool: &[f64; 4], pressure: [f64; 2]) -> [f64; 2] {
+        let opening = |s: f64| ((s.abs() - self.dead_band) / (self.stroke - self.dead_band)).clamp(0.0, 1.0);
+        let demanded = |a: f64, b: f64| {
+            self.max_flow * (self.idle_fraction + (1.0 - self.idle_fraction) * opening(a).max(opening(b)))
+        };
+        let cut = self.hydraulic_power / (pressure[0] + pressure[1]).max(1.0);
+        [demanded(spool[1], spool[3]), demanded(spool[0], spool[2])].map(|q| (cut / q).min(1.0))
+    }
+
+    /// Whether every value is one a machine can have.
+    fn is_valid(&self) -> bool {
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        positive(self.hydraulic_power)
+            && positive(self.max_flow)
+            && (0.0..=1.0).contains(&self.idle_fraction)
+            && positive(self.stroke)
+            && (0.0..self.stroke).contains(&self.dead_band)
+    }
 }
 
 /// The training samples, as stored.
@@ -194,7 +274,7 @@ pub struct Table {
     pub format: String,
     /// The format version.
     pub version: u32,
-    /// `boom`, `bucket`, `stick` or `swing`.
+    /// `boom`, `bucket`, `stick`, `swing`, `pump1` or `pump2`.
     pub table: String,
     /// The inputs, with their ranges in the training data.
     pub inputs: Vec<Channel>,
@@ -216,7 +296,7 @@ pub struct Table {
     /// The median time the teacher's cylinder took to reach 63 % of a new steady velocity from
     /// rest, s: the learned model's cylinders follow the table's steady velocity with this first-
     /// order lag, as the teacher's link inertia makes them (0 for the swing, whose table is its
-    /// torque, and for tables trained from logs).
+    /// torque, for the pumps' pressures, and for tables trained from logs).
     pub response_time: f64,
     /// What it was trained from.
     pub trained_from: Provenance,
@@ -239,9 +319,9 @@ impl Table {
     /// still (its output within 1 % of the output's RMS), m: the valve's dead band as the data
     /// show it, where the closed spool holds the cylinder. A local linear fit smooths the step at
     /// the band's edge into it, so the learned model holds the cylinder there itself. 0 for the
-    /// swing, whose motor brakes on its reliefs with the spool closed.
+    /// swing, whose motor brakes on its reliefs with the spool closed, and for the pumps.
     pub fn closed_band(&self, kind: TableKind) -> f64 {
-        if kind == TableKind::Swing {
+        if matches!(kind, TableKind::Swing | TableKind::Pump1 | TableKind::Pump2) {
             return 0.0;
         }
         let still = 0.01 * self.output_rms;
@@ -280,6 +360,7 @@ impl Table {
             || table.grid.values.len() != table.grid.axes.iter().map(|a| a.nodes).product::<usize>()
             || table.grid.axes.iter().any(|a| a.nodes < 2 || !(a.step.is_finite() && a.step > 0.0))
             || table.grid.values.iter().any(|v| !v.is_finite())
+            || table.trained_from.pump_control.is_some_and(|c| !c.is_valid())
             || !(table.joint_speed_limit.is_finite() && table.joint_speed_limit > 0.0)
             || !(table.response_time.is_finite() && (0.0..=10.0).contains(&table.response_time))
         {
@@ -302,5 +383,53 @@ impl Table {
         let mut text = serde_json::to_string(self).map_err(|e| format!("table `{}`: {e}", self.table))?;
         text.push('\n');
         Ok(text)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn control() -> PumpControl {
+        PumpControl {
+            hydraulic_power: 106_250.0,
+            max_flow: 3.575e-3,
+            idle_fraction: 0.15,
+            stroke: 0.011,
+            dead_band: 0.001,
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn the_pumps_cut_flow_never_draws_more_than_the_engine_gives_and_only_cuts_where_it_must(
+            spool in proptest::collection::vec(-0.011f64..0.011, 4),
+            p1 in 0.0f64..4e7,
+            p2 in 0.0f64..4e7,
+        ) {
+            let c = control();
+            let spool: [f64; 4] = std::array::from_fn(|j| spool[j]);
+            let shares = c.flow_shares(&spool, [p1, p2]);
+            let opening = |s: f64| ((s.abs() - c.dead_band) / (c.stroke - c.dead_band)).clamp(0.0, 1.0);
+            let demanded = [spool[1].abs().max(spool[3].abs()), spool[0].abs().max(spool[2].abs())]
+                .map(|s| c.max_flow * (c.idle_fraction + (1.0 - c.idle_fraction) * opening(s)));
+            for k in 0..2 {
+                prop_assert!(shares[k] > 0.0 && shares[k] <= 1.0, "share {}", shares[k]);
+                if (p1 + p2) * demanded[k] <= c.hydraulic_power {
+                    prop_assert!(shares[k] >= 1.0, "pump {} cut with power to spare", k + 1);
+                }
+            }
+            let drawn = p1 * shares[0] * demanded[0] + p2 * shares[1] * demanded[1];
+            prop_assert!(drawn <= c.hydraulic_power * (1.0 + 1e-12), "{} W drawn", drawn);
+        }
+    }
+
+    #[test]
+    fn a_power_control_no_machine_has_is_refused() {
+        assert!(control().is_valid());
+        assert!(!PumpControl { hydraulic_power: 0.0, ..control() }.is_valid());
+        assert!(!PumpControl { dead_band: 0.011, ..control() }.is_valid());
+        assert!(!PumpControl { idle_fraction: 1.5, ..control() }.is_valid());
     }
 }

@@ -25,6 +25,8 @@ pub struct Trajectory {
     pub spool: Vec<[f64; 4]>,
     /// Actuator loads (cylinder forces, N).
     pub force: Vec<[f64; 4]>,
+    /// The two pumps' pressures, Pa, where the source reports them (the teacher); empty for logs.
+    pub pump_pressure: Vec<[f64; 2]>,
 }
 
 /// One sample for every table: the features of a step and what the machine did in it.
@@ -36,6 +38,8 @@ pub struct Sample {
     pub cylinder_velocity: [f64; 4],
     /// The swing motor's torque over the step at the swing joint, N·m.
     pub swing_torque: f64,
+    /// The two pumps' pressures at the end of the step, Pa (NaN where the source has none).
+    pub pump_pressure: [f64; 2],
     /// Each joint's velocity at the end of the step, rad/s.
     pub joint_velocity: [f64; 4],
     /// Whether the cylinders had reached their steady velocities: the cylinder tables learn
@@ -66,6 +70,8 @@ impl Sample {
     pub fn output(&self, kind: TableKind) -> f64 {
         match kind {
             TableKind::Swing => self.swing_torque,
+            TableKind::Pump1 => self.pump_pressure[0],
+            TableKind::Pump2 => self.pump_pressure[1],
             _ => self.cylinder_velocity[kind.joint()],
         }
     }
@@ -99,6 +105,7 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
             cylinder_velocity: std::array::from_fn(|j| dlength[j] * qd[j]),
             joint_velocity: *qd,
             swing_torque: dlength[0] * trajectory.force[k + 1][0],
+            pump_pressure: trajectory.pump_pressure.get(k + 1).copied().unwrap_or([f64::NAN; 2]),
             settled: true,
             swing: true,
             response_time: [None; 4],
@@ -244,18 +251,24 @@ fn drive(
 ) -> Result<Trajectory, String> {
     let n = linkage.joints().len();
     let (mut loads, mut force, mut displacement) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let channels = teacher.extra_channels();
+    let channel =
+        |name: &str| channels.iter().position(|c| c == name).ok_or_else(|| format!("the teacher reports no `{name}`"));
+    let (p1, p2) = (channel("pump1_pressure_MPa")?, channel("pump2_pressure_MPa")?);
+    let mut extras = vec![0.0; channels.len()];
     teacher.reset(&state);
     linkage.actuator_loads(&state, &mut loads);
     let pose = state.q.clone();
     let mut trajectory = Trajectory::default();
-    let record = |t: &mut Trajectory, s: &MachineState, f: &[f64]| {
+    let record = |t: &mut Trajectory, s: &MachineState, f: &[f64], e: &[f64]| {
         t.t.push(s.t);
         t.q.push(std::array::from_fn(|j| s.q[j]));
         t.qd.push(std::array::from_fn(|j| s.qd[j]));
         t.spool.push(spool);
         t.force.push(std::array::from_fn(|j| f[j]));
+        t.pump_pressure.push([e[p1] * 1e6, e[p2] * 1e6]);
     };
-    record(&mut trajectory, &state, &loads);
+    record(&mut trajectory, &state, &loads, &extras);
     for k in 0..plan.steps {
         linkage.actuator_loads(&state, &mut loads);
         let input = ActuatorStep { commands: &spool, loads: Some(&loads), linkage, dt: plan.dt };
@@ -265,7 +278,8 @@ fn drive(
         state.t = (k + 1) as f64 * plan.dt;
         // The cylinders' loads and the swing motor's torque, as a trajectory's columns hold them.
         loads[0] = force[0];
-        record(&mut trajectory, &state, &loads);
+        teacher.extras(&mut extras);
+        record(&mut trajectory, &state, &loads, &extras);
     }
     Ok(trajectory)
 }
@@ -280,8 +294,13 @@ fn percentiles(inputs: &[Vec<f64>], d: usize, at: [f64; 2]) -> [f64; 2] {
 /// Table `kind` fitted to `samples`: the regression's parameters by leave-one-out
 /// cross-validation, then tabulated on the grid.
 pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) -> Result<Table, String> {
-    let samples: Vec<&Sample> =
-        samples.iter().filter(|s| if kind == TableKind::Swing { s.swing } else { s.settled }).collect();
+    // The pump 2's pressure learns from the swing's samples, where the swing's speed runs
+    // through its acceleration; pump 1's from the boom's, at the cylinders' steady velocities.
+    let samples: Vec<&Sample> = samples
+        .iter()
+        .filter(|s| if matches!(kind, TableKind::Swing | TableKind::Pump2) { s.swing } else { s.settled })
+        .filter(|s| s.output(kind).is_finite())
+        .collect();
     if samples.len() < 50 {
         return Err(format!("table `{}` has {} samples; it needs at least 50", kind.name(), samples.len()));
     }
@@ -327,7 +346,11 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
     let output_range = outputs.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], y| [lo.min(*y), hi.max(*y)]);
     let mut times: Vec<f64> = samples.iter().filter_map(|s| s.response_time[kind.joint()]).collect();
     times.sort_by(f64::total_cmp);
-    let response_time = if kind == TableKind::Swing { 0.0 } else { times.get(times.len() / 2).copied().unwrap_or(0.0) };
+    let response_time = if matches!(kind, TableKind::Swing | TableKind::Pump1 | TableKind::Pump2) {
+        0.0
+    } else {
+        times.get(times.len() / 2).copied().unwrap_or(0.0)
+    };
     let mut speeds: Vec<f64> = samples.iter().map(|s| s.joint_velocity[kind.joint()].abs()).collect();
     speeds.sort_by(f64::total_cmp);
     let joint_speed_limit = speeds[((speeds.len() - 1) as f64 * 0.99).round() as usize].max(1e-3);

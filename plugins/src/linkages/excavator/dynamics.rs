@@ -197,25 +197,32 @@ impl Arm {
         (DVector::from_row_slice(&bias), DVector::from_row_slice(&gravity))
     }
 
-    /// The inertia each joint sees with the others held, the diagonal Mⱼⱼ(q) of the mass matrix,
-    /// kg·m²: for each body the joint moves, its own moment about the joint's axis a (aᵀ·R·I·Rᵀ·a)
-    /// plus its mass at its centre's distance from that axis (the parallel-axis theorem); the same
-    /// as inverse dynamics with a unit acceleration of each joint in turn, at a fraction of its
-    /// cost.
-    pub fn joint_inertias(&self, q: &[f64]) -> [f64; 4] {
+    /// The mass matrix M(q) in closed form, kg·m²: Mⱼₖ sums over the bodies both joints move
+    /// each one's (Rᵀaⱼ)·I·(Rᵀaₖ) plus its mass times (rⱼ × aⱼ)·(rₖ × aₖ), rⱼ its centre's offset
+    /// from joint j (the composite-rigid-body form of Jᵀ·M·J); the same as inverse dynamics with a
+    /// unit acceleration of each joint in turn, at a fraction of its cost.
+    pub fn mass_matrix_closed_form(&self, q: &[f64]) -> [[f64; 4]; 4] {
         let pose = self.pose(q);
-        std::array::from_fn(|j| {
-            let axis = if j == 0 { Vector3::y() } else { pose.planar_axis };
-            (0..5)
-                .filter(|&b| FRAME_OF[b] >= j)
-                .map(|b| {
-                    let body = &self.bodies[b];
-                    let own = pose.rotation[FRAME_OF[b]].matrix().tr_mul(&axis);
-                    let arm = (pose.com[b] - pose.joint[j]).cross(&axis);
-                    own.dot(&(body.inertia * own)) + body.mass * arm.norm_squared()
-                })
-                .sum()
-        })
+        let axis = |j: usize| if j == 0 { Vector3::y() } else { pose.planar_axis };
+        let mut m = [[0.0; 4]; 4];
+        for ((body, &moved), com) in self.bodies.iter().zip(&FRAME_OF).zip(&pose.com) {
+            // The swing's axis and the planar joints' common one, in the body's frame: the
+            // rotational part takes two products with the inertia, not one per pair of joints.
+            let rotation = pose.rotation[moved].matrix();
+            let own = [rotation.tr_mul(&Vector3::y()), rotation.tr_mul(&pose.planar_axis)];
+            let spun = [body.inertia * own[0], body.inertia * own[1]];
+            let arm: [Vector3<f64>; 4] = std::array::from_fn(|j| (com - pose.joint[j]).cross(&axis(j)));
+            for j in 0..=moved {
+                for k in j..=moved {
+                    let v = own[j.min(1)].dot(&spun[k.min(1)]) + body.mass * arm[j].dot(&arm[k]);
+                    m[j][k] += v;
+                    if k != j {
+                        m[k][j] += v;
+                    }
+                }
+            }
+        }
+        m
     }
 
     /// Kinetic energy from the bodies' own velocities, J (independent of the mass matrix).

@@ -194,12 +194,14 @@ impl LinkageModel for Excavator {
         Some(LinkageDynamics { mass, bias, gravity })
     }
 
-    /// From the closed form of the mass matrix's diagonal ([`Arm::joint_inertias`]).
-    fn joint_inertias(&self, q: &[f64], out: &mut [f64]) -> bool {
-        if out.len() != 4 {
+    /// From the closed form ([`Arm::mass_matrix_closed_form`]).
+    fn mass_matrix(&self, q: &[f64], out: &mut [f64]) -> bool {
+        if out.len() != 16 {
             return false;
         }
-        out.copy_from_slice(&self.arm.joint_inertias(q));
+        for (row, m) in out.chunks_mut(4).zip(self.arm.mass_matrix_closed_form(q)) {
+            row.copy_from_slice(&m);
+        }
         true
     }
 

@@ -101,15 +101,20 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn each_joint_inertia_is_the_mass_matrix_diagonal(u in proptest::array::uniform4(0.0f64..1.0), payload in 0.0f64..2000.0) {
+    fn the_closed_form_mass_matrix_is_the_one_inverse_dynamics_gives(u in proptest::array::uniform4(0.0f64..1.0), payload in 0.0f64..2000.0) {
         let e = machine(payload);
         let q = at(&e, u);
         let m = e.dynamics(&q, &[0.0; 4]).unwrap().mass;
-        prop_assert!(!e.joint_inertias(&q, &mut [0.0; 5]), "no fifth joint");
-        let mut all = [0.0; 4];
-        prop_assert!(e.joint_inertias(&q, &mut all));
+        // The whole matrix in the closed form, against the columns of inverse dynamics.
+        let mut closed = [0.0; 16];
+        prop_assert!(!e.mass_matrix(&q, &mut [0.0; 9]), "a 3 x 3 `out` is refused");
+        prop_assert!(e.mass_matrix(&q, &mut closed));
+        let scale = m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         for j in 0..4 {
-            prop_assert!((all[j] - m[(j, j)]).abs() <= 1e-9 * m[(j, j)].abs().max(1.0), "joint {}: {} vs {}", j, all[j], m[(j, j)]);
+            for k in 0..4 {
+                let (c, r) = (closed[4 * j + k], m[(j, k)]);
+                prop_assert!((c - r).abs() <= 1e-9 * scale, "M[{}][{}]: {} vs {}", j, k, c, r);
+            }
         }
     }
 
@@ -138,10 +143,12 @@ proptest! {
         let state = MachineState { t: 0.0, q: q.clone(), qd: qd.to_vec() };
         let (_, dl) = e.actuators(&q);
         let (mut own, mut default) = ([0.0; 4], [0.0; 4]);
-        prop_assert!(e.joint_inertias(&q, &mut own) && plain.joint_inertias(&q, &mut default));
-        prop_assert!(!plain.joint_inertias(&q, &mut [0.0; 3]), "an `out` of another length is refused");
-        for j in 0..4 {
-            prop_assert!((own[j] - default[j]).abs() <= 1e-9 * own[j].abs(), "inertia {}: {} vs {}", j, own[j], default[j]);
+        let (mut own_mass, mut default_mass) = ([0.0; 16], [0.0; 16]);
+        prop_assert!(e.mass_matrix(&q, &mut own_mass) && plain.mass_matrix(&q, &mut default_mass));
+        prop_assert!(!plain.mass_matrix(&q, &mut [0.0; 4]), "an `out` of another length is refused");
+        let scale = own_mass.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        for (i, (a, b)) in own_mass.iter().zip(&default_mass).enumerate() {
+            prop_assert!((a - b).abs() <= 1e-9 * scale, "mass {}: {} vs {}", i, a, b);
         }
         prop_assert!(e.actuator_loads_accelerating(&state, &qdd, &dl, &mut own));
         prop_assert!(plain.actuator_loads_accelerating(&state, &qdd, &dl, &mut default));
