@@ -321,7 +321,7 @@ impl Table {
     /// the band's edge into it, so the learned model holds the cylinder there itself. 0 for the
     /// swing, whose motor brakes on its reliefs with the spool closed, and for the pumps.
     pub fn closed_band(&self, kind: TableKind) -> f64 {
-        if matches!(kind, TableKind::Swing | TableKind::Pump1 | TableKind::Pump2) {
+        if kind == TableKind::Swing || kind.is_pump() {
             return 0.0;
         }
         let still = 0.01 * self.output_rms;

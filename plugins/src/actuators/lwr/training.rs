@@ -346,7 +346,7 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
     let output_range = outputs.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], y| [lo.min(*y), hi.max(*y)]);
     let mut times: Vec<f64> = samples.iter().filter_map(|s| s.response_time[kind.joint()]).collect();
     times.sort_by(f64::total_cmp);
-    let response_time = if matches!(kind, TableKind::Swing | TableKind::Pump1 | TableKind::Pump2) {
+    let response_time = if kind == TableKind::Swing || kind.is_pump() {
         0.0
     } else {
         times.get(times.len() / 2).copied().unwrap_or(0.0)
