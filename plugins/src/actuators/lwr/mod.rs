@@ -12,7 +12,7 @@ mod regression;
 mod table;
 mod training;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use hexopt_core::error::{BuildError, SimulationError};
 use hexopt_core::traits::{
@@ -72,8 +72,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
             let mut closed_band = [0.0; 4];
             let mut trained_from = None;
             for kind in TableKind::ALL {
-                let path = folder.join(format!("{}.json", kind.name()));
-                let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
+                let table = read_table(&folder, kind)?;
                 trained_from.get_or_insert_with(|| table.trained_from.clone());
                 speed_limit[kind.joint()] = table.joint_speed_limit;
                 response_time[kind.joint()] = table.response_time;
@@ -81,14 +80,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 // The swing's step needs its table's slope along the swing's speed; the
                 // cylinders' need none, and take it along the first input.
                 let slope_axis = if kind == TableKind::Swing { 3 } else { 0 };
-                let lookup = match self.lookup {
-                    Lookup::Grid => {
-                        let plan = Box::new(table.grid.plan(slope_axis));
-                        TableLookup::Grid(table.grid, plan)
-                    }
-                    Lookup::Regression => TableLookup::Regression(Box::new(table.regression()), slope_axis),
-                };
-                lookups.push((kind.joint(), lookup));
+                lookups.push((kind.joint(), TableLookup::new(table, self.lookup, slope_axis)));
             }
             // In the order of the joints the tables move, so that a joint indexes its table.
             lookups.sort_by_key(|(joint, _)| *joint);
@@ -98,7 +90,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 TableLookup::Regression(r, _) => r.inputs().fold(0.0_f64, |m, x| m.max(x[3].abs())),
             };
             let pumps = match trained_from.as_ref().map(|p| (p, p.pump_control)) {
-                Some((trained_from, Some(control))) => Some(PumpCut::read(&folder, control, trained_from)?),
+                Some((trained_from, Some(control))) => Some(PumpCut::read(&folder, self.lookup, control, trained_from)?),
                 _ => None,
             };
             Ok(Box::new(Lwr {
@@ -130,23 +122,27 @@ struct PumpCut {
 }
 
 impl PumpCut {
-    /// The pump tables in `folder`, which must have been trained with the others (`trained_from`).
-    fn read(folder: &std::path::Path, control: PumpControl, trained_from: &Provenance) -> Result<PumpCut, BuildError> {
+    /// The pump tables in `folder`, read as `lookup` says, which must have been trained with the
+    /// others (`trained_from`).
+    fn read(
+        folder: &Path,
+        lookup: Lookup,
+        control: PumpControl,
+        trained_from: &Provenance,
+    ) -> Result<PumpCut, BuildError> {
         let read = |kind: TableKind| -> Result<TableLookup, BuildError> {
-            let path = folder.join(format!("{}.json", kind.name()));
-            let table = Table::read(&path, kind).map_err(|e| BuildError::new("tables", e))?;
+            let table = read_table(folder, kind)?;
             if &table.trained_from != trained_from {
                 return Err(BuildError::new(
                     "tables",
                     format!(
                         "{}: trained from other motions than boom.json (its `trained_from` differs): retrain the folder \
                          with `hexopt train`",
-                        path.display()
+                        table_path(folder, kind).display()
                     ),
                 ));
             }
-            let plan = Box::new(table.grid.plan(0));
-            Ok(TableLookup::Grid(table.grid, plan))
+            Ok(TableLookup::new(table, lookup, 0))
         };
         Ok(PumpCut { pressure: [read(TableKind::Pump1)?, read(TableKind::Pump2)?], control })
     }
@@ -162,6 +158,16 @@ impl PumpCut {
     }
 }
 
+/// The file of table `kind` in `folder`.
+fn table_path(folder: &Path, kind: TableKind) -> PathBuf {
+    folder.join(format!("{}.json", kind.name()))
+}
+
+/// Table `kind` read and checked from `folder`, an error naming the `tables` key and the file.
+fn read_table(folder: &Path, kind: TableKind) -> Result<Table, BuildError> {
+    Table::read(&table_path(folder, kind), kind).map_err(|e| BuildError::new("tables", e))
+}
+
 /// A table as the model reads it.
 enum TableLookup {
     /// The grid, with its interpolation planned for the table's slope axis.
@@ -171,6 +177,17 @@ enum TableLookup {
 }
 
 impl TableLookup {
+    /// `table` read as `lookup` says, its slope taken along input `slope_axis`.
+    fn new(table: Table, lookup: Lookup, slope_axis: usize) -> TableLookup {
+        match lookup {
+            Lookup::Grid => {
+                let plan = Box::new(table.grid.plan(slope_axis));
+                TableLookup::Grid(table.grid, plan)
+            }
+            Lookup::Regression => TableLookup::Regression(Box::new(table.regression()), slope_axis),
+        }
+    }
+
     /// The table's value at `x` and its slope along the input the model needs it along.
     fn value(&self, x: &[f64; 4]) -> (f64, f64) {
         match self {
@@ -336,9 +353,9 @@ impl ActuatorModel for Lwr {
             return Err(fail(state.t, "the linkage has no actuator map".into()));
         }
         // Step #1, the loads, through the actuator map this model keeps from its last step. The
-        // model works them out itself (loads passed in hold no accelerations).
-        // The holding loads are what the teacher's motions, made at held poses, saw where a table
-        // maps its pump's pressure.
+        // model works them out itself (loads passed in hold no accelerations), and also the
+        // holding loads, which the teacher's motions, made at held poses, gave the tables that
+        // map a pump's pressure.
         let (mut loads, mut holding) = ([0.0; 4], [0.0; 4]);
         if !self.loads(input.linkage, state, &mass, &mut holding, &mut loads) {
             return Err(fail(state.t, "the linkage gives no actuator loads".into()));
@@ -374,11 +391,11 @@ impl ActuatorModel for Lwr {
                 state.qd[j] + share[j] * (steady - state.qd[j])
             };
         }
-        // The swing's torque falls steeply where its pump's flow runs out: the step is a
-        // linearised backward Euler on the table's own slope there, so it settles on the speed
-        // the flow allows instead of chattering about it.
         // The swing's torque follows pump 2's pressure, which the stick's holding load sets (the
-        // stick's own table takes its load with the links' reactions, which move it).
+        // stick's own table takes its load with the links' reactions, which move it). It falls
+        // steeply where the pump's flow runs out: the step is a linearised backward Euler on the
+        // table's own slope there, so it settles on the speed the flow allows instead of
+        // chattering about it.
         self.inputs_of(TableKind::Swing, &held, &mut x);
         let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value(&x);
         let acceleration = (torque - self.dlength[0] * loads[0]) / inertia;
