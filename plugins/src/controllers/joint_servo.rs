@@ -128,6 +128,7 @@ spool_lag = 0.05                           # s: the spools' time constant, a pil
                 integral: vec![0.0; joints.len()],
                 spool: vec![0.0; joints.len()],
                 spool_lag: self.spool_lag,
+                lag_share: None,
                 deceleration,
                 stroke: self.stroke * 1e-3,
             }))
@@ -146,6 +147,9 @@ pub struct JointServo {
     spool: Vec<f64>,
     /// The spools' time constant, s (0: none).
     spool_lag: f64,
+    /// The step the share below is for, and the share of the way to its command a lagging spool
+    /// covers in it (the step is the scenario's, so the exponential is taken once).
+    lag_share: Option<(f64, f64)>,
     deceleration: Vec<f64>,
     stroke: f64,
 }
@@ -170,8 +174,15 @@ impl Controller for JointServo {
 
     fn command(&mut self, target: &[f64], state: &MachineState, dt: f64, out: &mut [f64]) {
         // The share of the way to its command a lagging spool covers in a step held over `dt`
-        // (exact for a first-order lag), taken once per step rather than once per joint.
-        let share = if self.spool_lag > 0.0 { 1.0 - (-dt / self.spool_lag).exp() } else { 1.0 };
+        // (exact for a first-order lag).
+        let share = match self.lag_share {
+            Some((at, share)) if at.to_bits() == dt.to_bits() => share,
+            _ => {
+                let share = if self.spool_lag > 0.0 { 1.0 - (-dt / self.spool_lag).exp() } else { 1.0 };
+                self.lag_share = Some((dt, share));
+                share
+            }
+        };
         for (j, o) in out.iter_mut().enumerate() {
             let wanted = self.desired_velocity(j, target[j] - state.q[j]);
             let proportional = self.velocity_gain[j] * (wanted - state.qd[j]);
@@ -202,6 +213,7 @@ mod tests {
             integral: vec![0.0],
             spool: vec![0.0],
             spool_lag: 0.0,
+            lag_share: None,
             deceleration: vec![0.25],
             stroke: 0.011,
         }

@@ -75,9 +75,9 @@ impl Axis {
     }
 
     /// The cell holding `x` (clamped into the grid) and the fraction of the way through it,
-    /// in `u`.
-    fn locate(&self, x: f64) -> (usize, f64) {
-        let u = ((self.warp.forward(x) - self.start) / self.step).clamp(0.0, (self.nodes - 1) as f64);
+    /// in `u`; `inverse_step` is 1 / `step`.
+    fn locate(&self, x: f64, inverse_step: f64) -> (usize, f64) {
+        let u = ((self.warp.forward(x) - self.start) * inverse_step).clamp(0.0, (self.nodes - 1) as f64);
         // u ≥ 0 (or NaN, which casts to 0 either way): truncation is the floor, without a call.
         let cell = (u as usize).min(self.nodes - 2);
         (cell, u - cell as f64)
@@ -109,8 +109,8 @@ impl Grid {
     }
 
     /// What an interpolation with its slope along `slope_axis` works out once: the order in
-    /// which the axes are reduced, the strides, and each cell corner's offset from the cell's
-    /// first node.
+    /// which the axes are reduced, the strides, each cell corner's offset from the cell's first
+    /// node, and the axes' reciprocal spacings.
     pub fn plan(&self, slope_axis: usize) -> CornerPlan {
         let dims = self.axes.len();
         let slope_axis = slope_axis.min(dims - 1);
@@ -130,27 +130,47 @@ impl Grid {
         for (c, offset) in offsets.iter_mut().enumerate().take(1 << dims) {
             *offset = (0..dims).filter(|i| (c >> i) & 1 == 1).map(|i| stride[order[i]]).sum();
         }
-        CornerPlan { slope_axis, order, stride, offsets }
+        let mut inverse_step = [0.0; MAX_AXES];
+        for (inverse, axis) in inverse_step.iter_mut().zip(&self.axes) {
+            *inverse = 1.0 / axis.step;
+        }
+        CornerPlan { slope_axis, order, stride, offsets, inverse_step }
     }
 
     /// [`Grid::interpolate`] along the plan's slope axis. The cell's 2^d corner values are
     /// gathered, then halved one axis at a time by linear interpolation, the slope's axis last:
     /// its two remaining values give the value and the slope.
     pub fn interpolate_with(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64) {
+        let (v0, v1, fraction, cell) = self.reduce(plan, x);
+        let axis = &self.axes[plan.slope_axis];
+        let inside = x.get(plan.slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
+        let width = axis.node(cell + 1) - axis.node(cell);
+        (v0 + fraction * (v1 - v0), if inside { (v1 - v0) / width } else { 0.0 })
+    }
+
+    /// The interpolated value at `x` (clamped into the grid), without the slope.
+    pub fn value_with(&self, plan: &CornerPlan, x: &[f64]) -> f64 {
+        let (v0, v1, fraction, _) = self.reduce(plan, x);
+        v0 + fraction * (v1 - v0)
+    }
+
+    /// The two values left along the plan's slope axis once the others are interpolated, the
+    /// fraction of the way between them and the cell they bound along that axis.
+    fn reduce(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64, f64, usize) {
         // One body per axis count, so that the loops over axes and corners are unrolled.
         match self.axes.len() {
-            4 => self.interpolate_in::<4, 16>(plan, x),
-            3 => self.interpolate_in::<3, 8>(plan, x),
-            2 => self.interpolate_in::<2, 4>(plan, x),
-            _ => self.interpolate_in::<1, 2>(plan, x),
+            4 => self.reduce_in::<4, 16>(plan, x),
+            3 => self.reduce_in::<3, 8>(plan, x),
+            2 => self.reduce_in::<2, 4>(plan, x),
+            _ => self.reduce_in::<1, 2>(plan, x),
         }
     }
 
-    /// [`Grid::interpolate_with`] on a grid of `D` axes and `C` = 2^D cell corners.
-    fn interpolate_in<const D: usize, const C: usize>(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64) {
+    /// [`Grid::reduce`] on a grid of `D` axes and `C` = 2^D cell corners.
+    fn reduce_in<const D: usize, const C: usize>(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64, f64, usize) {
         let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; D], 0);
         for d in 0..D {
-            let (cell, f) = self.axes[d].locate(x[d]);
+            let (cell, f) = self.axes[d].locate(x[d], plan.inverse_step[d]);
             base += cell * plan.stride[d];
             fraction[d] = f;
             if d == plan.slope_axis {
@@ -167,12 +187,7 @@ impl Grid {
                 corners[k] = corners[2 * k] + f * (corners[2 * k + 1] - corners[2 * k]);
             }
         }
-        let (v0, v1) = (corners[0], corners[1]);
-        let axis = &self.axes[plan.slope_axis];
-        let value = v0 + fraction[plan.slope_axis] * (v1 - v0);
-        let inside = x.get(plan.slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
-        let width = axis.node(slope_cell + 1) - axis.node(slope_cell);
-        (value, if inside { (v1 - v0) / width } else { 0.0 })
+        (corners[0], corners[1], fraction[plan.slope_axis], slope_cell)
     }
 }
 
@@ -180,12 +195,13 @@ impl Grid {
 pub const MAX_AXES: usize = 4;
 
 /// A grid's interpolation worked out for one slope axis (see [`Grid::plan`]).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CornerPlan {
     slope_axis: usize,
     order: [usize; MAX_AXES],
     stride: [usize; MAX_AXES],
     offsets: [usize; 1 << MAX_AXES],
+    inverse_step: [f64; MAX_AXES],
 }
 
 #[cfg(test)]

@@ -152,7 +152,7 @@ impl PumpCut {
         let mut x = [0.0; 4];
         let pressure: [f64; 2] = std::array::from_fn(|k| {
             TableKind::PUMPS[k].inputs_of(features, &mut x);
-            self.pressure[k].value(&x).0
+            self.pressure[k].value(&x)
         });
         self.control.flow_shares(&features.spool, pressure)
     }
@@ -188,8 +188,16 @@ impl TableLookup {
         }
     }
 
+    /// The table's value at `x`.
+    fn value(&self, x: &[f64; 4]) -> f64 {
+        match self {
+            TableLookup::Grid(g, plan) => g.value_with(plan, x),
+            TableLookup::Regression(r, _) => r.predict(x),
+        }
+    }
+
     /// The table's value at `x` and its slope along the input the model needs it along.
-    fn value(&self, x: &[f64; 4]) -> (f64, f64) {
+    fn value_and_slope(&self, x: &[f64; 4]) -> (f64, f64) {
         match self {
             TableLookup::Grid(g, plan) => g.interpolate_with(plan, x),
             TableLookup::Regression(r, axis) => {
@@ -386,7 +394,7 @@ impl ActuatorModel for Lwr {
                 // teacher (its lag is the time a cylinder takes to come to speed).
                 0.0
             } else {
-                let velocity = flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x).0;
+                let velocity = flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x);
                 let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
                 state.qd[j] + share[j] * (steady - state.qd[j])
             };
@@ -397,7 +405,7 @@ impl ActuatorModel for Lwr {
         // table's own slope there, so it settles on the speed the flow allows instead of
         // chattering about it.
         self.inputs_of(TableKind::Swing, &held, &mut x);
-        let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value(&x);
+        let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value_and_slope(&x);
         let acceleration = (torque - self.dlength[0] * loads[0]) / inertia;
         let slope = torque_slope / flow_share[1] / inertia;
         let dt = input.dt;

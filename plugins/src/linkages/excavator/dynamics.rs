@@ -62,124 +62,172 @@ pub struct Pose {
     pub planar_axis: Vector3<f64>,
 }
 
+/// The arm in the carriage's frame, the swing angle taken as 0: each arm body turned about z by
+/// the sum of its planar joints, positions measured from the swing bearing. Gravity and the
+/// swing's axis are both vertical, so everything the dynamics need is the same at any swing angle.
+#[derive(Debug, Clone)]
+pub struct Plane {
+    /// (sin, cos) of each body frame's angle about z: the carriage's 0, then the boom's, the
+    /// stick's and the bucket's.
+    pub turn: [(f64, f64); 4],
+    /// Joint origins: swing bearing (0), boom pivot, stick pivot, bucket pivot, m.
+    pub joint: [Vector3<f64>; 4],
+    /// Centres of mass of the five bodies, m.
+    pub com: [Vector3<f64>; 5],
+    /// The tip, m.
+    pub tip: Vector3<f64>,
+}
+
+/// The carriage's rotation about y by the swing angle whose sine and cosine are `s0`, `c0`.
+fn carriage(s0: f64, c0: f64) -> Rotation3<f64> {
+    Rotation3::from_matrix_unchecked(Matrix3::new(c0, 0.0, s0, 0.0, 1.0, 0.0, -s0, 0.0, c0))
+}
+
+/// `v` turned about z by the angle whose (sin, cos) is `turn`.
+fn about_z((s, c): (f64, f64), v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+}
+
+/// `v` turned back about z by the angle whose (sin, cos) is `turn`.
+fn back_about_z((s, c): (f64, f64), v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z)
+}
+
 /// The body each of the five bodies hangs on (the payload rides in the bucket).
 const FRAME_OF: [usize; 5] = [0, 1, 2, 3, 3];
 
 impl Arm {
-    /// Forward kinematics at q = (swing, boom, stick, bucket).
+    /// The arm at q = (swing, boom, stick, bucket) in the carriage's frame (see [`Plane`]).
+    pub fn plane(&self, q: &[f64]) -> Plane {
+        let (turn, joint) = self.chain(q);
+        let com = std::array::from_fn(|b| joint[FRAME_OF[b]] + about_z(turn[FRAME_OF[b]], &self.bodies[b].com));
+        Plane { turn, joint, com, tip: self.tip_of(&turn, &joint) }
+    }
+
+    /// [`Plane`]'s turns and joint origins at q.
+    fn chain(&self, q: &[f64]) -> ([(f64, f64); 4], [Vector3<f64>; 4]) {
+        let mut turn = [(0.0, 1.0); 4];
+        let mut angle = 0.0;
+        for k in 1..4 {
+            angle += q[k];
+            turn[k] = angle.sin_cos();
+        }
+        let mut joint = [Vector3::zeros(), self.boom_pivot, Vector3::zeros(), Vector3::zeros()];
+        joint[2] = joint[1] + about_z(turn[1], &(Vector3::x() * self.boom_length));
+        joint[3] = joint[2] + about_z(turn[2], &(Vector3::x() * self.stick_length));
+        (turn, joint)
+    }
+
+    /// The tip in the carriage's frame from [`Arm::chain`]'s turns and joints.
+    fn tip_of(&self, turn: &[(f64, f64); 4], joint: &[Vector3<f64>; 4]) -> Vector3<f64> {
+        joint[3] + about_z(turn[3], &(Vector3::x() * self.bucket_length))
+    }
+
+    /// Forward kinematics at q = (swing, boom, stick, bucket) in the world: the carriage's
+    /// frame turned about the swing bearing's vertical axis by the swing angle.
     pub fn pose(&self, q: &[f64]) -> Pose {
-        // The carriage turns about y by the swing, each arm body about the carriage's z by the
-        // sum of its planar joints: R = Ry(q0)·Rz(a), written out.
+        let plane = self.plane(q);
         let (s0, c0) = q[0].sin_cos();
-        let carriage = Rotation3::from_matrix_unchecked(Matrix3::new(c0, 0.0, s0, 0.0, 1.0, 0.0, -s0, 0.0, c0));
-        let planar = |a: f64| {
-            let (sa, ca) = a.sin_cos();
+        let carriage = carriage(s0, c0);
+        // Each arm body's R = Ry(q0)·Rz(a), written out.
+        let rotation = plane.turn.map(|(sa, ca)| {
             Rotation3::from_matrix_unchecked(Matrix3::new(c0 * ca, -c0 * sa, s0, sa, ca, 0.0, -s0 * ca, s0 * sa, c0))
-        };
-        let rotation = [carriage, planar(q[1]), planar(q[1] + q[2]), planar(q[1] + q[2] + q[3])];
-        let x = Vector3::x();
-        let p0 = self.bearing;
-        let p1 = p0 + carriage * self.boom_pivot;
-        let p2 = p1 + rotation[1] * (x * self.boom_length);
-        let p3 = p2 + rotation[2] * (x * self.stick_length);
-        let joint = [p0, p1, p2, p3];
-        let com = std::array::from_fn(|b| joint[FRAME_OF[b]] + rotation[FRAME_OF[b]] * self.bodies[b].com);
+        });
+        let world = |v: &Vector3<f64>| self.bearing + carriage * v;
         Pose {
             rotation,
-            joint,
-            com,
-            tip: p3 + rotation[3] * (x * self.bucket_length),
+            joint: plane.joint.each_ref().map(world),
+            com: plane.com.each_ref().map(world),
+            tip: world(&plane.tip),
             planar_axis: carriage * Vector3::z(),
         }
     }
 
-    /// Angular velocity and acceleration of the four frames, and the linear velocity and
-    /// acceleration of the five centres of mass.
-    #[allow(clippy::type_complexity)]
-    fn motion(
-        pose: &Pose,
-        qd: &[f64],
-        qdd: &[f64],
-    ) -> ([Vector3<f64>; 4], [Vector3<f64>; 4], [Vector3<f64>; 5], [Vector3<f64>; 5]) {
-        let y = Vector3::y();
-        let z = pose.planar_axis;
-        let w0 = y * qd[0];
-        let a0 = y * qdd[0];
+    /// The tip at q in the world, m: [`Arm::pose`]'s, without the bodies.
+    pub fn tip(&self, q: &[f64]) -> Vector3<f64> {
+        let (turn, joint) = self.chain(q);
+        let (s0, c0) = q[0].sin_cos();
+        self.bearing + carriage(s0, c0) * self.tip_of(&turn, &joint)
+    }
+
+    /// Angular velocity of the four frames and linear velocity of the five centres of mass, in
+    /// the world frame at `pose`.
+    fn velocities(pose: &Pose, qd: &[f64]) -> ([Vector3<f64>; 4], [Vector3<f64>; 5]) {
+        let w0 = Vector3::y() * qd[0];
         let mut omega = [w0; 4];
-        let mut alpha = [a0; 4];
+        let mut rate = 0.0;
+        for k in 1..4 {
+            rate += qd[k];
+            omega[k] = w0 + pose.planar_axis * rate;
+        }
+        // Joint origins: the bearing is fixed; each next origin rides on the previous body.
+        let mut v_joint = [Vector3::zeros(); 4];
+        for k in 1..4 {
+            v_joint[k] = v_joint[k - 1] + omega[k - 1].cross(&(pose.joint[k] - pose.joint[k - 1]));
+        }
+        let v_com = std::array::from_fn(|b| {
+            let f = FRAME_OF[b];
+            v_joint[f] + omega[f].cross(&(pose.com[b] - pose.joint[f]))
+        });
+        (omega, v_com)
+    }
+
+    /// Inverse dynamics τ(q, q̇, q̈), with gravity scaled by `gravity` (1 or 0): Newton–Euler in
+    /// the carriage's frame. Gravity and the swing's axis are both vertical, so τ does not depend
+    /// on the swing angle: the pass takes it as 0, where each arm body turns about z alone and
+    /// its rotation is a plane one, and sums the bodies' wrenches from the bucket inward.
+    pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
+        let Plane { turn, joint, com, .. } = self.plane(q);
+        // Angular velocity and acceleration of each frame: ω = (0, q̇₀, Σq̇) and, as z is carried
+        // round by the swing, α = (q̇₀·Σq̇, q̈₀, Σq̈).
+        let mut omega = [Vector3::new(0.0, qd[0], 0.0); 4];
+        let mut alpha = [Vector3::new(0.0, qdd[0], 0.0); 4];
         let (mut rate, mut accel) = (0.0, 0.0);
         for k in 1..4 {
             rate += qd[k];
             accel += qdd[k];
-            omega[k] = w0 + z * rate;
-            // The planar axis turns with the carriage: d/dt (rate·z) = accel·z + rate·(ω0 × z).
-            alpha[k] = a0 + z * accel + w0.cross(&z) * rate;
+            omega[k].z = rate;
+            alpha[k] = Vector3::new(qd[0] * rate, qdd[0], accel);
         }
-        // Joint origins: the bearing is fixed; each next origin rides on the previous body.
-        let mut v_joint = [Vector3::zeros(); 4];
+        // The joint origins' accelerations: each next origin rides on the previous body.
         let mut a_joint = [Vector3::zeros(); 4];
         for k in 1..4 {
-            let r = pose.joint[k] - pose.joint[k - 1];
+            let r = joint[k] - joint[k - 1];
             let (w, a) = (omega[k - 1], alpha[k - 1]);
-            v_joint[k] = v_joint[k - 1] + w.cross(&r);
             a_joint[k] = a_joint[k - 1] + a.cross(&r) + w.cross(&w.cross(&r));
         }
-        let mut v_com = [Vector3::zeros(); 5];
-        let mut a_com = [Vector3::zeros(); 5];
-        for b in 0..5 {
-            let f = FRAME_OF[b];
-            let r = pose.com[b] - pose.joint[f];
-            v_com[b] = v_joint[f] + omega[f].cross(&r);
-            a_com[b] = a_joint[f] + alpha[f].cross(&r) + omega[f].cross(&omega[f].cross(&r));
-        }
-        (omega, alpha, v_com, a_com)
-    }
-
-    /// Inverse dynamics τ(q, q̇, q̈), with gravity scaled by `gravity` (1 or 0).
-    pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
-        let pose = self.pose(q);
-        self.inverse_dynamics_at(&pose, qd, qdd, gravity)
-    }
-
-    fn inverse_dynamics_at(&self, pose: &Pose, qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
-        let (omega, alpha, _, a_com) = Self::motion(pose, qd, qdd);
         let g = Vector3::new(0.0, -GRAVITY * gravity, 0.0);
-        // Each body's force and moment about its centre of mass.
-        let wrench: [(Vector3<f64>, Vector3<f64>); 5] = std::array::from_fn(|b| {
-            let body = &self.bodies[b];
+        // The wrenches of the bodies outboard of each joint, summed from the payload inward:
+        // their total force and their total moment about the swing bearing.
+        let (mut force_sum, mut moment_sum) = (Vector3::zeros(), Vector3::zeros());
+        let mut tau = [0.0; 4];
+        for (b, body) in self.bodies.iter().enumerate().rev() {
             let f = FRAME_OF[b];
-            let force = (a_com[b] - g) * body.mass;
-            // Euler's equation in the body's frame, where its inertia is constant, turned back
-            // to the world: R·(I·Rᵀα + Rᵀω × I·Rᵀω).
-            let r = pose.rotation[f].matrix();
-            let (w, a) = (r.tr_mul(&omega[f]), r.tr_mul(&alpha[f]));
-            let moment = r * (body.inertia * a + w.cross(&(body.inertia * w)));
-            (force, moment)
-        });
-        // Joint k carries every body outboard of it: the moment of their wrenches about the
-        // joint, along its axis. The carriage (body 0) is outboard of the swing only.
-        let axis = [Vector3::y(), pose.planar_axis, pose.planar_axis, pose.planar_axis];
-        std::array::from_fn(|k| {
-            let first = if k == 0 { 0 } else { k };
-            (first..5)
-                .filter(|&b| FRAME_OF[b] >= k)
-                .map(|b| {
-                    let (force, moment) = wrench[b];
-                    axis[k].dot(&(moment + (pose.com[b] - pose.joint[k]).cross(&force)))
-                })
-                .sum()
-        })
+            let (w, a) = (omega[f], alpha[f]);
+            let r = com[b] - joint[f];
+            let force = (a_joint[f] + a.cross(&r) + w.cross(&w.cross(&r)) - g) * body.mass;
+            // Euler's equation in the body's frame, where its inertia is constant, turned back.
+            let (w_own, a_own) = (back_about_z(turn[f], &w), back_about_z(turn[f], &a));
+            let moment = about_z(turn[f], &(body.inertia * a_own + w_own.cross(&(body.inertia * w_own))));
+            force_sum += force;
+            moment_sum += moment + com[b].cross(&force);
+            if b < 4 {
+                // Body b is the innermost one joint b moves: the swing's axis is y, the others' z.
+                let about = moment_sum - joint[b].cross(&force_sum);
+                tau[b] = if b == 0 { about.y } else { about.z };
+            }
+        }
+        tau
     }
 
     /// The mass matrix M(q), column by column from inverse dynamics with unit accelerations.
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
-        let pose = self.pose(q);
         let zero = [0.0; 4];
         let mut m = DMatrix::zeros(4, 4);
         for i in 0..4 {
             let mut e = [0.0; 4];
             e[i] = 1.0;
-            let column = self.inverse_dynamics_at(&pose, &zero, &e, 0.0);
+            let column = self.inverse_dynamics(q, &zero, &e, 0.0);
             for (j, v) in column.iter().enumerate() {
                 m[(j, i)] = *v;
             }
@@ -190,10 +238,9 @@ impl Arm {
 
     /// V(q, q̇) + G(q) and G(q).
     pub fn bias_and_gravity(&self, q: &[f64], qd: &[f64]) -> (DVector<f64>, DVector<f64>) {
-        let pose = self.pose(q);
         let zero = [0.0; 4];
-        let bias = self.inverse_dynamics_at(&pose, qd, &zero, 1.0);
-        let gravity = self.inverse_dynamics_at(&pose, &zero, &zero, 1.0);
+        let bias = self.inverse_dynamics(q, qd, &zero, 1.0);
+        let gravity = self.inverse_dynamics(q, &zero, &zero, 1.0);
         (DVector::from_row_slice(&bias), DVector::from_row_slice(&gravity))
     }
 
@@ -202,16 +249,15 @@ impl Arm {
     /// from joint j (the composite-rigid-body form of Jᵀ·M·J); the same as inverse dynamics with a
     /// unit acceleration of each joint in turn, at a fraction of its cost.
     pub fn mass_matrix_closed_form(&self, q: &[f64]) -> [[f64; 4]; 4] {
-        let pose = self.pose(q);
-        let axis = |j: usize| if j == 0 { Vector3::y() } else { pose.planar_axis };
+        let plane = self.plane(q);
+        let axis = |j: usize| if j == 0 { Vector3::y() } else { Vector3::z() };
         let mut m = [[0.0; 4]; 4];
-        for ((body, &moved), com) in self.bodies.iter().zip(&FRAME_OF).zip(&pose.com) {
+        for ((body, &moved), com) in self.bodies.iter().zip(&FRAME_OF).zip(&plane.com) {
             // The swing's axis and the planar joints' common one, in the body's frame: the
             // rotational part takes two products with the inertia, not one per pair of joints.
-            let rotation = pose.rotation[moved].matrix();
-            let own = [rotation.tr_mul(&Vector3::y()), rotation.tr_mul(&pose.planar_axis)];
+            let own = [back_about_z(plane.turn[moved], &Vector3::y()), Vector3::z()];
             let spun = [body.inertia * own[0], body.inertia * own[1]];
-            let arm: [Vector3<f64>; 4] = std::array::from_fn(|j| (com - pose.joint[j]).cross(&axis(j)));
+            let arm: [Vector3<f64>; 4] = std::array::from_fn(|j| (com - plane.joint[j]).cross(&axis(j)));
             for j in 0..=moved {
                 for k in j..=moved {
                     let v = own[j.min(1)].dot(&spun[k.min(1)]) + body.mass * arm[j].dot(&arm[k]);
@@ -225,10 +271,11 @@ impl Arm {
         m
     }
 
-    /// Kinetic energy from the bodies' own velocities, J (independent of the mass matrix).
+    /// Kinetic energy from the bodies' own velocities in the world frame, J (independent of the
+    /// mass matrix and of inverse dynamics).
     pub fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
         let pose = self.pose(q);
-        let (omega, _, v_com, _) = Self::motion(&pose, qd, &[0.0; 4]);
+        let (omega, v_com) = Self::velocities(&pose, qd);
         (0..5)
             .map(|b| {
                 let body = &self.bodies[b];

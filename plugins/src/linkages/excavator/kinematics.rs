@@ -39,7 +39,7 @@ pub fn tip_axes(excavator: &Excavator) -> Vec<TipAxis> {
 
 /// The tip coordinates of q along the tip axes.
 pub fn coordinates(excavator: &Excavator, q: &[f64], out: &mut Vec<f64>) {
-    let tip = excavator.arm.pose(q).tip;
+    let tip = excavator.arm.tip(q);
     let orientation = match excavator.orientation {
         TipOrientation::Pitch => q[1] + q[2] + q[3],
         TipOrientation::Bucket => q[3],
@@ -113,7 +113,7 @@ pub fn inverse(excavator: &Excavator, c: &[f64], hint: &[f64]) -> Result<IkSolut
                 j[2].clamp(stick),
                 wrap_into(bucket, j[3].min, j[3].max, hint[3]).unwrap_or_else(|| j[3].clamp(bucket)),
             ];
-            let tip = excavator.arm.pose(&q).tip;
+            let tip = excavator.arm.tip(&q);
             let reached = match excavator.orientation {
                 TipOrientation::Pitch => q[1] + q[2] + q[3],
                 TipOrientation::Bucket => q[3],

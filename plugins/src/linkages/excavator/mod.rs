@@ -164,7 +164,7 @@ impl LinkageModel for Excavator {
     }
 
     fn tip(&self, q: &[f64]) -> Point3<f64> {
-        Point3::from(self.arm.pose(q).tip)
+        Point3::from(self.arm.tip(q))
     }
 
     /// Ground, swing bearing, boom pivot, stick pivot, bucket pivot, tip.
