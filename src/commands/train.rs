@@ -186,6 +186,16 @@ fn fit_and_write(
         write_text(&out.join(format!("{}.json", kind.name())), &text)?;
         tables.push(table);
     }
+    if pumps.is_empty() {
+        // Tables from logs carry no power control: pump tables an earlier training left in the
+        // folder belong to other tables, and go with them.
+        for kind in TableKind::PUMPS {
+            let stale = out.join(format!("{}.json", kind.name()));
+            if stale.exists() {
+                std::fs::remove_file(&stale).map_err(|e| HexoptError::io(&stale, e))?;
+            }
+        }
+    }
     Ok(tables)
 }
 

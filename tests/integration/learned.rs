@@ -92,8 +92,19 @@ fn logs_in_the_trajectory_columns_train_a_model_that_runs() {
     let simulate = hexopt::commands::SimulateCommand { direct: true, out: Some(logged.clone()), ..Default::default() };
     hexopt::commands::simulate(&scenario, &simulate).unwrap();
     let out = temp_dir("from-log");
+    // Into a folder that holds a training from the analytic model: its pump tables, which belong
+    // to those tables, go with them.
+    for name in ["boom", "pump1", "pump2"] {
+        let from = scenarios_dir().join(format!("tables/excavator_25t/{name}.json"));
+        std::fs::copy(from, out.join(format!("{name}.json"))).unwrap();
+    }
     let tables = train(&TrainCommand { logs: vec![logged.join("trajectory.csv")], ..command(&out) }).unwrap();
     assert!(tables.iter().all(|t| t.trained_from.source == "logs" && t.trained_from.logs == ["trajectory.csv"]));
+    assert_eq!(tables.len(), 4, "four tables from logs");
+    assert!(
+        !out.join("pump1.json").exists() && !out.join("pump2.json").exists(),
+        "stale pump tables left in the folder"
+    );
     let set = format!("machine.actuator={{ type = \"lwr\", tables = {:?} }}", out.display().to_string());
     let learned = hexopt::load_scenario_with(
         &scenarios_dir().join("coupling_swing_stick.toml"),
