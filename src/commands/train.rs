@@ -183,14 +183,14 @@ fn fit_and_write(
     for (kind, table) in kinds.into_iter().zip(fitted) {
         let table = table.map_err(HexoptError::Input)?;
         let text = table.to_json().map_err(|message| HexoptError::Output { what: kind.name().into(), message })?;
-        write_text(&out.join(format!("{}.json", kind.name())), &text)?;
+        write_text(&kind.path_in(out), &text)?;
         tables.push(table);
     }
     if pumps.is_empty() {
         // Tables from logs carry no power control: pump tables an earlier training left in the
         // folder belong to other tables, and go with them.
         for kind in TableKind::PUMPS {
-            let stale = out.join(format!("{}.json", kind.name()));
+            let stale = kind.path_in(out);
             if stale.exists() {
                 std::fs::remove_file(&stale).map_err(|e| HexoptError::io(&stale, e))?;
             }

@@ -385,7 +385,7 @@ fn the_learned_swing_responds_the_same_turning_either_way() {
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let folder = scenarios_dir().join("tables/excavator_25t");
     for (kind, sign) in [(TableKind::Swing, -1.0), (TableKind::Stick, 1.0)] {
-        let table = Table::read(&folder.join(format!("{}.json", kind.name())), kind).unwrap();
+        let table = Table::read(&kind.path_in(&folder), kind).unwrap();
         let axes = &table.grid.axes;
         let n: Vec<usize> = axes.iter().map(|a| a.nodes).collect();
         for d in [0, 3] {

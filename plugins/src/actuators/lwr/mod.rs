@@ -138,7 +138,7 @@ impl PumpCut {
                     format!(
                         "{}: trained from other motions than boom.json (its `trained_from` differs): retrain the folder \
                          with `hexopt train`",
-                        table_path(folder, kind).display()
+                        kind.path_in(folder).display()
                     ),
                 ));
             }
@@ -158,14 +158,9 @@ impl PumpCut {
     }
 }
 
-/// The file of table `kind` in `folder`.
-fn table_path(folder: &Path, kind: TableKind) -> PathBuf {
-    folder.join(format!("{}.json", kind.name()))
-}
-
 /// Table `kind` read and checked from `folder`, an error naming the `tables` key and the file.
 fn read_table(folder: &Path, kind: TableKind) -> Result<Table, BuildError> {
-    Table::read(&table_path(folder, kind), kind).map_err(|e| BuildError::new("tables", e))
+    Table::read(&kind.path_in(folder), kind).map_err(|e| BuildError::new("tables", e))
 }
 
 /// A table as the model reads it.

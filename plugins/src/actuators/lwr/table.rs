@@ -23,7 +23,7 @@
 //! pump's circuit at the flow its displacement asks for; the learned model applies the cut itself
 //! from the two pressures and the teacher's power control (`PumpControl`).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
@@ -72,6 +72,11 @@ impl TableKind {
     pub const ALL: [TableKind; 4] = [TableKind::Boom, TableKind::Bucket, TableKind::Stick, TableKind::Swing];
     /// The two pump pressures, pump 1's first.
     pub const PUMPS: [TableKind; 2] = [TableKind::Pump1, TableKind::Pump2];
+
+    /// Its file in a folder of tables: `<name>.json`.
+    pub fn path_in(self, folder: &Path) -> PathBuf {
+        folder.join(format!("{}.json", self.name()))
+    }
 
     /// The table's name and file stem.
     pub fn name(self) -> &'static str {

@@ -177,7 +177,12 @@ impl Arm {
     /// on the swing angle: the pass takes it as 0, where each arm body turns about z alone and
     /// its rotation is a plane one, and sums the bodies' wrenches from the bucket inward.
     pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
-        let Plane { turn, joint, com, .. } = self.plane(q);
+        self.inverse_dynamics_at(&self.plane(q), qd, qdd, gravity)
+    }
+
+    /// [`Arm::inverse_dynamics`] at the arm laid out as `plane`, so that passes at one pose share it.
+    fn inverse_dynamics_at(&self, plane: &Plane, qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
+        let Plane { turn, joint, com, .. } = plane;
         // Angular velocity and acceleration of each frame: ω = (0, q̇₀, Σq̇) and, as z is carried
         // round by the swing, α = (q̇₀·Σq̇, q̈₀, Σq̈).
         let mut omega = [Vector3::new(0.0, qd[0], 0.0); 4];
@@ -222,12 +227,13 @@ impl Arm {
 
     /// The mass matrix M(q), column by column from inverse dynamics with unit accelerations.
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
+        let plane = self.plane(q);
         let zero = [0.0; 4];
         let mut m = DMatrix::zeros(4, 4);
         for i in 0..4 {
             let mut e = [0.0; 4];
             e[i] = 1.0;
-            let column = self.inverse_dynamics(q, &zero, &e, 0.0);
+            let column = self.inverse_dynamics_at(&plane, &zero, &e, 0.0);
             for (j, v) in column.iter().enumerate() {
                 m[(j, i)] = *v;
             }
@@ -238,9 +244,10 @@ impl Arm {
 
     /// V(q, q̇) + G(q) and G(q).
     pub fn bias_and_gravity(&self, q: &[f64], qd: &[f64]) -> (DVector<f64>, DVector<f64>) {
+        let plane = self.plane(q);
         let zero = [0.0; 4];
-        let bias = self.inverse_dynamics(q, qd, &zero, 1.0);
-        let gravity = self.inverse_dynamics(q, &zero, &zero, 1.0);
+        let bias = self.inverse_dynamics_at(&plane, qd, &zero, 1.0);
+        let gravity = self.inverse_dynamics_at(&plane, &zero, &zero, 1.0);
         (DVector::from_row_slice(&bias), DVector::from_row_slice(&gravity))
     }
 
