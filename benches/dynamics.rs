@@ -1,5 +1,7 @@
 //! Speed of the excavator linkage's dynamics: one inverse-dynamics evaluation (Newton–Euler),
-//! the mass matrix, and everything `LinkageModel::dynamics` returns (M, V + G, G).
+//! the mass matrix (from inverse dynamics and in closed form), everything `LinkageModel::dynamics`
+//! returns (M, V + G, G), and the cylinder map with the holding loads in one call (what the
+//! learned model asks for each step).
 //!
 //! `cargo bench --bench dynamics`.
 
@@ -19,7 +21,15 @@ fn dynamics(c: &mut Criterion) {
         b.iter(|| excavator.arm.inverse_dynamics(black_box(&q), &qd, &qdd, 1.0));
     });
     group.bench_function("mass matrix M(q)", |b| b.iter(|| excavator.arm.mass_matrix(black_box(&q))));
+    group.bench_function("mass matrix M(q), closed form", |b| {
+        b.iter(|| excavator.arm.mass_matrix_closed_form(black_box(&q)));
+    });
     group.bench_function("LinkageModel::dynamics (M, V + G, G)", |b| b.iter(|| excavator.dynamics(black_box(&q), &qd)));
+    let state = hexopt::core::MachineState { t: 0.0, q: q.to_vec(), qd: qd.to_vec() };
+    let (mut length, mut dlength, mut loads) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+    group.bench_function("cylinder map and holding loads, one call", |b| {
+        b.iter(|| excavator.actuator_geometry_and_loads(black_box(&state), &mut length, &mut dlength, &mut loads));
+    });
     group.finish();
 }
 

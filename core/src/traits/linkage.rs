@@ -159,6 +159,19 @@ pub trait LinkageModel: Send + Sync {
         false
     }
 
+    /// [`LinkageModel::actuator_geometry`] at `state.q` and [`LinkageModel::actuator_loads`] at
+    /// `state` in one call, so that a linkage can share what both work out. Returns `false` when
+    /// either does, and then leaves what that one writes untouched.
+    fn actuator_geometry_and_loads(
+        &self,
+        state: &MachineState,
+        length: &mut [f64],
+        dlength: &mut [f64],
+        loads: &mut [f64],
+    ) -> bool {
+        self.actuator_geometry(&state.q, length, dlength) && self.actuator_loads(state, loads)
+    }
+
     /// The actuator loads that hold the current state while the joints accelerate at `qdd`:
     /// τ = M(q)·q̈ + V(q, q̇) + G(q), mapped through τ = f·∂C/∂θ with `dlength` as
     /// [`LinkageModel::actuator_geometry`] gives it at `state.q`. Returns `false` when the linkage

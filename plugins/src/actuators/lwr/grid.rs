@@ -75,12 +75,13 @@ impl Axis {
     }
 
     /// The cell holding `x` (clamped into the grid) and the fraction of the way through it,
-    /// in `u`; `inverse_step` is 1 / `step`.
-    fn locate(&self, x: f64, inverse_step: f64) -> (usize, f64) {
-        let u = ((self.warp.forward(x) - self.start) * inverse_step).clamp(0.0, (self.nodes - 1) as f64);
-        // u ≥ 0 (or NaN, which casts to 0 either way): truncation is the floor, without a call.
-        let cell = (u as usize).min(self.nodes - 2);
-        (cell, u - cell as f64)
+    /// in `u`, with the axis's terms from `plan`.
+    fn locate(&self, x: f64, plan: &AxisPlan) -> (usize, f64) {
+        let u = ((self.warp.forward(x) - self.start) * plan.inverse_step).clamp(0.0, plan.last_node);
+        // u ≥ 0 (or NaN, which casts to 0 either way): truncation is the floor, without a call;
+        // through 32 bits, which x86-64 converts in one instruction each way.
+        let cell = (u as i32).min(plan.last_cell);
+        (cell as usize, u - f64::from(cell))
     }
 }
 
@@ -110,7 +111,7 @@ impl Grid {
 
     /// What an interpolation with its slope along `slope_axis` works out once: the order in
     /// which the axes are reduced, the strides, each cell corner's offset from the cell's first
-    /// node, and the axes' reciprocal spacings.
+    /// node, and the axes' reciprocal spacings and last cells.
     pub fn plan(&self, slope_axis: usize) -> CornerPlan {
         let dims = self.axes.len();
         let slope_axis = slope_axis.min(dims - 1);
@@ -130,11 +131,13 @@ impl Grid {
         for (c, offset) in offsets.iter_mut().enumerate().take(1 << dims) {
             *offset = (0..dims).filter(|i| (c >> i) & 1 == 1).map(|i| stride[order[i]]).sum();
         }
-        let mut inverse_step = [0.0; MAX_AXES];
-        for (inverse, axis) in inverse_step.iter_mut().zip(&self.axes) {
-            *inverse = 1.0 / axis.step;
+        let mut axes = [AxisPlan { inverse_step: 0.0, last_node: 0.0, last_cell: 0 }; MAX_AXES];
+        for (plan, axis) in axes.iter_mut().zip(&self.axes) {
+            // Grids hold a few hundred thousand values: every axis's node count fits in 32 bits.
+            let last_cell = i32::try_from(axis.nodes - 2).unwrap_or(i32::MAX);
+            *plan = AxisPlan { inverse_step: 1.0 / axis.step, last_node: f64::from(last_cell) + 1.0, last_cell };
         }
-        CornerPlan { slope_axis, order, stride, offsets, inverse_step }
+        CornerPlan { slope_axis, order, stride, offsets, axes }
     }
 
     /// [`Grid::interpolate`] along the plan's slope axis. The cell's 2^d corner values are
@@ -170,7 +173,7 @@ impl Grid {
     fn reduce_in<const D: usize, const C: usize>(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64, f64, usize) {
         let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; D], 0);
         for d in 0..D {
-            let (cell, f) = self.axes[d].locate(x[d], plan.inverse_step[d]);
+            let (cell, f) = self.axes[d].locate(x[d], &plan.axes[d]);
             base += cell * plan.stride[d];
             fraction[d] = f;
             if d == plan.slope_axis {
@@ -201,7 +204,18 @@ pub struct CornerPlan {
     order: [usize; MAX_AXES],
     stride: [usize; MAX_AXES],
     offsets: [usize; 1 << MAX_AXES],
-    inverse_step: [f64; MAX_AXES],
+    axes: [AxisPlan; MAX_AXES],
+}
+
+/// One axis's terms of a [`CornerPlan`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AxisPlan {
+    /// 1 / the spacing.
+    inverse_step: f64,
+    /// The last node's `u`.
+    last_node: f64,
+    /// The last cell's index.
+    last_cell: i32,
 }
 
 #[cfg(test)]

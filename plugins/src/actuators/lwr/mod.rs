@@ -103,6 +103,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 closed_band,
                 length: [0.0; 4],
                 dlength: [0.0; 4],
+                holding: [0.0; 4],
                 at: None,
                 lag: None,
                 mass: None,
@@ -223,10 +224,15 @@ pub struct Lwr {
     /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
     /// it (`Table::closed_band`), m.
     closed_band: [f64; 4],
+    /// The actuator map at `at`: each actuator's displacement and ∂C/∂θ.
     length: [f64; 4],
     dlength: [f64; 4],
-    /// The joint positions `length` and `dlength` belong to.
-    at: Option<[f64; 4]>,
+    /// The loads that hold the linkage at `at`, without the links' reactions (N; the swing
+    /// motor's torque in motor terms).
+    holding: [f64; 4],
+    /// The joint positions and velocities `length`, `dlength` and `holding` belong to: the state
+    /// a step ended in, which the next one starts from.
+    at: Option<[f64; 8]>,
     /// The share of the way to its steady velocity each cylinder covers in a step, and the step
     /// it is for (the step is the scenario's, so the exponentials are taken once).
     lag: Option<(f64, [f64; 4])>,
@@ -276,27 +282,15 @@ impl Lwr {
     }
 
     /// Step #1: each actuator's load (cylinder force, N; the swing motor's torque in motor terms)
-    /// at `state`: what holds the linkage there, V(q, q̇) + G(q), plus the reaction of the other
-    /// links' accelerations over the last step, Σₖ≠ⱼ Mⱼₖ·q̈ₖ: a bucket snapped out to dump pulls
-    /// on the stick that carries it. A joint's own inertia is not a load on its table (its lag
-    /// stands for it). Also the loads that hold the linkage without the reactions, into
-    /// `holding`: one inverse-dynamics pass, the reactions from the mass matrix `mass`.
-    fn loads(
-        &self,
-        linkage: &dyn hexopt_core::traits::LinkageModel,
-        state: &MachineState,
-        mass: &[[f64; 4]; 4],
-        holding: &mut [f64; 4],
-        out: &mut [f64; 4],
-    ) -> bool {
-        if !linkage.actuator_loads_accelerating(state, &[0.0; 4], &self.dlength, holding) {
-            return false;
-        }
-        for j in 0..4 {
+    /// at the state [`Lwr::geometry_and_holding`] last took: what holds the linkage there,
+    /// V(q, q̇) + G(q), plus the reaction of the other links' accelerations over the last step,
+    /// Σₖ≠ⱼ Mⱼₖ·q̈ₖ (from the mass matrix `mass`): a bucket snapped out to dump pulls on the stick
+    /// that carries it. A joint's own inertia is not a load on its table (its lag stands for it).
+    fn loads(&self, mass: &[[f64; 4]; 4]) -> [f64; 4] {
+        std::array::from_fn(|j| {
             let reaction: f64 = (0..4).filter(|&k| k != j).map(|k| mass[j][k] * self.acceleration[k]).sum();
-            out[j] = holding[j] + reaction / self.dlength[j];
-        }
-        true
+            self.holding[j] + reaction / self.dlength[j]
+        })
     }
 
     /// Table `kind`'s inputs at `features`, with the spool of the cylinder sharing its pump as
@@ -308,13 +302,16 @@ impl Lwr {
         }
     }
 
-    fn geometry(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, q: &[f64]) -> bool {
-        let q4: [f64; 4] = std::array::from_fn(|j| q[j]);
-        if self.at == Some(q4) {
+    /// The actuator map and the holding loads at `state`, in one linkage call (which shares the
+    /// joints' trigonometry between them), unless they are already at hand for it: a step ends
+    /// by taking them at its end state, where the next step starts.
+    fn geometry_and_holding(&mut self, linkage: &dyn hexopt_core::traits::LinkageModel, state: &MachineState) -> bool {
+        let at: [f64; 8] = std::array::from_fn(|i| if i < 4 { state.q[i] } else { state.qd[i - 4] });
+        if self.at == Some(at) {
             return true;
         }
-        let ok = linkage.actuator_geometry(q, &mut self.length, &mut self.dlength);
-        self.at = ok.then_some(q4);
+        let ok = linkage.actuator_geometry_and_loads(state, &mut self.length, &mut self.dlength, &mut self.holding);
+        self.at = ok.then_some(at);
         ok
     }
 }
@@ -336,14 +333,16 @@ impl ActuatorModel for Lwr {
         // A new rollout may start with another payload than the last one ended with (a loading
         // cycle ends empty at the dig and starts there full).
         self.mass = None;
+        self.at = None;
         // The machine starts at rest, its spools closed.
         self.taking_up = [0.0; 4];
         self.acceleration = [0.0; 4];
     }
 
     fn linkage_changed(&mut self) {
-        // The inertias change with the payload.
+        // The inertias and the holding loads change with the payload.
         self.mass = None;
+        self.at = None;
     }
 
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
@@ -352,17 +351,13 @@ impl ActuatorModel for Lwr {
             .mass(input.linkage, &state.q)
             .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the joints' inertias".into()))?;
         let inertia = mass[0][0];
-        if !self.geometry(input.linkage, &state.q) {
-            return Err(fail(state.t, "the linkage has no actuator map".into()));
+        if !self.geometry_and_holding(input.linkage, state) {
+            return Err(fail(state.t, "the linkage has no actuator map or loads".into()));
         }
-        // Step #1, the loads, through the actuator map this model keeps from its last step. The
-        // model works them out itself (loads passed in hold no accelerations), and also the
-        // holding loads, which the teacher's motions, made at held poses, gave the tables that
-        // map a pump's pressure.
-        let (mut loads, mut holding) = ([0.0; 4], [0.0; 4]);
-        if !self.loads(input.linkage, state, &mass, &mut holding, &mut loads) {
-            return Err(fail(state.t, "the linkage gives no actuator loads".into()));
-        }
+        // Step #1, the loads. The model works them out itself (loads passed in hold no
+        // accelerations), and keeps the holding loads, which the teacher's motions, made at held
+        // poses, gave the tables that map a pump's pressure.
+        let (loads, holding) = (self.loads(&mass), self.holding);
         let before: [f64; 4] = std::array::from_fn(|j| state.qd[j]);
         let features = Features {
             spool: std::array::from_fn(|j| input.commands[j]),
@@ -371,7 +366,8 @@ impl ActuatorModel for Lwr {
         };
         let held = Features { force: holding, ..features };
         let share = self.lag_shares(input.dt);
-        for ((taking_up, command), share) in self.taking_up.iter_mut().zip(input.commands).zip(share).skip(1) {
+        // The swing (0) takes up through its speed, which its table reads.
+        for ((taking_up, command), share) in self.taking_up[1..].iter_mut().zip(&input.commands[1..]).zip(&share[1..]) {
             *taking_up += share * (command - *taking_up);
         }
         // Where the engine cuts the pumps' flow to a share of what their spools ask for, each
@@ -432,8 +428,8 @@ impl ActuatorModel for Lwr {
         for ((a, v), v0) in self.acceleration.iter_mut().zip(&state.qd).zip(before) {
             *a = (v - v0) / dt;
         }
-        if !self.geometry(input.linkage, &state.q) {
-            return Err(fail(state.t, "the linkage has no actuator map".into()));
+        if !self.geometry_and_holding(input.linkage, state) {
+            return Err(fail(state.t, "the linkage has no actuator map or loads".into()));
         }
         out.displacement.copy_from_slice(&self.length);
         Ok(())

@@ -78,6 +78,43 @@ pub struct Plane {
     pub tip: Vector3<f64>,
 }
 
+/// The sines and cosines of the arm's angles at one configuration: each arm body's angle about z
+/// (the sum of its planar joints, each sum's own `sin_cos`, as the dynamics take them) and each
+/// planar joint's own angle (the cylinder map turns its rod pin by it), the latter from the former
+/// by the angle-difference formulas, so that three `sin_cos` calls serve both.
+#[derive(Debug, Clone, Copy)]
+pub struct Turns {
+    /// (sin, cos) of each body frame's angle about z: the carriage's 0, then the boom's, the
+    /// stick's and the bucket's.
+    pub body: [(f64, f64); 4],
+    /// (sin, cos) of the boom's, the stick's and the bucket's joint angles.
+    pub own: [(f64, f64); 3],
+}
+
+impl Turns {
+    /// The turns at q = (swing, boom, stick, bucket).
+    pub fn at(q: &[f64]) -> Turns {
+        let body = Turns::bodies_at(q);
+        // The boom's joint angle is its body's; each next joint's is the difference of two bodies'.
+        let own = std::array::from_fn(|j| {
+            let ((sa, ca), (sb, cb)) = (body[j], body[j + 1]);
+            if j == 0 { (sb, cb) } else { (sb * ca - cb * sa, cb * ca + sb * sa) }
+        });
+        Turns { body, own }
+    }
+
+    /// [`Turns::body`] at q.
+    fn bodies_at(q: &[f64]) -> [(f64, f64); 4] {
+        let mut body = [(0.0, 1.0); 4];
+        let mut angle = 0.0;
+        for k in 1..4 {
+            angle += q[k];
+            body[k] = angle.sin_cos();
+        }
+        body
+    }
+}
+
 /// The carriage's rotation about y by the swing angle whose sine and cosine are `s0`, `c0`.
 fn carriage(s0: f64, c0: f64) -> Rotation3<f64> {
     Rotation3::from_matrix_unchecked(Matrix3::new(c0, 0.0, s0, 0.0, 1.0, 0.0, -s0, 0.0, c0))
@@ -99,23 +136,23 @@ const FRAME_OF: [usize; 5] = [0, 1, 2, 3, 3];
 impl Arm {
     /// The arm at q = (swing, boom, stick, bucket) in the carriage's frame (see [`Plane`]).
     pub fn plane(&self, q: &[f64]) -> Plane {
-        let (turn, joint) = self.chain(q);
+        self.plane_at(&Turns::at(q))
+    }
+
+    /// The arm in the carriage's frame with its bodies turned by `turns`.
+    pub fn plane_at(&self, turns: &Turns) -> Plane {
+        let turn = turns.body;
+        let joint = self.chain(&turn);
         let com = std::array::from_fn(|b| joint[FRAME_OF[b]] + about_z(turn[FRAME_OF[b]], &self.bodies[b].com));
         Plane { turn, joint, com, tip: self.tip_of(&turn, &joint) }
     }
 
-    /// [`Plane`]'s turns and joint origins at q.
-    fn chain(&self, q: &[f64]) -> ([(f64, f64); 4], [Vector3<f64>; 4]) {
-        let mut turn = [(0.0, 1.0); 4];
-        let mut angle = 0.0;
-        for k in 1..4 {
-            angle += q[k];
-            turn[k] = angle.sin_cos();
-        }
+    /// The joint origins with the arm's bodies turned by `turn` (see [`Turns::body`]).
+    fn chain(&self, turn: &[(f64, f64); 4]) -> [Vector3<f64>; 4] {
         let mut joint = [Vector3::zeros(), self.boom_pivot, Vector3::zeros(), Vector3::zeros()];
         joint[2] = joint[1] + about_z(turn[1], &(Vector3::x() * self.boom_length));
         joint[3] = joint[2] + about_z(turn[2], &(Vector3::x() * self.stick_length));
-        (turn, joint)
+        joint
     }
 
     /// The tip in the carriage's frame from [`Arm::chain`]'s turns and joints.
@@ -145,9 +182,9 @@ impl Arm {
 
     /// The tip at q in the world, m: [`Arm::pose`]'s, without the bodies.
     pub fn tip(&self, q: &[f64]) -> Vector3<f64> {
-        let (turn, joint) = self.chain(q);
+        let turn = Turns::bodies_at(q);
         let (s0, c0) = q[0].sin_cos();
-        self.bearing + carriage(s0, c0) * self.tip_of(&turn, &joint)
+        self.bearing + carriage(s0, c0) * self.tip_of(&turn, &self.chain(&turn))
     }
 
     /// Angular velocity of the four frames and linear velocity of the five centres of mass, in
@@ -181,7 +218,7 @@ impl Arm {
     }
 
     /// [`Arm::inverse_dynamics`] at the arm laid out as `plane`, so that passes at one pose share it.
-    fn inverse_dynamics_at(&self, plane: &Plane, qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
+    pub fn inverse_dynamics_at(&self, plane: &Plane, qd: &[f64], qdd: &[f64], gravity: f64) -> [f64; 4] {
         let Plane { turn, joint, com, .. } = plane;
         // Angular velocity and acceleration of each frame: ω = (0, q̇₀, Σq̇) and, as z is carried
         // round by the swing, α = (q̇₀·Σq̇, q̈₀, Σq̈).
@@ -254,20 +291,32 @@ impl Arm {
     /// The mass matrix M(q) in closed form, kg·m²: Mⱼₖ sums over the bodies both joints move
     /// each one's (Rᵀaⱼ)·I·(Rᵀaₖ) plus its mass times (rⱼ × aⱼ)·(rₖ × aₖ), rⱼ its centre's offset
     /// from joint j (the composite-rigid-body form of Jᵀ·M·J); the same as inverse dynamics with a
-    /// unit acceleration of each joint in turn, at a fraction of its cost.
+    /// unit acceleration of each joint in turn, at a fraction of its cost. The axes are the
+    /// swing's, y, and the planar joints', z, so each product is written out by component.
     pub fn mass_matrix_closed_form(&self, q: &[f64]) -> [[f64; 4]; 4] {
         let plane = self.plane(q);
-        let axis = |j: usize| if j == 0 { Vector3::y() } else { Vector3::z() };
         let mut m = [[0.0; 4]; 4];
         for ((body, &moved), com) in self.bodies.iter().zip(&FRAME_OF).zip(&plane.com) {
-            // The swing's axis and the planar joints' common one, in the body's frame: the
-            // rotational part takes two products with the inertia, not one per pair of joints.
-            let own = [back_about_z(plane.turn[moved], &Vector3::y()), Vector3::z()];
-            let spun = [body.inertia * own[0], body.inertia * own[1]];
-            let arm: [Vector3<f64>; 4] = std::array::from_fn(|j| (com - plane.joint[j]).cross(&axis(j)));
-            for j in 0..=moved {
-                for k in j..=moved {
-                    let v = own[j.min(1)].dot(&spun[k.min(1)]) + body.mass * arm[j].dot(&arm[k]);
+            // The swing's axis in the body's frame is u = (sin, cos, 0) of the body's turn; the
+            // planar joints' is z. Their products with the inertia I:
+            let (s, c) = plane.turn[moved];
+            let i = &body.inertia;
+            let swing_swing = i[(0, 0)] * s * s + (i[(0, 1)] + i[(1, 0)]) * s * c + i[(1, 1)] * c * c;
+            let swing_planar = i[(0, 2)] * s + i[(1, 2)] * c;
+            let planar_planar = i[(2, 2)];
+            // rⱼ × aⱼ: about y, (−r.z, 0, r.x); about z, (r.y, −r.x, 0).
+            let lever: [[f64; 3]; 4] = std::array::from_fn(|j| {
+                let r = com - plane.joint[j];
+                if j == 0 { [-r.z, 0.0, r.x] } else { [r.y, -r.x, 0.0] }
+            });
+            for (j, a) in lever.iter().enumerate().take(moved + 1) {
+                for (k, b) in lever.iter().enumerate().take(moved + 1).skip(j) {
+                    let rotation = match (j, k) {
+                        (0, 0) => swing_swing,
+                        (0, _) => swing_planar,
+                        _ => planar_planar,
+                    };
+                    let v = rotation + body.mass * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
                     m[j][k] += v;
                     if k != j {
                         m[k][j] += v;

@@ -4,8 +4,8 @@
 /// A 2-D vector in the arm's plane (forward, up).
 pub type V2 = [f64; 2];
 
-fn rotate([x, y]: V2, a: f64) -> V2 {
-    let (s, c) = a.sin_cos();
+/// `[x, y]` turned by the angle whose (sin, cos) is given.
+fn rotate([x, y]: V2, (s, c): (f64, f64)) -> V2 {
     [x * c - y * s, x * s + y * c]
 }
 
@@ -44,7 +44,12 @@ pub struct JointCylinder {
 impl JointCylinder {
     /// Pin-to-pin length and its derivative with respect to θ.
     pub fn length(&self, theta: f64) -> (f64, f64) {
-        let arm = rotate(self.rod, theta);
+        self.length_turned(theta.sin_cos())
+    }
+
+    /// [`JointCylinder::length`] at the θ whose (sin, cos) is `turn`.
+    pub fn length_turned(&self, turn: (f64, f64)) -> (f64, f64) {
+        let arm = rotate(self.rod, turn);
         let d = sub(add(self.joint, arm), self.base);
         let l = norm(d);
         (l, dot(d, perp(arm)) / l)
@@ -74,7 +79,7 @@ impl BucketLinkage {
     /// The middle pin P at bucket angle θ3 (the branch on the cylinder's side of the links),
     /// or `None` where the links cannot close.
     pub fn middle_pin(&self, theta: f64) -> Option<V2> {
-        self.middle_pin_at(add(self.pivot, rotate(self.bucket_pin, theta)))
+        self.middle_pin_at(add(self.pivot, rotate(self.bucket_pin, theta.sin_cos())))
     }
 
     /// The middle pin P with the bucket's link pin at `b` (stick coordinates).
@@ -98,7 +103,12 @@ impl BucketLinkage {
     /// Cylinder length and its derivative with respect to θ3, or `None` where the links
     /// cannot close or are at a dead point.
     pub fn length(&self, theta: f64) -> Option<(f64, f64)> {
-        let arm = rotate(self.bucket_pin, theta);
+        self.length_turned(theta.sin_cos())
+    }
+
+    /// [`BucketLinkage::length`] at the θ3 whose (sin, cos) is `turn`.
+    pub fn length_turned(&self, turn: (f64, f64)) -> Option<(f64, f64)> {
+        let arm = rotate(self.bucket_pin, turn);
         let b = add(self.pivot, arm);
         let p = self.middle_pin_at(b)?;
         let b_dot = perp(arm);

@@ -14,7 +14,7 @@ use hexopt_core::{BuildError, Joint, MachineState};
 use nalgebra::{DMatrix, Point3};
 use serde::{Deserialize, Serialize};
 
-pub use dynamics::{Arm, Body};
+pub use dynamics::{Arm, Body, Turns};
 pub use geometry::{BucketLinkage, JointCylinder};
 pub use kinematics::TipOrientation;
 pub use parameters::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
@@ -151,10 +151,16 @@ impl Excavator {
     /// Cylinder lengths (m; the swing: motor angle, rad) and ∂C/∂θ at q. The bucket's is NaN
     /// where its four-bar cannot close (outside the joint range).
     pub fn actuators(&self, q: &[f64]) -> ([f64; 4], [f64; 4]) {
-        let (b, db) = self.boom.length(q[1]);
-        let (s, ds) = self.stick.length(q[2]);
-        let (k, dk) = self.bucket.length(q[3]).unwrap_or((f64::NAN, f64::NAN));
-        ([self.gear_ratio * q[0], b, s, k], [self.gear_ratio, db, ds, dk])
+        self.actuators_turned(q[0], [q[1].sin_cos(), q[2].sin_cos(), q[3].sin_cos()])
+    }
+
+    /// [`Excavator::actuators`] at swing angle `swing` with the planar joints turned by `own`
+    /// (see [`Turns::own`]).
+    fn actuators_turned(&self, swing: f64, own: [(f64, f64); 3]) -> ([f64; 4], [f64; 4]) {
+        let (b, db) = self.boom.length_turned(own[0]);
+        let (s, ds) = self.stick.length_turned(own[1]);
+        let (k, dk) = self.bucket.length_turned(own[2]).unwrap_or((f64::NAN, f64::NAN));
+        ([self.gear_ratio * swing, b, s, k], [self.gear_ratio, db, ds, dk])
     }
 }
 
@@ -222,6 +228,29 @@ impl LinkageModel for Excavator {
     fn actuator_loads(&self, state: &MachineState, out: &mut [f64]) -> bool {
         let (_, dl) = self.actuators(&state.q);
         self.actuator_loads_accelerating(state, &[0.0; 4], &dl, out)
+    }
+
+    /// The joints' sines and cosines taken once for the cylinder map and the inverse-dynamics
+    /// pass.
+    fn actuator_geometry_and_loads(
+        &self,
+        state: &MachineState,
+        length: &mut [f64],
+        dlength: &mut [f64],
+        loads: &mut [f64],
+    ) -> bool {
+        if [state.q.len(), state.qd.len(), length.len(), dlength.len(), loads.len()].iter().any(|&n| n != 4) {
+            return false;
+        }
+        let turns = Turns::at(&state.q);
+        let (l, dl) = self.actuators_turned(state.q[0], turns.own);
+        let tau = self.arm.inverse_dynamics_at(&self.arm.plane_at(&turns), &state.qd, &[0.0; 4], 1.0);
+        length.copy_from_slice(&l);
+        dlength.copy_from_slice(&dl);
+        for j in 0..4 {
+            loads[j] = tau[j] / dl[j];
+        }
+        true
     }
 
     /// One inverse-dynamics pass: τ = M(q)·q̈ + V(q, q̇) + G(q). Refuses (`false`, `out`

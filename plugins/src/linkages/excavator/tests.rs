@@ -188,6 +188,26 @@ proptest! {
     }
 
     #[test]
+    fn the_map_and_the_loads_in_one_call_are_the_two_calls_results(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0), payload in 0.0f64..2000.0) {
+        // One call shares the joints' sines and cosines (the stick's and the bucket's own angles
+        // from the bodies' by the angle-difference formulas): the same numbers to rounding.
+        let e = machine(payload);
+        let state = MachineState { t: 0.0, q: at(&e, u), qd: qd.to_vec() };
+        let (mut length, mut dlength, mut loads) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        prop_assert!(e.actuator_geometry_and_loads(&state, &mut length, &mut dlength, &mut loads));
+        let (l, dl) = e.actuators(&state.q);
+        let mut held = [0.0; 4];
+        prop_assert!(e.actuator_loads(&state, &mut held));
+        for j in 0..4 {
+            for (name, one, two) in [("length", length[j], l[j]), ("rate", dlength[j], dl[j]), ("load", loads[j], held[j])] {
+                prop_assert!((one - two).abs() <= 1e-12 * two.abs().max(1.0), "{} {}: {} vs {}", name, j, one, two);
+            }
+        }
+        // Slices that do not hold the four joints are refused.
+        prop_assert!(!e.actuator_geometry_and_loads(&state, &mut length, &mut dlength, &mut [0.0; 3]));
+    }
+
+    #[test]
     fn kinetic_energy_from_the_bodies_is_half_qdot_m_qdot(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0)) {
         let e = machine(1000.0);
         let q = at(&e, u);
