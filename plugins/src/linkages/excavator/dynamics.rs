@@ -136,12 +136,12 @@ const FRAME_OF: [usize; 5] = [0, 1, 2, 3, 3];
 impl Arm {
     /// The arm at q = (swing, boom, stick, bucket) in the carriage's frame (see [`Plane`]).
     pub fn plane(&self, q: &[f64]) -> Plane {
-        self.plane_at(&Turns::at(q))
+        self.plane_at(&Turns::bodies_at(q))
     }
 
-    /// The arm in the carriage's frame with its bodies turned by `turns`.
-    pub fn plane_at(&self, turns: &Turns) -> Plane {
-        let turn = turns.body;
+    /// The arm in the carriage's frame with its bodies turned by `turn` (see [`Turns::body`]).
+    pub fn plane_at(&self, turn: &[(f64, f64); 4]) -> Plane {
+        let turn = *turn;
         let joint = self.chain(&turn);
         let com = std::array::from_fn(|b| joint[FRAME_OF[b]] + about_z(turn[FRAME_OF[b]], &self.bodies[b].com));
         Plane { turn, joint, com, tip: self.tip_of(&turn, &joint) }

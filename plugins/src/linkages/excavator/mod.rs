@@ -244,12 +244,10 @@ impl LinkageModel for Excavator {
         }
         let turns = Turns::at(&state.q);
         let (l, dl) = self.actuators_turned(state.q[0], turns.own);
-        let tau = self.arm.inverse_dynamics_at(&self.arm.plane_at(&turns), &state.qd, &[0.0; 4], 1.0);
+        let tau = self.arm.inverse_dynamics_at(&self.arm.plane_at(&turns.body), &state.qd, &[0.0; 4], 1.0);
         length.copy_from_slice(&l);
         dlength.copy_from_slice(&dl);
-        for j in 0..4 {
-            loads[j] = tau[j] / dl[j];
-        }
+        forces_from_torques(&tau, &dl, loads);
         true
     }
 
@@ -260,10 +258,16 @@ impl LinkageModel for Excavator {
             return false;
         }
         let tau = self.arm.inverse_dynamics(&state.q, &state.qd, qdd, 1.0);
-        for j in 0..4 {
-            out[j] = tau[j] / dlength[j];
-        }
+        forces_from_torques(&tau, dlength, out);
         true
+    }
+}
+
+/// Each actuator's force (the swing motor's torque) from its joint's torque, through
+/// τ = f·∂C/∂θ with `dlength` the ∂C/∂θ of the actuator map, into `out`.
+fn forces_from_torques(tau: &[f64; 4], dlength: &[f64], out: &mut [f64]) {
+    for ((force, torque), rate) in out.iter_mut().zip(tau).zip(dlength) {
+        *force = torque / rate;
     }
 }
 
