@@ -128,21 +128,23 @@ fn the_loaded_machine_does_no_more_work_than_its_engine_delivers_in_both_modes()
 
 #[test]
 fn the_hydraulic_scenarios_do_no_more_work_than_the_engine_delivers_for_any_command() {
-    for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_truck_loading"] {
-        let scenario = load(
-            name,
-            &[
-                r#"machine.actuator={ type = "hydraulic" }"#,
-                r#"machine.controller={ type = "spool_p", gain = [6.0, 6.0, 6.0, 6.0] }"#,
-                BOTH_ENERGIES,
-            ],
-        );
-        let mut evaluator = scenario.evaluator().unwrap();
-        check_work_within_engine_energy(&evaluator.evaluate_direct().terms, &format!("{name} direct"));
-        for (i, v) in vectors(&scenario).iter().enumerate() {
-            let e = evaluator.evaluate(v);
-            assert!(e.failure.is_none(), "{name} vector {i}: {:?}", e.failure);
-            check_work_within_engine_energy(&e.terms, &format!("{name} vector {i}"));
+    // With the cylinders taken up to speed at the steady state's pump pressure, and with the
+    // pumps' pressure rising while a cylinder takes less than its flow.
+    for take_up in ["steady_pressure", "stalled_pressure"] {
+        let actuator = format!(r#"machine.actuator={{ type = "hydraulic", take_up = "{take_up}" }}"#);
+        for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_truck_loading"] {
+            let scenario = load(
+                name,
+                &[&actuator, r#"machine.controller={ type = "spool_p", gain = [6.0, 6.0, 6.0, 6.0] }"#, BOTH_ENERGIES],
+            );
+            let label = format!("{name} {take_up}");
+            let mut evaluator = scenario.evaluator().unwrap();
+            check_work_within_engine_energy(&evaluator.evaluate_direct().terms, &format!("{label} direct"));
+            for (i, v) in vectors(&scenario).iter().enumerate() {
+                let e = evaluator.evaluate(v);
+                assert!(e.failure.is_none(), "{label} vector {i}: {:?}", e.failure);
+                check_work_within_engine_energy(&e.terms, &format!("{label} vector {i}"));
+            }
         }
     }
 }

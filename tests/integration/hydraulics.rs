@@ -3,7 +3,7 @@
 
 use hexopt::core::scenario::Override;
 
-use super::support::scenarios_dir;
+use super::support::{csv_column, scenarios_dir, temp_dir};
 
 /// The proposal's tests command the joints at full lever: proportional spools that saturate until
 /// 2° from the target.
@@ -12,12 +12,26 @@ const FULL_LEVER: &str = r#"machine.controller={ type = "spool_p", gain = [6.0, 
 /// The shipped learned tables, as a scenario's actuator table.
 pub const LEARNED: &str = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t" }"#;
 
-/// Simulates commanding the goal at once at full lever in `mode` (`steady_state` or `dynamic`
-/// hydraulics, or `lwr`, the learned model) and returns the samples as (t, q, qd).
+/// The steady-state hydraulics with its cylinders pushed up to speed by their pumps' rising
+/// pressure.
+const STALLED_PRESSURE: &str = r#"machine.actuator={ type = "hydraulic", take_up = "stalled_pressure" }"#;
+
+/// The actuator table for `mode`: `steady_state` or `dynamic` hydraulics, `stalled_pressure`
+/// (the steady state taking its cylinders up to speed with their pumps' pressure rising), or
+/// `lwr`, the learned model.
+fn actuator(mode: &str) -> String {
+    match mode {
+        "lwr" => LEARNED.to_string(),
+        "stalled_pressure" => STALLED_PRESSURE.to_string(),
+        _ => format!(r#"machine.actuator={{ type = "hydraulic", mode = "{mode}" }}"#),
+    }
+}
+
+/// Simulates commanding the goal at once at full lever in `mode` (as [`actuator`]) and returns
+/// the samples as (t, q, qd).
 fn direct(name: &str, mode: &str) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let path = scenarios_dir().join(format!("{name}.toml"));
-    let actuator = if mode == "lwr" { LEARNED.to_string() } else { format!("machine.actuator.mode=\"{mode}\"") };
-    let overrides = [Override::parse(&actuator).unwrap(), Override::parse(FULL_LEVER).unwrap()];
+    let overrides = [Override::parse(&actuator(mode)).unwrap(), Override::parse(FULL_LEVER).unwrap()];
     let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
     let mut evaluator = scenario.evaluator().unwrap();
     let r = evaluator.rollout(None).unwrap().clone();
@@ -63,6 +77,7 @@ fn swing_speeds_up_once_the_stick_stops(mode: &str) {
 #[test]
 fn test_1_the_boom_waits_for_the_bucket() {
     boom_waits_for_the_bucket("steady_state");
+    boom_waits_for_the_bucket("stalled_pressure");
     boom_waits_for_the_bucket("dynamic");
     boom_waits_for_the_bucket("lwr");
 }
@@ -70,6 +85,7 @@ fn test_1_the_boom_waits_for_the_bucket() {
 #[test]
 fn test_2_the_swing_speeds_up_once_the_stick_stops() {
     swing_speeds_up_once_the_stick_stops("steady_state");
+    swing_speeds_up_once_the_stick_stops("stalled_pressure");
     swing_speeds_up_once_the_stick_stops("dynamic");
     swing_speeds_up_once_the_stick_stops("lwr");
 }
@@ -137,32 +153,31 @@ fn passes(t: &[f64], q: &[Vec<f64>], j: usize, angle: f64) -> f64 {
 #[test]
 fn an_overrunning_bucket_speeds_up_as_its_inertia_allows_in_both_modes_alike() {
     // Test #1's start: the loaded bucket curls with gravity, the meter-out holding it back.
-    let (ts, qs, qds) = direct("coupling_boom_bucket", "steady_state");
     let (td, qd, _) = direct("coupling_boom_bucket", "dynamic");
-    // The curl's end agrees within 5%; its first half within 30% (the dynamic mode's oil springs
-    // the bucket off faster at first).
-    for (angle, margin) in [(50.0, 0.3), (80.0, 0.05), (90.0, 0.05)] {
-        let (a, b) = (passes(&ts, &qs, 3, angle), passes(&td, &qd, 3, angle));
-        assert!((a - b).abs() <= margin * b, "bucket past {angle}°: steady state at {a} s, dynamic at {b} s");
+    for mode in ["steady_state", "stalled_pressure"] {
+        let (ts, qs, qds) = direct("coupling_boom_bucket", mode);
+        // The curl's end agrees within 5%; its first half within 30% (the dynamic mode's oil
+        // springs the bucket off faster at first).
+        for (angle, margin) in [(50.0, 0.3), (80.0, 0.05), (90.0, 0.05)] {
+            let (a, b) = (passes(&ts, &qs, 3, angle), passes(&td, &qd, 3, angle));
+            assert!((a - b).abs() <= margin * b, "{mode}: bucket past {angle}° at {a} s, dynamic at {b} s");
+        }
+        // No jump to the meter-out's steady speed on the first step.
+        let first_step = qds[1][3].to_degrees();
+        assert!(first_step < 30.0, "{mode}: {first_step} °/s after one step");
     }
-    // No jump to the meter-out's steady speed on the first step.
-    let first_step = qds[1][3].to_degrees();
-    assert!(first_step < 30.0, "{first_step} °/s after one step");
 }
 
 #[test]
 fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_without_swing_overshoot() {
     for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump", "excavator_truck_loading"] {
-        for mode in ["steady_state", "dynamic"] {
+        for mode in ["steady_state", "stalled_pressure", "dynamic"] {
             let path = scenarios_dir().join(format!("{name}.toml"));
-            let overrides: Vec<Override> = [
-                r#"machine.actuator={ type = "hydraulic" }"#.to_string(),
-                format!("machine.actuator.mode=\"{mode}\""),
-                r#"machine.controller={ type = "joint_servo" }"#.to_string(),
-            ]
-            .iter()
-            .map(|s| Override::parse(s).unwrap())
-            .collect();
+            let overrides: Vec<Override> =
+                [actuator(mode), r#"machine.controller={ type = "joint_servo" }"#.to_string()]
+                    .iter()
+                    .map(|s| Override::parse(s).unwrap())
+                    .collect();
             let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
             let task = scenario.task.clone();
             let mut evaluator = scenario.evaluator().unwrap();
@@ -216,4 +231,50 @@ fn a_spool_lag_keeps_the_bucket_servo_from_chattering_at_the_dead_band() {
     for j in 0..4 {
         assert_eq!(reversals(&lagging, j, three_degrees), 0, "joint {j} chatters with a 50 ms spool lag");
     }
+}
+
+#[test]
+fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_nearer_the_dynamic_mode() {
+    // Pushed at the steady state's own pump pressure, the loaded boom creeps up to speed at every
+    // lift (1.8° behind the dynamic mode a second into the first); pushed by the pressure its
+    // pump rises to while the boom takes less than its flow, it lifts with the dynamic mode.
+    use hexopt::commands::{CompareCommand, compare};
+    let out = temp_dir("take-up");
+    let models = [r#"{ type = "hydraulic" }"#, r#"{ type = "hydraulic", take_up = "stalled_pressure" }"#];
+    let replays = compare(&CompareCommand {
+        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+        commands: scenarios_dir().join("commands/loading_cycles.csv"),
+        models: models.map(String::from).to_vec(),
+        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+        out: Some(out.clone()),
+        overrides: Vec::new(),
+        threads: 2,
+    })
+    .unwrap();
+    let (steady, stalled) = (replays[0].mean_relative, replays[1].mean_relative);
+    assert!(stalled < 0.033, "rising pressure: mean tip error {:.2} % of the reach", 100.0 * stalled);
+    assert!(
+        stalled < 0.75 * steady,
+        "rising pressure {:.2} %, steady pressure {:.2} %",
+        100.0 * stalled,
+        100.0 * steady
+    );
+    let boom = |k: usize| {
+        let csv = std::fs::read_to_string(out.join(format!("model_{k}")).join("comparison.csv")).unwrap();
+        let rows = csv_column(&csv, "boom_tip_error");
+        rows.iter().map(|e| e.abs()).sum::<f64>() / rows.len() as f64
+    };
+    assert!(boom(2) < 0.5 * boom(1), "the boom's share: {:.3} m rising, {:.3} m steady", boom(2), boom(1));
+}
+
+#[test]
+fn the_dynamic_mode_refuses_a_take_up_naming_the_key() {
+    let path = scenarios_dir().join("excavator_swing_dump.toml");
+    let set =
+        Override::parse(r#"machine.actuator={ type = "hydraulic", mode = "dynamic", take_up = "stalled_pressure" }"#);
+    let Err(error) = hexopt::load_scenario_with(&path, &[set.unwrap()]) else {
+        panic!("a dynamic take-up was accepted")
+    };
+    let message = error.to_string();
+    assert!(message.contains("machine.actuator.take_up") && message.contains("steady_state"), "{message}");
 }

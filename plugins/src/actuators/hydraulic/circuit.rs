@@ -72,11 +72,46 @@ pub struct FunctionOutput {
     pub flow: f64,
     /// Pressure in the supplied chamber or port, Pa.
     pub supply_pressure: f64,
-    /// A moving cylinder: the force that drives it along its velocity, N, against the
-    /// orifices' resistance ...
+    /// A moving cylinder: the force that drives it along its velocity at the steady state's
+    /// pump pressure, N, against the orifices' resistance ...
     pub push: f64,
     /// ... `resistance`·v², N·s²/m²: at steady state `push` = `resistance`·v².
     pub resistance: f64,
+    /// A moving cylinder's forces apart, for the take-up with its pump's pressure rising
+    /// (`TakeUp::StalledPressure`).
+    pub forces: CylinderForces,
+}
+
+/// The forces on a cylinder moving along its spool's direction at speed v (m/s), from which its
+/// link's inertia finds the speed between steady states while its pump's pressure rises above the
+/// steady state's (the steady-state mode's Step #3 under `TakeUp::StalledPressure`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CylinderForces {
+    /// The load's force along the motion, N: positive where it drives the cylinder (an
+    /// overrunning load), negative where the cylinder lifts or pushes it.
+    pub load: f64,
+    /// The meter-out's back force, `back`·v², N·s²/m².
+    pub back: f64,
+    /// The meter-in's drop on the supplied chamber, `feed`·v² over its area, N·s²/m².
+    pub feed: f64,
+    /// The supplied chamber's area, m².
+    pub supply_area: f64,
+    /// The speed the pump's flow through the meter-in sustains, m/s: the steady speed, or
+    /// less where an overrunning load outruns the pump.
+    pub fed_speed: f64,
+}
+
+impl CylinderForces {
+    fn mix(&self, other: &CylinderForces, share: f64) -> CylinderForces {
+        let mix = |x: f64, y: f64| share * x + (1.0 - share) * y;
+        CylinderForces {
+            load: mix(self.load, other.load),
+            back: mix(self.back, other.back),
+            feed: mix(self.feed, other.feed),
+            supply_area: mix(self.supply_area, other.supply_area),
+            fed_speed: mix(self.fed_speed, other.fed_speed),
+        }
+    }
 }
 
 /// The whole machine's steady state.
@@ -114,6 +149,7 @@ impl SteadyState {
             supply_pressure: mix(x.supply_pressure, y.supply_pressure),
             push: mix(x.push, y.push),
             resistance: mix(x.resistance, y.resistance),
+            forces: x.forces.mix(&y.forces, share),
         }));
         self.engine_power = mix(a.engine_power, b.engine_power);
     }
@@ -161,10 +197,13 @@ impl Function {
                     // The load check valve holds.
                     return FunctionOutput { supply_pressure: p, ..Default::default() };
                 }
-                let resistance = a_sup.powi(3) * k(a_in) + a_ret.powi(3) * k(a_out);
+                let (feed, back) = (a_sup.powi(3) * k(a_in), a_ret.powi(3) * k(a_out));
+                let resistance = feed + back;
                 let speed = (push / resistance).sqrt();
                 let flow = a_sup * speed;
                 let supply_pressure = p - k(a_in) * flow * flow;
+                let forces =
+                    |fed_speed: f64| CylinderForces { load: drive_force, back, feed, supply_area: a_sup, fed_speed };
                 if supply_pressure >= 0.0 {
                     return FunctionOutput {
                         velocity: direction * speed,
@@ -172,21 +211,22 @@ impl Function {
                         supply_pressure,
                         push,
                         resistance,
+                        forces: forces(speed),
                         torque: 0.0,
                     };
                 }
                 // An overrunning load outruns the pump: the supply chamber falls to tank pressure
                 // and refills through its make-up valve; the meter-out alone sets the speed, and
                 // the pump supplies what the meter-in passes.
-                let resistance = a_ret.powi(3) * k(a_out);
-                let speed = (drive_force / resistance).sqrt();
+                let speed = (drive_force / back).sqrt();
                 let flow = (p.max(0.0) / k(a_in)).sqrt().min(a_sup * speed);
                 FunctionOutput {
                     velocity: direction * speed,
                     flow,
                     supply_pressure: 0.0,
                     push: drive_force,
-                    resistance,
+                    resistance: back,
+                    forces: forces(flow / a_sup),
                     torque: 0.0,
                 }
             }
@@ -318,6 +358,22 @@ impl Circuits {
                 }
             })
             .collect()
+    }
+
+    /// The pressure function `function`'s pump (circuit order over both pumps) would stand at
+    /// with that function taking no flow, the other functions as in `inputs` and the other pump
+    /// at `other` Pa: the pressure that pushes a cylinder still slower than its flow.
+    pub fn stalled_pressure(&self, inputs: &[FunctionInput], function: usize, other: f64) -> f64 {
+        let n1 = self.pumps[0].len();
+        let (pump, first) = if function < n1 { (0, 0) } else { (1, n1) };
+        let mut own: Vec<FunctionInput> = inputs[first..first + self.pumps[pump].len()].to_vec();
+        own[function - first].blocked = true;
+        self.solve_pump(pump, &own, other)
+    }
+
+    /// The pump (0 or 1) that feeds `function` (circuit order over both pumps).
+    pub fn pump_of(&self, function: usize) -> usize {
+        usize::from(function >= self.pumps[0].len())
     }
 
     /// The steady state for `inputs`, one per function, pump 1's first.

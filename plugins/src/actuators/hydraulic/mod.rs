@@ -38,7 +38,7 @@ mod model;
 pub use circuit::{Circuits, Drive, Function, FunctionInput, FunctionOutput, SteadyState};
 pub use components::{Oil, PowerUnit, ValveSection};
 pub use dynamic::{DynamicHydraulic, DynamicParameters};
-pub use model::Hydraulic;
+pub use model::{Hydraulic, TakeUp};
 
 use hexopt_core::BuildError;
 use hexopt_core::traits::{ActuatorConfig, ActuatorModel, BuildContext};
@@ -61,6 +61,9 @@ pub enum HydraulicMode {
 pub struct HydraulicConfig {
     /// Steady-state or dynamic.
     pub mode: HydraulicMode,
+    /// Steady-state mode: how a cylinder comes up to speed (`steady_pressure` unless given; the
+    /// dynamic mode has its pressures as states and refuses it).
+    pub take_up: Option<TakeUp>,
     /// Engine and pumps.
     pub power: PowerUnit,
     /// Every valve section.
@@ -73,6 +76,7 @@ impl Default for HydraulicConfig {
     fn default() -> Self {
         HydraulicConfig {
             mode: HydraulicMode::SteadyState,
+            take_up: None,
             power: PowerUnit::default(),
             valve: ValveSection::default(),
             oil: Oil::default(),
@@ -85,6 +89,7 @@ hexopt_core::plugin! {
     summary: "Analytic hydraulics: engine, two power-limited pumps, open-centre valves, cylinders, swing motor",
     example: r#"type = "hydraulic"
 mode = "steady_state"      # "steady_state" (the proposal's learned tables' quantities) or "dynamic" (pressures as states)
+take_up = "steady_pressure" # steady state: a cylinder pushed up to speed at the steady pump pressure, or "stalled_pressure" (the pump's pressure rising with the flow it does not yet take)
 
 [machine.actuator.power]
 engine_power = 125000.0    # W (CAT 325)
@@ -158,8 +163,20 @@ transition = 10000.0       # Pa: the orifice law turns linear below this drop
             if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
                 *displacement = 74.0e3 / gear_ratio / 29.4e6;
             }
+            if self.mode == HydraulicMode::Dynamic && self.take_up.is_some() {
+                return Err(BuildError::new(
+                    "take_up",
+                    "applies to mode = \"steady_state\" only: the dynamic mode takes its cylinders up to speed through \
+                     its pressures as states",
+                ));
+            }
             Ok(match self.mode {
-                HydraulicMode::SteadyState => Box::new(Hydraulic::new(circuits, gear_ratio, ctx.linkage.joints())),
+                HydraulicMode::SteadyState => Box::new(Hydraulic::new(
+                    circuits,
+                    gear_ratio,
+                    ctx.linkage.joints(),
+                    self.take_up.unwrap_or_default(),
+                )),
                 HydraulicMode::Dynamic => {
                     Box::new(DynamicHydraulic::new(circuits, DynamicParameters::default(), gear_ratio, cylinders))
                 }

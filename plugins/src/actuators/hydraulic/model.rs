@@ -9,7 +9,24 @@ use hexopt_core::error::SimulationError;
 use hexopt_core::traits::{ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, StepResult};
 use hexopt_core::{Joint, MachineState};
 
+use serde::{Deserialize, Serialize};
+
 use super::{Circuits, FUNCTION_OF_JOINT, FunctionInput, SteadyState};
+
+/// How a cylinder comes up to its steady speed in the steady-state mode (Step #3), its link's
+/// inertia taking it there by backward Euler.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TakeUp {
+    /// Pushed at the steady state's own pump pressure: the force that holds the steady speed
+    /// is all that accelerates the link, so a heavy link creeps up to its speed.
+    #[default]
+    SteadyPressure,
+    /// Pushed by its pump's pressure rising with the flow the cylinder does not yet take, up to
+    /// the pressure the pump stands at with the cylinder still (stiff oil): a link comes up to
+    /// the flow it is fed as fast as that pressure moves it.
+    StalledPressure,
+}
 
 /// The hydraulic model at run time.
 pub struct Hydraulic {
@@ -17,6 +34,8 @@ pub struct Hydraulic {
     pub circuits: Circuits,
     /// Swing gear ratio (motor turns per swing turn).
     pub gear_ratio: f64,
+    /// How a cylinder comes up to speed.
+    pub take_up: TakeUp,
     joints: Vec<Joint>,
     inputs: Vec<FunctionInput>,
     length: Vec<f64>,
@@ -31,12 +50,14 @@ pub struct Hydraulic {
 }
 
 impl Hydraulic {
-    /// A model of `circuits` for an excavator's four joints.
-    pub fn new(circuits: Circuits, gear_ratio: f64, joints: &[Joint]) -> Self {
+    /// A model of `circuits` for an excavator's four joints, its cylinders taken up to speed as
+    /// `take_up` says.
+    pub fn new(circuits: Circuits, gear_ratio: f64, joints: &[Joint], take_up: TakeUp) -> Self {
         Hydraulic {
             envelope: circuits.speed_envelope(),
             circuits,
             gear_ratio,
+            take_up,
             joints: joints.to_vec(),
             inputs: vec![FunctionInput::default(); 4],
             length: vec![0.0; 4],
@@ -170,7 +191,19 @@ impl ActuatorModel for Hydraulic {
                 out.force[0] = function.torque;
             } else {
                 let mass = dynamics.mass[(j, j)] / (self.dlength[j] * self.dlength[j]);
-                let velocity = with_inertia(function, self.dlength[j] * state.qd[j], mass, input.dt);
+                let velocity = self.dlength[j] * state.qd[j];
+                let velocity = match self.take_up {
+                    TakeUp::SteadyPressure => with_inertia(function, velocity, mass, input.dt),
+                    TakeUp::StalledPressure if function.velocity == 0.0 => 0.0,
+                    TakeUp::StalledPressure => {
+                        let c = FUNCTION_OF_JOINT[j];
+                        let pump = self.circuits.pump_of(c);
+                        let other = self.last.pump_pressure[1 - pump];
+                        let pressures =
+                            [self.last.pump_pressure[pump], self.circuits.stalled_pressure(&self.inputs, c, other)];
+                        with_rising_pressure(function, velocity, mass, input.dt, pressures)
+                    }
+                };
                 state.qd[j] = velocity / self.dlength[j];
                 out.force[j] = loads[j];
             }
@@ -197,15 +230,52 @@ fn with_inertia(out: &super::FunctionOutput, velocity: f64, mass: f64, dt: f64) 
         return out.velocity;
     }
     let direction = out.velocity.signum();
-    let (c, r) = (mass / dt, out.resistance);
-    // c·v + r·v|v| = b in the steady state's direction: one root, by the sign of b.
-    let b = c * velocity * direction + out.push;
-    let v = if b >= 0.0 {
-        2.0 * b / (c + (c * c + 4.0 * r * b).sqrt())
-    } else {
-        2.0 * b / (c + (c * c - 4.0 * r * b).sqrt())
-    };
-    direction * v
+    let c = mass / dt;
+    direction * implicit_speed(c, out.resistance, c * velocity * direction + out.push)
+}
+
+/// As [`with_inertia`], the cylinder pushed by its pump's pressure rising with the flow it does
+/// not yet take (`TakeUp::StalledPressure`), the oil taken as stiff:
+///
+/// - a cylinder its load drives faster than the pump feeds it draws its supply chamber down to
+///   tank pressure (the make-up valve refills it) and moves under its load against the
+///   meter-out alone, speeding up as its inertia allows: an overrunning load released by the
+///   valve, or a lifted load coasting on after its spool closes part way;
+/// - a cylinder slower than the flow its pump feeds it is pushed by that flow: the oil it does
+///   not take raises the pump's pressure, from the steady state's `pressures[0]` at the fed
+///   speed to `pressures[1]` with the cylinder still (the bypass, the relief and the other
+///   functions then take the whole flow), taken linear in the speed between; the cylinder
+///   comes up to the fed speed as fast as that pressure, less the orifices' drops and its load,
+///   moves its link.
+pub(super) fn with_rising_pressure(
+    out: &super::FunctionOutput,
+    velocity: f64,
+    mass: f64,
+    dt: f64,
+    pressures: [f64; 2],
+) -> f64 {
+    if mass.is_nan() || mass <= 0.0 {
+        return out.velocity;
+    }
+    let [fed, stalled] = pressures;
+    let f = &out.forces;
+    let direction = out.velocity.signum();
+    let c = mass / dt;
+    let momentum = c * velocity * direction;
+    let coasting = implicit_speed(c, f.back, momentum + f.load);
+    if coasting >= f.fed_speed || f.fed_speed <= 0.0 {
+        return direction * coasting;
+    }
+    // The supply's force A·p(v) = A·stalled − A·(stalled − fed)·v / fed_speed: its part in v
+    // acts as damping.
+    let damping = f.supply_area * (stalled - fed).max(0.0) / f.fed_speed;
+    let pushed = implicit_speed(c + damping, f.back + f.feed, momentum + f.load + f.supply_area * stalled);
+    direction * pushed.min(f.fed_speed)
+}
+
+/// The root v of c·v + r·v|v| = b (c > 0, r ≥ 0): one, of the sign of b.
+fn implicit_speed(c: f64, r: f64, b: f64) -> f64 {
+    2.0 * b / (c + (c * c + 4.0 * r * b.abs()).sqrt())
 }
 
 /// Fails when an actuator moves faster than its oil can pass (`envelope`, in circuit order),

@@ -59,6 +59,55 @@ fn the_open_centre_idles_through_the_bypass() {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    #[test]
+    fn a_cylinder_taken_up_with_its_pumps_pressure_rising_is_pushed_between_tank_and_the_stalled_pressure(
+        spools in proptest::array::uniform4(-FULL..FULL),
+        loads in proptest::array::uniform3(-2e5f64..6e5),
+        function in 0usize..3,
+        from in -1.0f64..2.0,
+        mass in 1e3f64..1e6,
+    ) {
+        // Each step of `with_rising_pressure` is m·(v' − v)/dt = F, F the piston's force at the
+        // step's end: moving along its spool, the load, less the meter-out's back force, plus the
+        // supply chamber's pressure times its area, that pressure between tank (0) and the
+        // pressure the pump stands at with the cylinder still; above the speed its flow feeds, at
+        // tank pressure.
+        let c = excavator_circuits();
+        let i = inputs((spools[0], loads[0]), (spools[1], loads[1]), (spools[2], loads[2]), (spools[3], 0.0));
+        let s = c.steady_state(&i);
+        let out = s.functions[function];
+        prop_assume!(out.velocity != 0.0);
+        let pump = c.pump_of(function);
+        let pressures = [s.pump_pressure[pump], c.stalled_pressure(&i, function, s.pump_pressure[1 - pump])];
+        prop_assert!(pressures[1] >= pressures[0] - 1.0, "stalled below steady: {pressures:?}");
+        let dt = 0.02;
+        let direction = out.velocity.signum();
+        let v0 = from * out.velocity.abs();
+        let v1 = direction * super::model::with_rising_pressure(&out, direction * v0, mass, dt, pressures);
+        let f = out.forces;
+        let net = mass * (v1 - v0) / dt;
+        let unpushed = f.load - f.back * v1 * v1.abs();
+        let scale = 1e-6 * (f.load.abs() + f.supply_area * pressures[1] + net.abs() + 1.0);
+        if v1 < 0.0 {
+            // Driven back against its spool (its supply chamber compressed behind the check
+            // valve): braked towards the spool's direction.
+            prop_assert!(v1 > v0, "{v0} m/s → {v1} m/s against the spool");
+            return Ok(());
+        }
+        prop_assert!(net >= unpushed - scale, "pulled back: net {net} N, load and meter-out alone {unpushed} N");
+        prop_assert!(net <= unpushed + f.supply_area * pressures[1] + scale, "pushed beyond the stalled pressure: {net} N");
+        if v1 > f.fed_speed * (1.0 + 1e-9) {
+            prop_assert!((net - unpushed).abs() <= scale, "faster than fed ({v1} > {}) yet pushed", f.fed_speed);
+        }
+        // The steady state is where it stays.
+        let at_rest = direction * super::model::with_rising_pressure(&out, out.velocity, mass, dt, pressures);
+        prop_assert!((at_rest - out.velocity.abs()).abs() <= 1e-9 * out.velocity.abs(), "{at_rest} from {}", out.velocity);
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
     #[test]
