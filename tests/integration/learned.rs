@@ -417,7 +417,8 @@ fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_tea
     // Twenty sequences like the operator's, every lever's timing, duration and level drawn
     // afresh (the chapter's "Other cycles"): replayed open loop against the dynamic mode, the
     // learned model's median tip error is within a point and a half of the reach of its
-    // steady-state teacher's, and under 6 %.
+    // steady-state teacher's, and under 6 %; and the steady state taking its cylinders up with
+    // their pumps' pressure rising is nearer the dynamic mode than the default on every one.
     use hexopt::commands::{CompareCommand, compare, varied_loading_cycles};
     let dir = temp_dir("varied-cycles");
     let (mut learned, mut teacher) = (Vec::new(), Vec::new());
@@ -430,6 +431,7 @@ fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_tea
             models: vec![
                 r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string(),
                 r#"{ type = "hydraulic" }"#.to_string(),
+                r#"{ type = "hydraulic", take_up = "stalled_pressure" }"#.to_string(),
             ],
             reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
             out: Some(dir.join("compare")),
@@ -439,6 +441,12 @@ fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_tea
         .unwrap();
         learned.push(both[0].mean_relative);
         teacher.push(both[1].mean_relative);
+        assert!(
+            both[2].mean_relative < both[1].mean_relative,
+            "cycles {seed}: rising pressure {:.2} %, steady pressure {:.2} % of the reach",
+            100.0 * both[2].mean_relative,
+            100.0 * both[1].mean_relative
+        );
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
