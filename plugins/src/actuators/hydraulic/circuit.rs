@@ -364,8 +364,8 @@ impl Circuits {
     /// with that function taking no flow, the other functions as in `inputs` and the other pump
     /// at `other` Pa: the pressure that pushes a cylinder still slower than its flow.
     pub fn stalled_pressure(&self, inputs: &[FunctionInput], function: usize, other: f64) -> f64 {
-        let n1 = self.pumps[0].len();
-        let (pump, first) = if function < n1 { (0, 0) } else { (1, n1) };
+        let pump = self.pump_of(function);
+        let first = if pump == 0 { 0 } else { self.pumps[0].len() };
         let mut own: Vec<FunctionInput> = inputs[first..first + self.pumps[pump].len()].to_vec();
         own[function - first].blocked = true;
         self.solve_pump(pump, &own, other)
