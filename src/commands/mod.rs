@@ -18,7 +18,7 @@ mod validate;
 
 pub use bound::bound;
 pub use compare::{CompareCommand, Comparison, compare};
-pub use cycles::varied_loading_cycles;
+pub use cycles::{varied_loading_cycles, varied_loading_cycles_dumping};
 pub use design_share::share_motions;
 pub use design_study::{
     DESIGN_STUDY, DesignRow, DesignSettings, DesignStudy, design_study, parse_values, write_design_outputs,

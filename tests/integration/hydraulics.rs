@@ -265,6 +265,25 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
         rows.iter().map(|e| e.abs()).sum::<f64>() / rows.len() as f64
     };
     assert!(boom(2) < 0.5 * boom(1), "the boom's share: {:.3} m rising, {:.3} m steady", boom(2), boom(1));
+    // The same levers with the load leaving at each dump and back at the next dig (the file's
+    // `loaded` column): the lighter return swings keep the rising pressure nearer still.
+    let dumping = compare(&CompareCommand {
+        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+        commands: scenarios_dir().join("commands/loading_cycles_dumping.csv"),
+        models: models.map(String::from).to_vec(),
+        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+        out: Some(temp_dir("take-up-dumping")),
+        overrides: Vec::new(),
+        threads: 2,
+    })
+    .unwrap();
+    let (steady, stalled) = (dumping[0].mean_relative, dumping[1].mean_relative);
+    assert!(
+        stalled < 0.03 && stalled < 0.5 * steady,
+        "dumping its load: rising pressure {:.2} %, steady pressure {:.2} % of the reach",
+        100.0 * stalled,
+        100.0 * steady
+    );
 }
 
 #[test]

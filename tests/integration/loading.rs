@@ -96,3 +96,63 @@ fn a_wrong_segment_or_operator_names_its_key() {
     assert!(e.contains("task.segments[1].goal[3]") && e.contains("bucket"), "{e}");
     assert!(Path::new(&e.split(':').next().unwrap().to_string()).ends_with("broken.toml"), "{e}");
 }
+
+/// The shipped swing-to-dump machine (steady-state hydraulics) replaying `commands` (a file in
+/// `scenarios/commands`) to its last row.
+fn replayed(commands: &str) -> (hexopt::core::Scenario, hexopt::core::simulate::Rollout) {
+    let file = scenarios_dir().join("commands").join(commands);
+    let overrides = [hexopt::commands::replay_override(&file).unwrap(), Override::parse("task.horizon=34.5").unwrap()];
+    let scenario = hexopt::load_scenario_with(&scenarios_dir().join("excavator_swing_dump.toml"), &overrides).unwrap();
+    let rollout = scenario.evaluator().unwrap().rollout(None).unwrap().clone();
+    (scenario, rollout)
+}
+
+#[test]
+fn a_replayed_loading_cycle_drops_its_load_at_the_dump_and_picks_it_up_at_the_next_dig() {
+    // The same levers, once with the bucket full throughout and once with the file's `loaded`
+    // column: empty from 0.4 s after each dump lever is fully open until the next cycle starts.
+    let (scenario, full) = replayed("loading_cycles.csv");
+    let (_, dumping) = replayed("loading_cycles_dumping.csv");
+    let empty_config = scenario.file.machine.linkage.without_payload().unwrap();
+    let empty = empty_config.build().unwrap();
+    let (n, dumps, digs) = (full.joints, [4.9, 16.4, 27.9], [11.5, 23.0]);
+    let carried = |t: f64| {
+        let last_dump = dumps.iter().filter(|&&d| d <= t + 1e-9).count();
+        let last_dig = digs.iter().filter(|&&d| d <= t + 1e-9).count();
+        last_dump == last_dig
+    };
+    // Until the first dump both replays are the same motion, bit for bit.
+    let first = dumping.t.iter().position(|&t| t >= dumps[0] - 1e-9).unwrap();
+    assert_eq!(full.q[..first * n], dumping.q[..first * n]);
+    assert!(full.q[(first + 2) * n..(first + 3) * n] != dumping.q[(first + 2) * n..(first + 3) * n]);
+    // Each step's actuator loads are what holds the linkage that carries the load then, at the
+    // step's start: the empty linkage's between a dump and the next dig, the loaded one's else.
+    let (mut holding_full, mut holding_empty) = (vec![0.0; n], vec![0.0; n]);
+    let mut steps = [0usize; 2];
+    for k in 1..dumping.t.len() {
+        let state = hexopt::core::MachineState {
+            t: dumping.t[k - 1],
+            q: dumping.q[(k - 1) * n..k * n].to_vec(),
+            qd: dumping.qd[(k - 1) * n..k * n].to_vec(),
+        };
+        scenario.linkage.actuator_loads(&state, &mut holding_full);
+        empty.actuator_loads(&state, &mut holding_empty);
+        let loaded = carried(state.t);
+        let (expected, other) = if loaded { (&holding_full, &holding_empty) } else { (&holding_empty, &holding_full) };
+        let boom = dumping.force[k * n + 1];
+        assert!(
+            (boom - expected[1]).abs() <= 1e-9 * expected[1].abs().max(1.0),
+            "t = {} s: boom load {boom} N",
+            state.t
+        );
+        // The 2 t payload hangs on the boom: its load differs by tens of kilonewtons.
+        assert!(
+            (boom - other[1]).abs() > 2e4,
+            "t = {} s: loaded {loaded}, boom load {boom} N against {}",
+            state.t,
+            other[1]
+        );
+        steps[usize::from(loaded)] += 1;
+    }
+    assert!(steps[0] > 1000 && steps[1] > 500, "steps empty and loaded: {steps:?}");
+}

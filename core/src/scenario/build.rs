@@ -229,10 +229,12 @@ fn build_search(file: &ScenarioFile, ctx: &BuildContext<'_>) -> Result<Arc<dyn S
     Ok(Arc::new(SegmentedSpace::new(task, spaces)))
 }
 
-/// `machine` with the linkage emptied of its payload for the task's unloaded segments, where the
-/// task has any and the linkage carries a payload.
+/// `machine` with the linkage emptied of its payload for the task's unloaded segments, or for the
+/// times its controller's commands empty the bucket, where the linkage carries a payload. A
+/// controller that empties the bucket of a linkage without one is an error.
 fn with_unloaded(file: &ScenarioFile, task: &Task, machine: Machine) -> Result<Machine, BuildError> {
-    if !task.has_unloaded_segment() {
+    let empties = machine.controller.empties_bucket();
+    if !task.has_unloaded_segment() && !empties {
         return Ok(machine);
     }
     match file.machine.linkage.without_payload() {
@@ -240,6 +242,15 @@ fn with_unloaded(file: &ScenarioFile, task: &Task, machine: Machine) -> Result<M
             let unloaded: Arc<dyn LinkageModel> = Arc::from(config.build().map_err(|e| e.within("machine.linkage"))?);
             Ok(machine.with_unloaded(unloaded))
         }
+        None if empties => Err(BuildError::new(
+            "commands",
+            format!(
+                "the command file's `loaded` column empties the bucket, but the `{}` linkage carries no payload to \
+                 drop (an excavator's `payload_mass`)",
+                file.machine.linkage.name()
+            ),
+        )
+        .within("machine.controller")),
         None => Ok(machine),
     }
 }

@@ -54,7 +54,12 @@ impl Simulator {
         program: &mut dyn CommandProgram,
         task: &Task,
     ) -> Result<&Rollout, SimulationError> {
-        let mut loaded = task.loaded_in(0);
+        // Whether the bucket holds the payload: the controller's own say (a replayed log's), else
+        // the task's segment's.
+        let carries = |controller: &dyn crate::traits::Controller, t: f64, segment: usize| {
+            controller.carries_payload(t).unwrap_or_else(|| task.loaded_in(segment))
+        };
+        let mut loaded = carries(machine.controller.as_ref(), 0.0, 0);
         let mut linkage = machine.linkage_for(loaded).clone();
         let joints = machine.linkage.joints();
         let channels = machine.actuator.channels();
@@ -85,7 +90,7 @@ impl Simulator {
         let mut settled_since: Option<f64> = None;
         for k in 0..=max_steps {
             let final_active = program.update(&self.state, linkage.as_ref(), &mut self.target);
-            if task.loaded_in(program.segment()) != loaded {
+            if carries(machine.controller.as_ref(), self.state.t, program.segment()) != loaded {
                 // The load is picked up or dumped: the steps go on with the other linkage.
                 loaded = !loaded;
                 linkage = machine.linkage_for(loaded).clone();

@@ -40,6 +40,19 @@ pub trait Controller: Send {
 
     /// Writes one command per joint into `out` for the active `target` (SI) and the state.
     fn command(&mut self, target: &[f64], state: &MachineState, dt: f64, out: &mut [f64]);
+
+    /// Whether the bucket holds the linkage's payload at time `t` (s), where the controller's own
+    /// commands say so (a replayed log's `loaded` column); `None` leaves it to the task's
+    /// segments.
+    fn carries_payload(&self, _t: f64) -> Option<bool> {
+        None
+    }
+
+    /// Whether [`Controller::carries_payload`] ever says the bucket is empty, so that the machine
+    /// needs its linkage without the payload.
+    fn empties_bucket(&self) -> bool {
+        false
+    }
 }
 
 /// Scenario configuration of a controller (`[machine.controller]`).
