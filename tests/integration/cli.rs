@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::process::{Command, Stdio};
 
-use super::support::{scenarios_dir, shipped, temp_dir};
+use super::support::{csv_column, scenarios_dir, shipped, temp_dir};
 
 fn hexopt() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hexopt"))
@@ -565,6 +565,48 @@ fn a_recorded_spool_sequence_replays_the_motion_it_was_recorded_from() {
     let out = hexopt().arg("simulate").arg(&scenario).arg("--commands").arg(&broken).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && stderr.contains("commands.csv") && stderr.contains("`boom_spool`"), "{stderr}");
+}
+
+#[test]
+fn a_recorded_loading_cycle_replays_with_its_load_dumped_where_it_was() {
+    // Set II's operator cycle picks its load up and dumps it at the truck; its trajectory says when
+    // the bucket held the payload, and replayed through the swing-to-dump scenario (the same
+    // machine, one segment, loaded throughout by its task) the load leaves where it left.
+    let (original, replayed) = (temp_dir("replay-cycle"), temp_dir("replay-cycle-again"));
+    let run = hexopt()
+        .arg("simulate")
+        .arg(scenarios_dir().join("loading_set2.toml"))
+        .arg("--operator")
+        .arg("--out")
+        .arg(&original)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(original.join("trajectory.csv")).unwrap();
+    let loaded = csv_column(&text, "loaded");
+    assert!(loaded.contains(&0.0) && loaded.contains(&1.0), "the cycle carries its load part of the way");
+    let out = hexopt()
+        .arg("simulate")
+        .arg(scenarios_dir().join("excavator_swing_dump.toml"))
+        .arg("--commands")
+        .arg(original.join("trajectory.csv"))
+        .arg("--set")
+        .arg("task.horizon=30.0")
+        .arg("--out")
+        .arg(&replayed)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let again = std::fs::read_to_string(replayed.join("trajectory.csv")).unwrap();
+    let mut worst: f64 = 0.0;
+    for joint in ["swing", "boom", "stick", "bucket"] {
+        let (a, b) = (csv_column(&text, joint), csv_column(&again, joint));
+        assert!(b.len() >= a.len(), "the replay covers the recording");
+        worst = a.iter().zip(&b).map(|(p, q)| (p - q).abs()).fold(worst, f64::max);
+    }
+    // Carried throughout, the loaded return would stray by tens of degrees.
+    assert!(worst < 1e-3, "{worst}°");
+    assert_eq!(csv_column(&again, "loaded")[..loaded.len()], loaded[..]);
 }
 
 /// `hexopt draw` of `scenario` (a file stem), as SVG text.

@@ -33,6 +33,12 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
     if segmented {
         header.push("segment".into());
     }
+    // A rollout whose bucket empties says when it held its payload, so that replaying the file
+    // drops and picks up the load where the rollout did.
+    let dumps = rollout.loaded.iter().any(|&l| !l);
+    if dumps {
+        header.push("loaded".into());
+    }
     let mut out = header.join(",");
     out.push('\n');
     let n = joints.len();
@@ -65,6 +71,9 @@ pub fn trajectory_csv(rollout: &Rollout, joints: &[Joint], command: CommandKind)
         }
         if segmented {
             let _ = write!(out, ",{}", rollout.segment[k]);
+        }
+        if dumps {
+            let _ = write!(out, ",{}", u8::from(rollout.loaded[k]));
         }
         out.push('\n');
     }

@@ -23,6 +23,9 @@ pub struct Rollout {
     pub command: Vec<f64>,
     /// The task segment active at each sample (0 throughout for a point-to-point task).
     pub segment: Vec<usize>,
+    /// Whether the bucket held the linkage's payload at each sample (for the step from it): false
+    /// between a loading cycle's dump and its next dig.
+    pub loaded: Vec<bool>,
     /// Actuator forces where `channels.force`: each actuator's own (cylinder N, motor N·m),
     /// paired with `displacement`.
     pub force: Vec<f64>,
@@ -101,6 +104,7 @@ impl Rollout {
             v.clear();
         }
         self.segment.clear();
+        self.loaded.clear();
         self.tip.clear();
         self.links.clear();
         self.link_count = 0;

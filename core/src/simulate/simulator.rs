@@ -114,7 +114,7 @@ impl Simulator {
             if !stop {
                 machine.controller.command(&self.target, &self.state, self.dt, &mut self.command);
             }
-            self.record(machine, program.segment());
+            self.record(machine, program.segment(), loaded);
             if reached {
                 self.rollout.reached = true;
                 self.rollout.time_to_goal = settled_since;
@@ -144,9 +144,10 @@ impl Simulator {
         Ok(&self.rollout)
     }
 
-    fn record(&mut self, machine: &Machine, segment: usize) {
+    fn record(&mut self, machine: &Machine, segment: usize, loaded: bool) {
         let r = &mut self.rollout;
         r.segment.push(segment);
+        r.loaded.push(loaded);
         if r.channels.power {
             r.power.push(machine.actuator.power());
         }
