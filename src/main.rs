@@ -80,7 +80,8 @@ enum Command {
         #[arg(long, conflicts_with_all = ["vector", "direct"])]
         operator: bool,
         /// Drive the machine open loop with a recorded spool sequence: a CSV with `t` (s) and
-        /// `<joint>_spool` (mm) columns, as a trajectory.csv has (replaces the controller).
+        /// `<joint>_spool` (mm) columns, as a trajectory.csv has (replaces the controller), and
+        /// optionally `loaded` (1 or 0: whether the bucket holds its payload).
         #[arg(long, value_name = "FILE.csv", conflicts_with = "vector")]
         commands: Option<PathBuf>,
         /// Output directory [default: results/<scenario name>].
@@ -159,7 +160,8 @@ enum Command {
     Compare {
         /// The scenario (its machine).
         scenario: PathBuf,
-        /// The spool sequence: a CSV with `t` (s) and `<joint>_spool` (mm) columns.
+        /// The spool sequence: a CSV with `t` (s) and `<joint>_spool` (mm) columns, and optionally
+        /// `loaded` (1 or 0: whether the bucket holds its payload).
         #[arg(long, value_name = "FILE.csv")]
         commands: PathBuf,
         /// The model's [machine.actuator] table as inline TOML [default: the scenario's]. Give it
