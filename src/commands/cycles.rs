@@ -115,14 +115,15 @@ fn write_cycles(seed: u64, dumping: bool) -> String {
     let mut text = String::from("t,swing_spool,boom_spool,stick_spool,bucket_spool");
     text.push_str(if dumping { ",loaded\n" } else { "\n" });
     let step = 0.05;
+    // Times compared as the file writes them, to the hundredth of a second.
+    let written = |x: f64| (x * 100.0).round();
     for k in 0..=(end / step).ceil() as usize {
         let t = k as f64 * step;
         let spools: Vec<String> = (0..4).map(|j| format!("{:.3}", spool(&movements, j, t))).collect();
         // Writing to a String cannot fail.
         let _ = write!(text, "{t:.2},{}", spools.join(","));
         if dumping {
-            // Loaded from a cycle's start until its load has left (times compared as written).
-            let written = |x: f64| (x * 100.0).round();
+            // Loaded from a cycle's start until its load has left.
             let cycle = loads.iter().rposition(|[start, _]| written(*start) <= written(t)).unwrap_or(0);
             let _ = write!(text, ",{}", u8::from(written(t) < written(loads[cycle][1])));
         }

@@ -119,6 +119,10 @@ fn parse(text: &str, joints: &[&str], stroke: f64) -> Result<Commands, String> {
     Ok(Commands { times, spools, loaded: loaded_column.map(|_| loaded) })
 }
 
+/// How far past a row's time a step may fall and still be at that row, s: the steps' times are
+/// sums of the step length, and a row's time is a decimal.
+const AT_ROW: f64 = 1e-9;
+
 /// The replay at run time.
 pub struct Replay {
     times: Vec<f64>,
@@ -141,12 +145,12 @@ impl Controller for Replay {
 
     fn command(&mut self, _target: &[f64], state: &MachineState, _dt: f64, out: &mut [f64]) {
         // The last row at or before t (a small tolerance for the steps' rounding).
-        while self.next + 1 < self.times.len() && self.times[self.next + 1] <= state.t + 1e-9 {
+        while self.next + 1 < self.times.len() && self.times[self.next + 1] <= state.t + AT_ROW {
             self.next += 1;
         }
         let last = *self.times.last().unwrap_or(&0.0);
         let row = &self.spools[self.next * self.joints..(self.next + 1) * self.joints];
-        if state.t > last + 1e-9 || state.t + 1e-9 < self.times[0] {
+        if state.t > last + AT_ROW || state.t + AT_ROW < self.times[0] {
             out.fill(0.0);
         } else {
             out.copy_from_slice(row);
@@ -157,7 +161,7 @@ impl Controller for Replay {
     /// after the last (the levers released, the bucket keeps what it holds).
     fn carries_payload(&self, t: f64) -> Option<bool> {
         let loaded = self.loaded.as_ref()?;
-        let row = self.times.partition_point(|&time| time <= t + 1e-9).saturating_sub(1);
+        let row = self.times.partition_point(|&time| time <= t + AT_ROW).saturating_sub(1);
         loaded.get(row).copied()
     }
 
