@@ -156,7 +156,7 @@ enum Command {
     },
     /// Replay a recorded spool sequence through a model and through a reference model of the same
     /// machine, and write how far the model's tip strays (comparison.csv, joint_responses.svg,
-    /// joint_tip_errors.svg, tip_error.svg).
+    /// joint_tip_errors.svg, tip_error.svg, and report.html: both replays side by side in 3-D).
     Compare {
         /// The scenario (its machine).
         scenario: PathBuf,

@@ -12,6 +12,7 @@ use hexopt_core::scenario::Override;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
 use crate::plot::{plot_comparison, plot_joint_responses};
+use crate::report::{ComparisonSummary, JointShare, write_comparison_report};
 
 /// Options of `hexopt compare`.
 #[derive(Debug, Clone)]
@@ -52,8 +53,9 @@ pub struct Comparison {
 }
 
 /// Replays `command.commands` through the reference once and through each model, and writes for
-/// each model `comparison.csv`, `joint_responses.svg`, `joint_tip_errors.svg` and
-/// `tip_error.svg`. Returns one comparison a model, in their order.
+/// each model `comparison.csv`, `joint_responses.svg`, `joint_tip_errors.svg`, `tip_error.svg`
+/// and `report.html` (the two replays side by side in 3-D, the figures and the plots). Returns one
+/// comparison a model, in their order.
 pub fn compare(command: &CompareCommand) -> Result<Vec<Comparison>, HexoptError> {
     let duration = last_time(&command.commands)?;
     let replay = |actuator: Option<&str>| -> Result<(Scenario, Rollout), HexoptError> {
@@ -93,13 +95,29 @@ pub fn compare(command: &CompareCommand) -> Result<Vec<Comparison>, HexoptError>
     // Every model's scenario is the same file, so they share its name and the default folder.
     let base = command.out.clone().unwrap_or_else(|| Path::new("results").join(models[0].0.name()).join("compare"));
     let several = models.len() > 1;
+    let commands = command
+        .commands
+        .file_name()
+        .map_or_else(|| command.commands.display().to_string(), |name| name.to_string_lossy().into_owned());
     let mut comparisons = Vec::with_capacity(models.len());
     for (k, (scenario, model)) in models.iter().enumerate() {
         let dir = if several { base.join(format!("model_{}", k + 1)) } else { base.clone() };
         let dir = super::output_dir(Some(&dir), scenario)?;
-        comparisons.push(write_comparison(&dir, scenario, model, &reference)?);
+        let labels = Labels {
+            commands: &commands,
+            reference: &command.reference,
+            model: command.models.get(k).map_or("the scenario's own actuator", String::as_str),
+        };
+        comparisons.push(write_comparison(&dir, scenario, model, &reference, &labels)?);
     }
     Ok(comparisons)
+}
+
+/// What a comparison's report names: the command file and the two actuators.
+struct Labels<'a> {
+    commands: &'a str,
+    reference: &'a str,
+    model: &'a str,
 }
 
 /// Writes one model's comparison with the reference into `dir` and measures it.
@@ -108,6 +126,7 @@ fn write_comparison(
     scenario: &Scenario,
     model: &Rollout,
     reference: &Rollout,
+    labels: &Labels<'_>,
 ) -> Result<Comparison, HexoptError> {
     let joints = scenario.joints();
     let samples = model.len().min(reference.len());
@@ -146,12 +165,26 @@ fn write_comparison(
     plot_comparison(dir, &reference.t[..samples], &contributions, &total, &reach)?;
     plot_joint_responses(dir, joints, reference, model, samples)?;
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let worst_relative = total.iter().zip(&reach).map(|(e, r)| e / r.max(1e-9)).fold(0.0, f64::max);
-    Ok(Comparison {
+    let worst = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    let summary = ComparisonSummary {
+        commands: labels.commands.to_string(),
+        reference: labels.reference.to_string(),
+        model: labels.model.to_string(),
         mean_error: mean(&total),
-        worst_error: total.iter().copied().fold(0.0, f64::max),
+        worst_error: worst(&total),
         mean_relative: mean(&total) / mean(&reach).max(1e-9),
-        worst_relative,
+        worst_relative: total.iter().zip(&reach).map(|(e, r)| e / r.max(1e-9)).fold(0.0, f64::max),
+        joints: contributions
+            .iter()
+            .map(|(joint, c)| JointShare { joint: joint.clone(), mean: mean(c), worst: worst(c) })
+            .collect(),
+    };
+    write_comparison_report(dir, scenario, reference, model, &summary)?;
+    Ok(Comparison {
+        mean_error: summary.mean_error,
+        worst_error: summary.worst_error,
+        mean_relative: summary.mean_relative,
+        worst_relative: summary.worst_relative,
         dir: dir.to_path_buf(),
     })
 }

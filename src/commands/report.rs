@@ -14,7 +14,9 @@ pub fn report(dir: &Path) -> Result<std::path::PathBuf, HexoptError> {
     if !result_path.exists() {
         return Err(HexoptError::Output {
             what: dir.display().to_string(),
-            message: "holds no result.json: a report is made from a complete run (`hexopt run`)".into(),
+            message: "holds no result.json: a report is made from a complete run (`hexopt run`); `hexopt compare` \
+                      writes its own report.html as it compares"
+                .into(),
         });
     }
     let text = std::fs::read_to_string(&result_path).map_err(|e| HexoptError::io(&result_path, e))?;

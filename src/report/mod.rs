@@ -1,8 +1,9 @@
-//! `report.html`: one self-contained page per run, every asset inline, that opens offline in any
-//! browser. The machine moves in 3-D along the best, the initial, the direct and the operator's
-//! motions among the task's obstacles (three.js, inlined); below it the summary table and the
-//! run's plots.
+//! `report.html`: one self-contained page per run or comparison, every asset inline, that opens
+//! offline in any browser. The machine moves in 3-D among the task's obstacles (three.js,
+//! inlined): along a run's best, initial, direct and operator's motions, or along a replay through
+//! the reference and the model side by side; below it the summary table and the plots.
 
+mod comparison;
 mod page;
 mod scene;
 mod summary;
@@ -12,8 +13,9 @@ use std::path::Path;
 use hexopt_core::run::RunResult;
 use hexopt_core::{HexoptError, Rollout, Scenario};
 
+pub use comparison::{ComparisonSummary, JointShare};
 pub use scene::label_of;
-use scene::scene_json;
+use scene::{SceneMotion, scene_json};
 
 /// The report's file name in a result directory.
 pub const REPORT: &str = "report.html";
@@ -30,7 +32,14 @@ pub const PLOTS: &[(&str, &str)] = &[
     ("evaluations_per_step.svg", "Evaluations per step"),
 ];
 
-/// A motion the report animates.
+/// The plots of a comparison's directory the report shows, in order, with their captions.
+pub const COMPARISON_PLOTS: &[(&str, &str)] = &[
+    ("joint_responses.svg", "Each joint's spool command, position and velocity through the reference and the model"),
+    ("joint_tip_errors.svg", "Each joint's share of the tip error"),
+    ("tip_error.svg", "The tip error beside the tip's distance from the boom foot"),
+];
+
+/// A motion of a run the report animates.
 pub struct ReportMotion<'a> {
     /// Its name in `result.json` (`best`, `initial`, `direct`, `operator`).
     pub name: &'a str,
@@ -46,15 +55,44 @@ pub fn write_report(
     result: &RunResult,
     motions: &[ReportMotion<'_>],
 ) -> Result<(), HexoptError> {
+    let motions: Vec<SceneMotion<'_>> = motions
+        .iter()
+        .map(|m| SceneMotion { name: m.name, label: label_of(result, m.name), rollout: m.rollout })
+        .collect();
+    let scene = scene_json(scenario, &motions);
+    let html = page::render(scenario, &result.scenario, &summary::summary_html(result), &scene, &plots(dir, PLOTS)?);
+    hexopt_core::output::write_text(&dir.join(REPORT), &html)
+}
+
+/// Writes `report.html` into a comparison's `dir` (atomically): the replay through the
+/// `reference` and the `model` side by side, the `summary` and the comparison's plots already in
+/// `dir`.
+pub fn write_comparison_report(
+    dir: &Path,
+    scenario: &Scenario,
+    reference: &Rollout,
+    model: &Rollout,
+    summary: &ComparisonSummary,
+) -> Result<(), HexoptError> {
+    let motions = [
+        SceneMotion { name: "reference", label: format!("reference: {}", summary.reference), rollout: reference },
+        SceneMotion { name: "model", label: format!("model: {}", summary.model), rollout: model },
+    ];
+    let scene = scene_json(scenario, &motions);
+    let title = format!("{}: {} replayed", scenario.name(), summary.commands);
+    let html = page::render(scenario, &title, &summary.html(), &scene, &plots(dir, COMPARISON_PLOTS)?);
+    hexopt_core::output::write_text(&dir.join(REPORT), &html)
+}
+
+/// The plots of `wanted` that `dir` holds, with their captions, read in.
+fn plots(dir: &Path, wanted: &[(&'static str, &'static str)]) -> Result<Vec<(&'static str, String)>, HexoptError> {
     let mut plots = Vec::new();
-    for (file, caption) in PLOTS {
+    for (file, caption) in wanted {
         let path = dir.join(file);
         if path.exists() {
             let svg = std::fs::read_to_string(&path).map_err(|e| HexoptError::io(&path, e))?;
             plots.push((*caption, svg));
         }
     }
-    let scene = scene_json(scenario, result, motions);
-    let html = page::render(scenario, result, &scene, &plots);
-    hexopt_core::output::write_text(&dir.join(REPORT), &html)
+    Ok(plots)
 }

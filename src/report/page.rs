@@ -4,10 +4,7 @@
 use std::fmt::Write;
 
 use hexopt_core::Scenario;
-use hexopt_core::run::RunResult;
 use serde_json::Value;
-
-use super::summary::summary_html;
 
 /// three.js, bundled by `scripts/vendor_three.sh`.
 const THREE: &str = include_str!("assets/three.min.js");
@@ -32,10 +29,11 @@ fn inline_svg(svg: &str) -> &str {
     if svg.starts_with("<?xml") { svg.find("?>").map_or(svg, |end| svg[end + 2..].trim_start()) } else { svg }
 }
 
-/// The whole page.
-pub fn render(scenario: &Scenario, result: &RunResult, scene: &Value, plots: &[(&str, String)]) -> String {
+/// The whole page: its `title`, the scenario's description, the 3-D `scene`, the `summary` (HTML)
+/// and the `plots` (SVG) with their captions.
+pub fn render(scenario: &Scenario, title: &str, summary: &str, scene: &Value, plots: &[(&str, String)]) -> String {
     let mut html = String::with_capacity(THREE.len() + (1 << 20));
-    let name = escape(&result.scenario);
+    let name = escape(title);
     let _ = write!(
         html,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
@@ -57,7 +55,7 @@ pub fn render(scenario: &Scenario, result: &RunResult, scene: &Value, plots: &[(
          <p class=\"hint\">Drag to turn the view, scroll to zoom, right-drag to pan; Space plays or pauses, the arrow keys step, Home and End jump to the ends.</p>\n</section>\n",
     );
     html.push_str("<section><h2>Summary</h2>\n");
-    html.push_str(&summary_html(result));
+    html.push_str(summary);
     html.push_str("\n</section>\n");
     for (caption, svg) in plots {
         let _ = writeln!(html, "<figure class=\"plot\">{}<figcaption>{caption}</figcaption></figure>", inline_svg(svg));

@@ -6,13 +6,12 @@ use hexopt_core::{Evaluation, Rollout, Scenario};
 use nalgebra::Point3;
 use serde_json::{Value, json};
 
-use super::ReportMotion;
-
 /// At most this many frames of a motion go into the report (longer rollouts are thinned evenly,
 /// their last sample kept), so a long horizon does not make a page of many megabytes.
 pub const MAX_FRAMES: usize = 1500;
 
-/// Line colours of the motions, as the plots' palette: best, initial, direct, operator.
+/// Line colours of the motions in their order, as the plots' palette (a run's best, initial,
+/// direct and operator motions; a comparison's reference and model).
 const COLORS: [&str; 4] = ["#005ab5", "#dc3220", "#288c3c", "#7846a0"];
 
 /// A millimetre is enough for a drawing.
@@ -36,10 +35,20 @@ fn frames(rollout: &Rollout) -> Vec<usize> {
     frames
 }
 
+/// A motion the viewer animates.
+pub struct SceneMotion<'a> {
+    /// Its name, by which the page and its tests find it (`best`, `reference`, `model`, …).
+    pub name: &'a str,
+    /// Its legend label.
+    pub label: String,
+    /// Its rollout.
+    pub rollout: &'a Rollout,
+}
+
 /// The scene as JSON: `motions` (name, label, colour, times, link points per frame, tips),
 /// `obstacles` as the scenario gives them, the ground at grade (y = 0), and `focus`, the tip at
 /// the task's first goal (the dump of a loading cycle), which the camera looks across.
-pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMotion<'_>]) -> Value {
+pub fn scene_json(scenario: &Scenario, motions: &[SceneMotion<'_>]) -> Value {
     let task = &scenario.task;
     let first_goal = task.segments.first().map_or(&task.goal, |s| &s.goal);
     let focus = point(&scenario.linkage.tip(first_goal));
@@ -48,8 +57,6 @@ pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMoti
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            let reached = evaluation_of(result, m.name).is_some_and(|e| e.reached);
-            let label = label_of(result, m.name);
             let keep = frames(m.rollout);
             let t: Vec<f64> = keep.iter().map(|&k| mm(m.rollout.t[k])).collect();
             let chain: Vec<Vec<[f64; 3]>> = keep
@@ -62,9 +69,8 @@ pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMoti
             let tip: Vec<[f64; 3]> = keep.iter().map(|&k| point(&m.rollout.tip[k])).collect();
             json!({
                 "name": m.name,
-                "label": label,
+                "label": m.label,
                 "color": COLORS[i % COLORS.len()],
-                "reached": reached,
                 "t": t,
                 "links": chain,
                 "tip": tip,
@@ -72,7 +78,6 @@ pub fn scene_json(scenario: &Scenario, result: &RunResult, motions: &[ReportMoti
         })
         .collect();
     json!({
-        "scenario": result.scenario,
         "motions": motions,
         "obstacles": scenario.task.obstacles,
         "ground": 0.0,
