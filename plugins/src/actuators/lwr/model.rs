@@ -1,0 +1,273 @@
+//! The learned model at run time: the proposal's serial scheme over the tables (Sec 6.2.2).
+//! Each step takes the actuator loads from the linkage (Step #1), looks up the cylinders' steady
+//! velocities and the swing motor's torque (Step #2), and integrates them (Step #3).
+
+use hexopt_core::error::SimulationError;
+use hexopt_core::traits::{
+    ActuatorChannels, ActuatorModel, ActuatorOutput, ActuatorStep, CommandKind, LinkageModel, StepResult,
+};
+use hexopt_core::{Joint, MachineState};
+
+use super::lookup::TableLookup;
+use super::pump_cut::PumpCut;
+use super::{Features, TableKind};
+
+/// The learned model at run time.
+pub struct Lwr {
+    /// The tables, by the joint each moves.
+    lookups: Vec<TableLookup>,
+    /// The pumps' power control, for tables trained at the pumps' demanded flow.
+    pumps: Option<PumpCut>,
+    joints: Vec<Joint>,
+    /// Beyond this swing speed the tables know nothing: 1.5 times the fastest in training, rad/s.
+    swing_velocity_limit: f64,
+    /// Each cylinder joint is held within the speed its table's training stayed within, rad/s.
+    speed_limit: [f64; 4],
+    /// Each cylinder's first-order lag toward its table's steady velocity, s.
+    response_time: [f64; 4],
+    /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
+    /// it (`Table::closed_band`), m.
+    closed_band: [f64; 4],
+    /// The actuator map at `at`: each actuator's displacement and ∂C/∂θ.
+    length: [f64; 4],
+    dlength: [f64; 4],
+    /// The loads that hold the linkage at `at`, without the links' reactions (N; the swing
+    /// motor's torque in motor terms).
+    holding: [f64; 4],
+    /// The joint positions and velocities `length`, `dlength` and `holding` belong to: the state
+    /// a step ended in, which the next one starts from.
+    at: Option<[f64; 8]>,
+    /// The share of the way to its steady velocity each cylinder covers in a step, and the step
+    /// it is for (the step is the scenario's, so the exponentials are taken once).
+    lag: Option<(f64, [f64; 4])>,
+    /// The mass matrix (its diagonal each joint's inertia with the others held) and the boom,
+    /// stick and bucket angles it was computed at: it does not depend on the swing angle and
+    /// changes by a fraction of a percent over 0.01 rad of the others, so it is recomputed only
+    /// when one of them has moved that far.
+    mass: Option<([[f64; 4]; 4], [f64; 3])>,
+    /// Each cylinder's spool as the joint sharing its pump sees it: the command followed with
+    /// the cylinder's response time, since a cylinder still taking up its flow draws less of the
+    /// pump's than its spool's steady share, m.
+    taking_up: [f64; 4],
+    /// Each joint's acceleration over the last step, rad/s²: the other links' inertial reactions
+    /// in this step's loads.
+    acceleration: [f64; 4],
+}
+
+impl Lwr {
+    /// The model of the tables in `lookups` (by the joint each moves) and the pumps' power
+    /// control `pumps`, on a linkage of `joints`: the swing failed beyond `swing_velocity_limit`
+    /// (rad/s), each cylinder joint held within `speed_limit` (rad/s), lagging with
+    /// `response_time` (s) and held by its closed spool within `closed_band` (m).
+    pub(super) fn new(
+        lookups: Vec<TableLookup>,
+        pumps: Option<PumpCut>,
+        joints: &[Joint],
+        swing_velocity_limit: f64,
+        speed_limit: [f64; 4],
+        response_time: [f64; 4],
+        closed_band: [f64; 4],
+    ) -> Lwr {
+        Lwr {
+            lookups,
+            pumps,
+            joints: joints.to_vec(),
+            swing_velocity_limit,
+            speed_limit,
+            response_time,
+            closed_band,
+            length: [0.0; 4],
+            dlength: [0.0; 4],
+            holding: [0.0; 4],
+            at: None,
+            lag: None,
+            mass: None,
+            taking_up: [0.0; 4],
+            acceleration: [0.0; 4],
+        }
+    }
+
+    /// The share of the way to its table's steady velocity each cylinder joint covers in a step
+    /// of `dt` under its first-order lag.
+    fn lag_shares(&mut self, dt: f64) -> [f64; 4] {
+        match self.lag {
+            Some((at, share)) if at.to_bits() == dt.to_bits() => share,
+            _ => {
+                let share = self.response_time.map(|tau| if tau > 0.0 { 1.0 - (-dt / tau).exp() } else { 1.0 });
+                self.lag = Some((dt, share));
+                share
+            }
+        }
+    }
+
+    /// The mass matrix at `q`, within 0.01 rad of the arm's angles.
+    fn mass(&mut self, linkage: &dyn LinkageModel, q: &[f64]) -> Option<[[f64; 4]; 4]> {
+        let arm = [q[1], q[2], q[3]];
+        if let Some((mass, at)) = self.mass {
+            if arm.iter().zip(&at).all(|(a, b)| (a - b).abs() < 0.01) {
+                return Some(mass);
+            }
+        }
+        let mut flat = [0.0; 16];
+        if !linkage.mass_matrix(q, &mut flat) {
+            return None;
+        }
+        let mass = std::array::from_fn(|j| std::array::from_fn(|k| flat[4 * j + k]));
+        self.mass = Some((mass, arm));
+        Some(mass)
+    }
+
+    /// Step #1: each actuator's load (cylinder force, N; the swing motor's torque in motor terms)
+    /// at the state [`Lwr::geometry_and_holding`] last took: what holds the linkage there,
+    /// V(q, q̇) + G(q), plus the reaction of the other links' accelerations over the last step,
+    /// Σₖ≠ⱼ Mⱼₖ·q̈ₖ (from the mass matrix `mass`): a bucket snapped out to dump pulls on the stick
+    /// that carries it. A joint's own inertia is not a load on its table (its lag stands for it).
+    fn loads(&self, mass: &[[f64; 4]; 4]) -> [f64; 4] {
+        std::array::from_fn(|j| {
+            let reaction: f64 = (0..4).filter(|&k| k != j).map(|k| mass[j][k] * self.acceleration[k]).sum();
+            self.holding[j] + reaction / self.dlength[j]
+        })
+    }
+
+    /// Table `kind`'s inputs at `features`, with the spool of the cylinder sharing its pump as
+    /// that cylinder is taking it up.
+    fn inputs_of(&self, kind: TableKind, features: &Features, x: &mut [f64; 4]) {
+        kind.inputs_of(features, x);
+        if let Some((input, joint)) = kind.partner_spool() {
+            x[input] = self.taking_up[joint];
+        }
+    }
+
+    /// The actuator map and the holding loads at `state`, in one linkage call (which shares the
+    /// joints' trigonometry between them), unless they are already at hand for it: a step ends
+    /// by taking them at its end state, where the next step starts.
+    fn geometry_and_holding(&mut self, linkage: &dyn LinkageModel, state: &MachineState) -> bool {
+        let at: [f64; 8] = std::array::from_fn(|i| if i < 4 { state.q[i] } else { state.qd[i - 4] });
+        if self.at == Some(at) {
+            return true;
+        }
+        let ok = linkage.actuator_geometry_and_loads(state, &mut self.length, &mut self.dlength, &mut self.holding);
+        self.at = ok.then_some(at);
+        ok
+    }
+}
+
+impl ActuatorModel for Lwr {
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::Spool
+    }
+
+    fn channels(&self) -> ActuatorChannels {
+        ActuatorChannels { force: true, displacement: true, power: false }
+    }
+
+    fn needs_loads(&self) -> bool {
+        false
+    }
+
+    fn reset(&mut self, _state: &MachineState) {
+        // A new rollout may start with another payload than the last one ended with (a loading
+        // cycle ends empty at the dig and starts there full).
+        self.mass = None;
+        self.at = None;
+        // The machine starts at rest, its spools closed.
+        self.taking_up = [0.0; 4];
+        self.acceleration = [0.0; 4];
+    }
+
+    fn linkage_changed(&mut self) {
+        // The inertias and the holding loads change with the payload.
+        self.mass = None;
+        self.at = None;
+    }
+
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
+        let fail = |t: f64, reason: String| SimulationError::Diverged { t, reason };
+        let mass = self
+            .mass(input.linkage, &state.q)
+            .ok_or_else(|| fail(state.t, "the linkage has no dynamics for the joints' inertias".into()))?;
+        let inertia = mass[0][0];
+        if !self.geometry_and_holding(input.linkage, state) {
+            return Err(fail(state.t, "the linkage has no actuator map or loads".into()));
+        }
+        // Step #1, the loads. The model works them out itself (loads passed in hold no
+        // accelerations), and keeps the holding loads, which the teacher's motions, made at held
+        // poses, gave the tables that map a pump's pressure.
+        let (loads, holding) = (self.loads(&mass), self.holding);
+        let before: [f64; 4] = std::array::from_fn(|j| state.qd[j]);
+        let features = Features {
+            spool: std::array::from_fn(|j| input.commands[j]),
+            force: std::array::from_fn(|j| loads[j]),
+            swing_velocity: state.qd[0],
+        };
+        let held = Features { force: holding, ..features };
+        let share = self.lag_shares(input.dt);
+        // The swing (0) takes up through its speed, which its table reads.
+        for ((taking_up, command), share) in self.taking_up[1..].iter_mut().zip(&input.commands[1..]).zip(&share[1..]) {
+            *taking_up += share * (command - *taking_up);
+        }
+        // Where the engine cuts the pumps' flow to a share of what their spools ask for, each
+        // function of a pump runs as at its demanded flow slowed by that share: the cylinders'
+        // velocities scale with it, and the swing turning at ω draws what it would at ω / share.
+        let flow_share = self.pumps.as_ref().map_or([1.0; 2], |p| p.flow_shares(&held));
+        let features = Features { swing_velocity: features.swing_velocity / flow_share[1], ..features };
+        let held = Features { swing_velocity: features.swing_velocity, ..held };
+        let mut x = [0.0; 4];
+        for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
+            self.inputs_of(kind, &features, &mut x);
+            let j = kind.joint();
+            state.qd[j] = if input.commands[j].abs() < self.closed_band[j] {
+                // The closed spool traps the cylinder's oil, which stops it at once, as in the
+                // teacher (its lag is the time a cylinder takes to come to speed).
+                0.0
+            } else {
+                let velocity = flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x);
+                let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
+                state.qd[j] + share[j] * (steady - state.qd[j])
+            };
+        }
+        // The swing's torque follows pump 2's pressure, which the stick's holding load sets (the
+        // stick's own table takes its load with the links' reactions, which move it). It falls
+        // steeply where the pump's flow runs out: the step is a linearised backward Euler on the
+        // table's own slope there, so it settles on the speed the flow allows instead of
+        // chattering about it.
+        self.inputs_of(TableKind::Swing, &held, &mut x);
+        let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value_and_slope(&x);
+        let acceleration = (torque - self.dlength[0] * loads[0]) / inertia;
+        let slope = torque_slope / flow_share[1] / inertia;
+        let dt = input.dt;
+        let speed = state.qd[0];
+        let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
+        state.qd[0] = speed + dt * acceleration / damping;
+        let alpha = (state.qd[0] - speed) / dt;
+        if state.qd[0].abs() > self.swing_velocity_limit || !state.qd[0].is_finite() {
+            return Err(fail(
+                state.t,
+                format!(
+                    "the swing turned at {:.3} rad/s, beyond 1.5 times the fastest the tables were trained at: the learned \
+                     model has left its envelope",
+                    state.qd[0]
+                ),
+            ));
+        }
+        for j in 0..4 {
+            let joint = &self.joints[j];
+            if (state.q[j] >= joint.max && state.qd[j] > 0.0) || (state.q[j] <= joint.min && state.qd[j] < 0.0) {
+                state.qd[j] = 0.0;
+            }
+            state.q[j] = joint.clamp(state.q[j] + state.qd[j] * dt);
+        }
+        // Each actuator's own force: the cylinders' loads; the swing motor's torque, its load
+        // plus what accelerates the upper structure, in motor terms.
+        out.force.copy_from_slice(&loads);
+        out.force[0] = loads[0] + inertia * alpha / self.dlength[0];
+        for ((a, v), v0) in self.acceleration.iter_mut().zip(&state.qd).zip(before) {
+            *a = (v - v0) / dt;
+        }
+        if !self.geometry_and_holding(input.linkage, state) {
+            return Err(fail(state.t, "the linkage has no actuator map or loads".into()));
+        }
+        out.displacement.copy_from_slice(&self.length);
+        Ok(())
+    }
+}
