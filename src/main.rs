@@ -65,7 +65,8 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         threads: usize,
     },
-    /// Simulate one rollout without optimizing; writes trajectory.csv and trajectory.svg.
+    /// Simulate one rollout without optimizing; writes trajectory.csv, trajectory.svg and
+    /// report.html (the motion in 3-D).
     Simulate {
         /// The scenario file.
         scenario: PathBuf,
@@ -339,6 +340,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             commands::eval(&scenario, EvalOptions { json, threads }, stdin, stdout).map_err(text)?;
         }
         Command::Simulate { scenario, vector, direct, operator, commands: recorded, out } => {
+            let replay = recorded.is_some();
             let (scenario, direct) = match recorded {
                 Some(file) => {
                     let mut all = overrides.to_vec();
@@ -348,7 +350,8 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 None => (load(&scenario)?, direct),
             };
             let (evaluation, dir) =
-                commands::simulate(&scenario, &SimulateCommand { vector, direct, operator, out }).map_err(text)?;
+                commands::simulate(&scenario, &SimulateCommand { vector, direct, operator, replay, out })
+                    .map_err(text)?;
             let time = if evaluation.reached {
                 format!("goal reached in {:.3} s", evaluation.time_s)
             } else {

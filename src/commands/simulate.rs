@@ -6,6 +6,7 @@ use hexopt_core::output::{trajectory_csv, write_text};
 use hexopt_core::{HexoptError, Scenario};
 
 use crate::plot::{Motion, Style, plot_actuators, plot_joint_paths};
+use crate::report::write_simulation_report;
 
 /// Options of `hexopt simulate`.
 #[derive(Debug, Clone, Default)]
@@ -16,13 +17,16 @@ pub struct SimulateCommand {
     pub direct: bool,
     /// Simulate the task's operator strategy instead.
     pub operator: bool,
+    /// The scenario's controller replays recorded commands (`--commands`): the motion is named
+    /// `replay`, not `direct`.
+    pub replay: bool,
     /// Output directory (default `results/<scenario name>`).
     pub out: Option<PathBuf>,
 }
 
-/// Simulates one rollout and writes `trajectory.csv`, `trajectory.svg` and, for a model driven
-/// by spools, `actuators.svg` (spools, joint velocities, cylinder lengths); returns the
-/// evaluation and the directory.
+/// Simulates one rollout and writes `trajectory.csv`, `trajectory.svg`, for a model driven by
+/// spools `actuators.svg` (spools, joint velocities, cylinder lengths), and `report.html` (the
+/// motion in 3-D, its figures and the plots); returns the evaluation and the directory.
 pub fn simulate(
     scenario: &Scenario,
     command: &SimulateCommand,
@@ -40,7 +44,7 @@ pub fn simulate(
         let (evaluation, rollout) = evaluator.evaluate_operator_with_rollout().ok_or_else(|| {
             HexoptError::Input(format!("--operator: scenario `{}` has no [task.operator] strategy", scenario.name()))
         })?;
-        write_outputs(scenario, &evaluation, &rollout.map_err(failed)?, kind, &dir)?;
+        write_outputs(scenario, "operator", &evaluation, &rollout.map_err(failed)?, kind, &dir)?;
         return Ok((evaluation, dir));
     }
     let vector = match (&command.vector, command.direct) {
@@ -56,13 +60,20 @@ pub fn simulate(
         None => evaluator.evaluate_direct(),
     };
     let rollout = evaluator.rollout(vector.as_deref()).map_err(|e| failed(e.to_string()))?.clone();
-    write_outputs(scenario, &evaluation, &rollout, kind, &dir)?;
+    let name = match (&command.vector, command.direct) {
+        (_, true) if command.replay => "replay",
+        (_, true) => "direct",
+        (Some(_), false) => "vector",
+        (None, false) => "initial",
+    };
+    write_outputs(scenario, name, &evaluation, &rollout, kind, &dir)?;
     Ok((evaluation, dir))
 }
 
-/// Writes the rollout's trajectory and plots into `dir`.
+/// Writes the rollout's trajectory, plots and report into `dir`, the motion named `name`.
 fn write_outputs(
     scenario: &Scenario,
+    name: &str,
     evaluation: &hexopt_core::Evaluation,
     rollout: &hexopt_core::simulate::Rollout,
     kind: hexopt_core::traits::CommandKind,
@@ -79,5 +90,5 @@ fn write_outputs(
     if let Some(column) = kind.column() {
         plot_actuators(&dir.join("actuators.svg"), scenario.joints(), rollout, column)?;
     }
-    Ok(())
+    write_simulation_report(dir, scenario, name, evaluation, rollout)
 }

@@ -11,10 +11,11 @@ mod summary;
 use std::path::Path;
 
 use hexopt_core::run::RunResult;
-use hexopt_core::{HexoptError, Rollout, Scenario};
+use hexopt_core::{Evaluation, HexoptError, Rollout, Scenario};
 
 pub use comparison::{ComparisonSummary, JointShare};
 pub use scene::label_of;
+use scene::motion_label;
 use scene::{SceneMotion, scene_json};
 
 /// The report's file name in a result directory.
@@ -37,6 +38,12 @@ pub const COMPARISON_PLOTS: &[(&str, &str)] = &[
     ("joint_responses.svg", "Each joint's spool command, position and velocity through the reference and the model"),
     ("joint_tip_errors.svg", "Each joint's share of the tip error"),
     ("tip_error.svg", "The tip error beside the tip's distance from the boom foot"),
+];
+
+/// The plots of a simulation's directory the report shows, in order, with their captions.
+pub const SIMULATION_PLOTS: &[(&str, &str)] = &[
+    ("trajectory.svg", "Joint positions"),
+    ("actuators.svg", "Spool commands, joint velocities and cylinder lengths"),
 ];
 
 /// A motion of a run the report animates.
@@ -81,6 +88,22 @@ pub fn write_comparison_report(
     let scene = scene_json(scenario, &motions);
     let title = format!("{}: {} replayed", scenario.name(), summary.commands);
     let html = page::render(scenario, &title, &summary.html(), &scene, &plots(dir, COMPARISON_PLOTS)?);
+    hexopt_core::output::write_text(&dir.join(REPORT), &html)
+}
+
+/// Writes `report.html` into a simulation's `dir` (atomically): the one motion `name` (`direct`,
+/// `operator`, `initial`, `vector` or `replay`), its `evaluation` and the plots already in `dir`.
+pub fn write_simulation_report(
+    dir: &Path,
+    scenario: &Scenario,
+    name: &str,
+    evaluation: &Evaluation,
+    rollout: &Rollout,
+) -> Result<(), HexoptError> {
+    let motions = [SceneMotion { name, label: motion_label(name, Some(evaluation)), rollout }];
+    let scene = scene_json(scenario, &motions);
+    let summary = summary::motions_table(&[(name, evaluation)]);
+    let html = page::render(scenario, scenario.name(), &summary, &scene, &plots(dir, SIMULATION_PLOTS)?);
     hexopt_core::output::write_text(&dir.join(REPORT), &html)
 }
 

@@ -97,10 +97,15 @@ pub fn evaluation_of<'a>(result: &'a RunResult, name: &str) -> Option<&'a Evalua
     }
 }
 
-/// A motion's legend label: its title and time to goal (`optimized (9.03 s)`), or that it did
-/// not reach the goal.
+/// A run's motion's legend label: its title and time to goal (`optimized (9.03 s)`), or that it
+/// did not reach the goal.
 pub fn label_of(result: &RunResult, name: &str) -> String {
-    match evaluation_of(result, name) {
+    motion_label(name, evaluation_of(result, name))
+}
+
+/// The legend label of the motion `name` evaluated as `evaluation`.
+pub fn motion_label(name: &str, evaluation: Option<&Evaluation>) -> String {
+    match evaluation {
         Some(e) if e.reached => format!("{} ({:.2} s)", title(name), e.time_s),
         _ => format!("{} (not reached)", title(name)),
     }
@@ -111,6 +116,7 @@ pub fn title(name: &str) -> &str {
     match name {
         "best" => "optimized",
         "direct" => "goal at once",
+        "replay" => "recorded commands",
         other => other,
     }
 }

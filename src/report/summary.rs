@@ -21,8 +21,8 @@ fn cell(value: Option<f64>, decimals: usize) -> String {
     value.map_or_else(|| "–".to_string(), |v| format!("{v:.decimals$}"))
 }
 
-/// The run line and the motions table (time, cost, energy, fuel, peak pressures, contact and
-/// every cost term), as HTML.
+/// The run line, the motions table and how much sooner the optimized motion reaches the goal than
+/// each other, as HTML.
 pub fn summary_html(result: &RunResult) -> String {
     let mut html = String::new();
     let _ = write!(
@@ -37,6 +37,27 @@ pub fn summary_html(result: &RunResult) -> String {
         result.failed_evaluations
     );
     let motions = motions(result);
+    html.push_str(&motions_table(&motions));
+    for (name, other) in motions.iter().skip(1) {
+        if other.reached && result.best.reached {
+            let gain = 100.0 * (1.0 - result.best.time_s / other.time_s);
+            let word = if gain >= 0.0 { "sooner" } else { "later" };
+            let _ = write!(
+                html,
+                "<p class=\"gain\">The optimized motion reaches the goal {:.1}% {word} than the {} motion.</p>",
+                gain.abs(),
+                title(name)
+            );
+        }
+    }
+    html
+}
+
+/// The table of `motions` (each a name and its evaluation): time to goal, cost, engine energy,
+/// fuel, peak pressures, every cost term and the first contact, as HTML (`#summary`, a row a
+/// motion).
+pub fn motions_table(motions: &[(&str, &Evaluation)]) -> String {
+    let mut html = String::new();
     let pressures: BTreeSet<&String> =
         motions.iter().flat_map(|(_, e)| e.machine.keys()).filter(|k| k.starts_with("peak_")).collect();
     let terms: BTreeSet<&String> = motions.iter().flat_map(|(_, e)| e.terms.keys()).collect();
@@ -49,7 +70,7 @@ pub fn summary_html(result: &RunResult) -> String {
         let _ = write!(html, "<th>term: {}</th>", escape(name));
     }
     html.push_str("<th>contact</th></tr></thead><tbody>");
-    for (name, e) in &motions {
+    for (name, e) in motions {
         let time = if e.reached { format!("{:.3}", e.time_s) } else { "not reached".to_string() };
         let _ = write!(
             html,
@@ -72,17 +93,5 @@ pub fn summary_html(result: &RunResult) -> String {
         let _ = write!(html, "<td>{contact}</td></tr>");
     }
     html.push_str("</tbody></table>");
-    for (name, other) in motions.iter().skip(1) {
-        if other.reached && result.best.reached {
-            let gain = 100.0 * (1.0 - result.best.time_s / other.time_s);
-            let word = if gain >= 0.0 { "sooner" } else { "later" };
-            let _ = write!(
-                html,
-                "<p class=\"gain\">The optimized motion reaches the goal {:.1}% {word} than the {} motion.</p>",
-                gain.abs(),
-                title(name)
-            );
-        }
-    }
     html
 }

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::process::{Command, Stdio};
 
-use super::support::{csv_column, scenarios_dir, shipped, temp_dir};
+use super::support::{csv_column, report_in, scenarios_dir, shipped, temp_dir};
 
 fn hexopt() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hexopt"))
@@ -93,6 +93,40 @@ fn trajectory_csv_has_the_documented_columns() {
     assert_eq!(first.len(), 10);
     assert_eq!((first[0], first[1], first[4]), (0.0, 0.0, -90.0), "starts at the task's start, in degrees");
     assert!(dir.join("trajectory.svg").exists());
+}
+
+#[test]
+fn simulate_writes_a_report_that_draws_the_trajectory_it_wrote() {
+    let dir = temp_dir("simulate-report");
+    let out = hexopt()
+        .args(["simulate", scenarios_dir().join("excavator_swing_dump.toml").to_str().unwrap(), "--commands"])
+        .arg(scenarios_dir().join("commands/loading_cycles.csv"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let printed = String::from_utf8_lossy(&out.stdout);
+    let drawn = report_in(&dir);
+    assert_eq!(drawn.names, ["replay"]);
+    assert!(drawn.labels[0].starts_with("recorded commands"), "{:?}", drawn.labels);
+    // Every frame's tip where trajectory.csv has it, to the millimetre the page rounds to, and
+    // the frames to the rollout's end.
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let (t, x, y, z) =
+        (csv_column(&csv, "t"), csv_column(&csv, "tip_x"), csv_column(&csv, "tip_y"), csv_column(&csv, "tip_z"));
+    for (k, at) in drawn.t.iter().enumerate() {
+        let row = t.iter().position(|s| (s - at).abs() < 1e-3).unwrap_or_else(|| panic!("no row at {at} s"));
+        let tip = drawn.tips[0][k];
+        for (drawn, written) in tip.iter().zip([x[row], y[row], z[row]]) {
+            assert!((drawn - written).abs() <= 6e-4, "at {at} s the page draws the tip at {tip:?}");
+        }
+    }
+    assert!((drawn.t[drawn.t.len() - 1] - t[t.len() - 1]).abs() < 1e-3);
+    // The summary's row is the printed evaluation's.
+    let cost = printed.split("cost ").nth(1).and_then(|r| r.split(',').next()).unwrap();
+    assert!(drawn.summary.contains("<tr data-motion=\"replay\"><td>recorded commands</td>"));
+    assert!(drawn.summary.contains(&format!("<td>{cost}</td>")), "the summary lacks the cost {cost}");
 }
 
 #[test]

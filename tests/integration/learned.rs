@@ -6,7 +6,7 @@ use hexopt::commands::{TrainCommand, train};
 use hexopt::core::scenario::Override;
 
 use super::hydraulics::LEARNED;
-use super::support::{csv_column, scenarios_dir, temp_dir};
+use super::support::{csv_column, report_in, scenarios_dir, temp_dir};
 
 fn command(out: &std::path::Path) -> TrainCommand {
     TrainCommand {
@@ -191,7 +191,8 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
     // A model against itself: no error anywhere.
     let same = compare(&command(r#"{ type = "hydraulic" }"#)).unwrap().remove(0);
     assert!(same.worst_error == 0.0 && same.mean_relative == 0.0, "{same:?}");
-    let drawn = report_of(&out);
+    let drawn = report_in(&out);
+    assert_eq!(drawn.names, ["reference", "model"]);
     assert_eq!(drawn.tips[0], drawn.tips[1], "the model against itself is drawn where the reference is");
     // The learned model: the error is measured, against a reach of metres.
     let learned = compare(&command(learned_model)).unwrap().remove(0);
@@ -200,7 +201,7 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
     // The report draws the two replays the comparison measured: at every sample the page's tips
     // lie as far apart as the file's tip error says (the page rounds to the millimetre), and its
     // summary gives the figures and each joint's share.
-    let drawn = report_of(&out);
+    let drawn = report_in(&out);
     let (errors, times) = (csv_column(&csv, "tip_error"), csv_column(&csv, "t"));
     for (k, at) in drawn.t.iter().enumerate() {
         let row = times.iter().position(|t| (t - at).abs() < 1e-3).unwrap_or_else(|| panic!("no row at {at} s"));
@@ -534,38 +535,5 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
             let held = travel(format!("{joint}_model"));
             assert!(held.abs() < 0.5, "{name}: the {joint} (joint {j}) moved {held:.2}° with its lever closed");
         }
-    }
-}
-
-/// What a comparison's `report.html` draws and says.
-struct Drawn {
-    /// Each frame's time, s.
-    t: Vec<f64>,
-    /// The reference's and the model's tip at each frame, m.
-    tips: [Vec<[f64; 3]>; 2],
-    /// The summary section's HTML.
-    summary: String,
-}
-
-/// The report of the comparison in `dir`.
-fn report_of(dir: &std::path::Path) -> Drawn {
-    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    let open = "<script type=\"application/json\" id=\"hexopt-scene\">";
-    let start = page.find(open).expect("the page holds its scene") + open.len();
-    let end = start + page[start..].find("</script>").unwrap();
-    let scene: serde_json::Value = serde_json::from_str(&page[start..end]).unwrap();
-    let motions = scene["motions"].as_array().unwrap();
-    let names: Vec<&str> = motions.iter().map(|m| m["name"].as_str().unwrap()).collect();
-    assert_eq!(names, ["reference", "model"]);
-    let number = |v: &serde_json::Value| v.as_f64().unwrap();
-    let tips = |m: &serde_json::Value| -> Vec<[f64; 3]> {
-        m["tip"].as_array().unwrap().iter().map(|p| std::array::from_fn(|c| number(&p[c]))).collect()
-    };
-    let summary_start = page.find("<h2>Summary</h2>").unwrap();
-    let summary_end = summary_start + page[summary_start..].find("</section>").unwrap();
-    Drawn {
-        t: motions[0]["t"].as_array().unwrap().iter().map(number).collect(),
-        tips: [tips(&motions[0]), tips(&motions[1])],
-        summary: page[summary_start..summary_end].to_string(),
     }
 }

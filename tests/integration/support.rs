@@ -51,3 +51,41 @@ pub fn csv_column(text: &str, name: &str) -> Vec<f64> {
     let column = header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column `{name}`"));
     lines.map(|l| l.split(',').nth(column).expect("a value in every row").parse().expect("a number")).collect()
 }
+
+/// What a `report.html` in `dir` draws and says.
+pub struct Drawn {
+    /// Each motion's name.
+    pub names: Vec<String>,
+    /// Each motion's legend label.
+    pub labels: Vec<String>,
+    /// The first motion's frame times, s.
+    pub t: Vec<f64>,
+    /// Each motion's tip at each of its frames, m.
+    pub tips: Vec<Vec<[f64; 3]>>,
+    /// The summary section's HTML.
+    pub summary: String,
+}
+
+/// The report in `dir`: its scene's motions and its summary.
+pub fn report_in(dir: &Path) -> Drawn {
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let open = "<script type=\"application/json\" id=\"hexopt-scene\">";
+    let start = page.find(open).expect("the page holds its scene") + open.len();
+    let end = start + page[start..].find("</script>").unwrap();
+    let scene: serde_json::Value = serde_json::from_str(&page[start..end]).unwrap();
+    let motions = scene["motions"].as_array().unwrap();
+    let text = |m: &serde_json::Value, key: &str| m[key].as_str().unwrap().to_string();
+    let number = |v: &serde_json::Value| v.as_f64().unwrap();
+    let tips = |m: &serde_json::Value| -> Vec<[f64; 3]> {
+        m["tip"].as_array().unwrap().iter().map(|p| std::array::from_fn(|c| number(&p[c]))).collect()
+    };
+    let summary_start = page.find("<h2>Summary</h2>").unwrap();
+    let summary_end = summary_start + page[summary_start..].find("</section>").unwrap();
+    Drawn {
+        names: motions.iter().map(|m| text(m, "name")).collect(),
+        labels: motions.iter().map(|m| text(m, "label")).collect(),
+        t: motions[0]["t"].as_array().unwrap().iter().map(number).collect(),
+        tips: motions.iter().map(tips).collect(),
+        summary: page[summary_start..summary_end].to_string(),
+    }
+}
