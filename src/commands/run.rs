@@ -170,7 +170,7 @@ pub fn write_views(
 }
 
 /// Removes a file an earlier run wrote, if it is there.
-fn remove_stale(path: &Path) -> Result<(), HexoptError> {
+pub(super) fn remove_stale(path: &Path) -> Result<(), HexoptError> {
     if path.exists() {
         std::fs::remove_file(path).map_err(|e| HexoptError::io(path, e))?;
     }

@@ -87,8 +87,10 @@ fn write_outputs(
         scenario.joints(),
         &[Motion { label, rollout, style: Style::Solid }],
     )?;
-    if let Some(column) = kind.column() {
-        plot_actuators(&dir.join("actuators.svg"), scenario.joints(), rollout, column)?;
+    let actuators = dir.join("actuators.svg");
+    match kind.column() {
+        Some(column) => plot_actuators(&actuators, scenario.joints(), rollout, column)?,
+        None => super::run::remove_stale(&actuators)?,
     }
     write_simulation_report(dir, scenario, name, evaluation, rollout)
 }

@@ -1,7 +1,8 @@
-//! `report.html`: one self-contained page per run or comparison, every asset inline, that opens
-//! offline in any browser. The machine moves in 3-D among the task's obstacles (three.js,
-//! inlined): along a run's best, initial, direct and operator's motions, or along a replay through
-//! the reference and the model side by side; below it the summary table and the plots.
+//! `report.html`: one self-contained page per run, simulation or comparison, every asset inline,
+//! that opens offline in any browser. The machine moves in 3-D among the task's obstacles
+//! (three.js, inlined): along a run's best, initial, direct and operator's motions, a
+//! simulation's one motion, or a replay through the reference and the model side by side; below
+//! it the summary table and the plots.
 
 mod comparison;
 mod page;
@@ -15,8 +16,7 @@ use hexopt_core::{Evaluation, HexoptError, Rollout, Scenario};
 
 pub use comparison::{ComparisonSummary, JointShare};
 pub use scene::label_of;
-use scene::motion_label;
-use scene::{SceneMotion, scene_json};
+use scene::{SceneMotion, motion_label, scene_json};
 
 /// The report's file name in a result directory.
 pub const REPORT: &str = "report.html";
@@ -34,14 +34,14 @@ pub const PLOTS: &[(&str, &str)] = &[
 ];
 
 /// The plots of a comparison's directory the report shows, in order, with their captions.
-pub const COMPARISON_PLOTS: &[(&str, &str)] = &[
+const COMPARISON_PLOTS: &[(&str, &str)] = &[
     ("joint_responses.svg", "Each joint's spool command, position and velocity through the reference and the model"),
     ("joint_tip_errors.svg", "Each joint's share of the tip error"),
     ("tip_error.svg", "The tip error beside the tip's distance from the boom foot"),
 ];
 
 /// The plots of a simulation's directory the report shows, in order, with their captions.
-pub const SIMULATION_PLOTS: &[(&str, &str)] = &[
+const SIMULATION_PLOTS: &[(&str, &str)] = &[
     ("trajectory.svg", "Joint positions"),
     ("actuators.svg", "Spool commands, joint velocities and cylinder lengths"),
 ];
@@ -108,7 +108,7 @@ pub fn write_simulation_report(
 }
 
 /// The plots of `wanted` that `dir` holds, with their captions, read in.
-fn plots(dir: &Path, wanted: &[(&'static str, &'static str)]) -> Result<Vec<(&'static str, String)>, HexoptError> {
+fn plots<'a>(dir: &Path, wanted: &[(&str, &'a str)]) -> Result<Vec<(&'a str, String)>, HexoptError> {
     let mut plots = Vec::new();
     for (file, caption) in wanted {
         let path = dir.join(file);

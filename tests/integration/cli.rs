@@ -127,6 +127,16 @@ fn simulate_writes_a_report_that_draws_the_trajectory_it_wrote() {
     let cost = printed.split("cost ").nth(1).and_then(|r| r.split(',').next()).unwrap();
     assert!(drawn.summary.contains("<tr data-motion=\"replay\"><td>recorded commands</td>"));
     assert!(drawn.summary.contains(&format!("<td>{cost}</td>")), "the summary lacks the cost {cost}");
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(page.contains("Spool commands, joint velocities and cylinder lengths"), "the report shows the spools");
+    // A model without spools simulated into the same folder: the earlier plot of spools goes, and
+    // the new report does not show it.
+    let out = hexopt().args(["simulate", default_scenario().to_str().unwrap(), "--out"]).arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!dir.join("actuators.svg").exists(), "the earlier simulation's plot of spools is left");
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(!page.contains("Spool commands, joint velocities and cylinder lengths"));
+    assert_eq!(report_in(&dir).names, ["initial"]);
 }
 
 #[test]
