@@ -34,6 +34,13 @@ fn eval_output(flags: &[&str], input: &str) -> std::process::Output {
 }
 
 /// `hexopt run` of the default scenario at `seed` and `budget` into `dir`, quietly.
+/// `hexopt simulate SCENARIO ARGS... --out DIR`, which must succeed; its standard output.
+fn simulate_into(dir: &std::path::Path, scenario: &std::path::Path, args: &[&std::ffi::OsStr]) -> String {
+    let out = hexopt().arg("simulate").arg(scenario).args(args).arg("--out").arg(dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 fn run_default(seed: u64, budget: usize, dir: &std::path::Path) -> std::process::Output {
     let (seed, budget) = (seed.to_string(), budget.to_string());
     let scenario = default_scenario();
@@ -84,8 +91,7 @@ fn run_writes_every_result_file() {
 #[test]
 fn trajectory_csv_has_the_documented_columns() {
     let dir = temp_dir("simulate");
-    let out = hexopt().args(["simulate", default_scenario().to_str().unwrap(), "--out"]).arg(&dir).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    simulate_into(&dir, &default_scenario(), &[]);
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(lines.next().unwrap(), "t,swing,swing_vel,swing_cmd,stick,stick_vel,stick_cmd,tip_x,tip_y,tip_z");
@@ -98,15 +104,12 @@ fn trajectory_csv_has_the_documented_columns() {
 #[test]
 fn simulate_writes_a_report_that_draws_the_trajectory_it_wrote() {
     let dir = temp_dir("simulate-report");
-    let out = hexopt()
-        .args(["simulate", scenarios_dir().join("excavator_swing_dump.toml").to_str().unwrap(), "--commands"])
-        .arg(scenarios_dir().join("commands/loading_cycles.csv"))
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let printed = String::from_utf8_lossy(&out.stdout);
+    let cycles = scenarios_dir().join("commands/loading_cycles.csv");
+    let printed = simulate_into(
+        &dir,
+        &scenarios_dir().join("excavator_swing_dump.toml"),
+        &["--commands".as_ref(), cycles.as_ref()],
+    );
     let drawn = report_in(&dir);
     assert_eq!(drawn.names, ["replay"]);
     assert!(drawn.labels[0].starts_with("recorded commands"), "{:?}", drawn.labels);
@@ -131,8 +134,7 @@ fn simulate_writes_a_report_that_draws_the_trajectory_it_wrote() {
     assert!(page.contains("Spool commands, joint velocities and cylinder lengths"), "the report shows the spools");
     // A model without spools simulated into the same folder: the earlier plot of spools goes, and
     // the new report does not show it.
-    let out = hexopt().args(["simulate", default_scenario().to_str().unwrap(), "--out"]).arg(&dir).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    simulate_into(&dir, &default_scenario(), &[]);
     assert!(!dir.join("actuators.svg").exists(), "the earlier simulation's plot of spools is left");
     let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(!page.contains("Spool commands, joint velocities and cylinder lengths"));
@@ -572,19 +574,9 @@ fn an_interrupted_study_keeps_its_finished_rows_and_resumes_to_the_whole_study()
 fn a_recorded_spool_sequence_replays_the_motion_it_was_recorded_from() {
     let scenario = scenarios_dir().join("coupling_swing_stick.toml");
     let (original, replayed) = (temp_dir("replay-orig"), temp_dir("replay-again"));
-    assert!(
-        hexopt().arg("simulate").arg(&scenario).arg("--direct").arg("--out").arg(&original).status().unwrap().success()
-    );
-    let out = hexopt()
-        .arg("simulate")
-        .arg(&scenario)
-        .arg("--commands")
-        .arg(original.join("trajectory.csv"))
-        .arg("--out")
-        .arg(&replayed)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    simulate_into(&original, &scenario, &["--direct".as_ref()]);
+    let recorded = original.join("trajectory.csv");
+    simulate_into(&replayed, &scenario, &["--commands".as_ref(), recorded.as_ref()]);
     let rows = |dir: &std::path::Path| -> Vec<Vec<f64>> {
         let text = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
         let mut lines = text.lines();
@@ -617,30 +609,16 @@ fn a_recorded_loading_cycle_replays_with_its_load_dumped_where_it_was() {
     // the bucket held the payload, and replayed through the swing-to-dump scenario (the same
     // machine, one segment, loaded throughout by its task) the load leaves where it left.
     let (original, replayed) = (temp_dir("replay-cycle"), temp_dir("replay-cycle-again"));
-    let run = hexopt()
-        .arg("simulate")
-        .arg(scenarios_dir().join("loading_set2.toml"))
-        .arg("--operator")
-        .arg("--out")
-        .arg(&original)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    simulate_into(&original, &scenarios_dir().join("loading_set2.toml"), &["--operator".as_ref()]);
     let text = std::fs::read_to_string(original.join("trajectory.csv")).unwrap();
     let loaded = csv_column(&text, "loaded");
     assert!(loaded.contains(&0.0) && loaded.contains(&1.0), "the cycle carries its load part of the way");
-    let out = hexopt()
-        .arg("simulate")
-        .arg(scenarios_dir().join("excavator_swing_dump.toml"))
-        .arg("--commands")
-        .arg(original.join("trajectory.csv"))
-        .arg("--set")
-        .arg("task.horizon=30.0")
-        .arg("--out")
-        .arg(&replayed)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let recorded = original.join("trajectory.csv");
+    simulate_into(
+        &replayed,
+        &scenarios_dir().join("excavator_swing_dump.toml"),
+        &["--commands".as_ref(), recorded.as_ref(), "--set".as_ref(), "task.horizon=30.0".as_ref()],
+    );
     let again = std::fs::read_to_string(replayed.join("trajectory.csv")).unwrap();
     let mut worst: f64 = 0.0;
     for joint in ["swing", "boom", "stick", "bucket"] {
