@@ -41,9 +41,9 @@ stroke = 11.0               # mm: recorded spools must lie within it
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| BuildError::new("commands", format!("cannot read {}: {e}", path.display())))?;
             let names: Vec<&str> = ctx.linkage.joints().iter().map(|j| j.name.as_str()).collect();
-            let Commands { times, spools, loaded } = parse(&text, &names, self.stroke * 1e-3)
+            let rows = parse(&text, &names, self.stroke * 1e-3)
                 .map_err(|m| BuildError::new("commands", format!("{}: {m}", path.display())))?;
-            Ok(Box::new(Replay { times, spools, loaded, joints: names.len(), next: 0 }))
+            Ok(Box::new(Replay { rows, joints: names.len(), next: 0 }))
         }
     }
 }
@@ -125,10 +125,8 @@ const AT_ROW: f64 = 1e-9;
 
 /// The replay at run time.
 pub struct Replay {
-    times: Vec<f64>,
-    spools: Vec<f64>,
-    /// Whether the bucket holds the payload, row by row (the file's `loaded` column).
-    loaded: Option<Vec<bool>>,
+    /// The command file's rows.
+    rows: Commands,
     joints: usize,
     /// The row in force at the last command.
     next: usize,
@@ -145,12 +143,12 @@ impl Controller for Replay {
 
     fn command(&mut self, _target: &[f64], state: &MachineState, _dt: f64, out: &mut [f64]) {
         // The last row at or before t (a small tolerance for the steps' rounding).
-        while self.next + 1 < self.times.len() && self.times[self.next + 1] <= state.t + AT_ROW {
+        while self.next + 1 < self.rows.times.len() && self.rows.times[self.next + 1] <= state.t + AT_ROW {
             self.next += 1;
         }
-        let last = *self.times.last().unwrap_or(&0.0);
-        let row = &self.spools[self.next * self.joints..(self.next + 1) * self.joints];
-        if state.t > last + AT_ROW || state.t + AT_ROW < self.times[0] {
+        let last = *self.rows.times.last().unwrap_or(&0.0);
+        let row = &self.rows.spools[self.next * self.joints..(self.next + 1) * self.joints];
+        if state.t > last + AT_ROW || state.t + AT_ROW < self.rows.times[0] {
             out.fill(0.0);
         } else {
             out.copy_from_slice(row);
@@ -160,13 +158,13 @@ impl Controller for Replay {
     /// The `loaded` value of the row in force at `t`: the first row's before it, the last row's
     /// after the last (the levers released, the bucket keeps what it holds).
     fn carries_payload(&self, t: f64) -> Option<bool> {
-        let loaded = self.loaded.as_ref()?;
-        let row = self.times.partition_point(|&time| time <= t + AT_ROW).saturating_sub(1);
+        let loaded = self.rows.loaded.as_ref()?;
+        let row = self.rows.times.partition_point(|&time| time <= t + AT_ROW).saturating_sub(1);
         loaded.get(row).copied()
     }
 
     fn empties_bucket(&self) -> bool {
-        self.loaded.as_ref().is_some_and(|l| l.contains(&false))
+        self.rows.loaded.as_ref().is_some_and(|l| l.contains(&false))
     }
 }
 
@@ -194,8 +192,8 @@ mod tests {
 
     #[test]
     fn each_row_is_held_until_the_next_and_the_levers_are_released_after_the_last() {
-        let Commands { times, spools, loaded } = parse("t,a_spool\n0,1\n0.1,2\n", &["a"], 0.011).unwrap();
-        let mut replay = Replay { times, spools, loaded, joints: 1, next: 0 };
+        let rows = parse("t,a_spool\n0,1\n0.1,2\n", &["a"], 0.011).unwrap();
+        let mut replay = Replay { rows, joints: 1, next: 0 };
         let at = |r: &mut Replay, t: f64| {
             let mut out = [9.0];
             r.command(&[0.0], &MachineState { t, q: vec![0.0], qd: vec![0.0] }, 0.01, &mut out);
@@ -212,8 +210,7 @@ mod tests {
     #[test]
     fn the_loaded_column_is_held_row_by_row_and_kept_after_the_last() {
         let text = "t,a_spool,loaded\n0.1,1,1\n0.3,1,0\n0.6,0,1\n0.8,0,0\n";
-        let Commands { times, spools, loaded } = parse(text, &["a"], 0.011).unwrap();
-        let replay = Replay { times, spools, loaded, joints: 1, next: 0 };
+        let replay = Replay { rows: parse(text, &["a"], 0.011).unwrap(), joints: 1, next: 0 };
         let at = |t: f64| replay.carries_payload(t).unwrap();
         assert!(at(0.0) && at(0.1) && at(0.29), "loaded from the first row until the dump");
         assert!(!at(0.3) && !at(0.59), "empty from the dump's row");
