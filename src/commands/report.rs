@@ -12,16 +12,15 @@ use super::run::write_views;
 pub fn report(dir: &Path) -> Result<std::path::PathBuf, HexoptError> {
     let result_path = dir.join("result.json");
     if !result_path.exists() {
-        return Err(HexoptError::Output {
-            what: dir.display().to_string(),
-            message: "holds no result.json: a report is made from a complete run (`hexopt run`); `hexopt compare` \
-                      writes its own report.html as it compares"
-                .into(),
-        });
+        return Err(HexoptError::Input(format!(
+            "{}: holds no result.json: a report is made from a complete run (`hexopt run`); `hexopt compare` and \
+             `hexopt simulate` write their own report.html as they go",
+            dir.display()
+        )));
     }
     let text = std::fs::read_to_string(&result_path).map_err(|e| HexoptError::io(&result_path, e))?;
     let result: RunResult = serde_json::from_str(&text)
-        .map_err(|e| HexoptError::Output { what: result_path.display().to_string(), message: e.to_string() })?;
+        .map_err(|e| HexoptError::Input(format!("{}: not a run's result: {e}", result_path.display())))?;
     let scenario = crate::load_scenario(&dir.join("scenario.resolved.toml"))?;
     let motions = replay_motions(&scenario, &result)?;
     let mut simulated: Vec<(&str, &Rollout)> = Vec::new();

@@ -147,5 +147,10 @@ fn hexopt_report_rebuilds_the_same_page_and_refuses_a_changed_scenario() {
 
     let empty = temp_dir("report-empty");
     let error = report(&empty).expect_err("no run, no report").to_string();
-    assert!(error.contains("no result.json"), "{error}");
+    assert!(error.starts_with(&format!("{}: holds no result.json", empty.display())), "{error}");
+
+    // A result.json that is not a run's is named as such, not as a failure to write.
+    std::fs::write(empty.join("result.json"), "{ \"best\": 1 }").unwrap();
+    let error = report(&empty).expect_err("not a result, no report").to_string();
+    assert!(error.starts_with(&format!("{}: not a run's result", empty.join("result.json").display())), "{error}");
 }
