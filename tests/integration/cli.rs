@@ -33,7 +33,6 @@ fn eval_output(flags: &[&str], input: &str) -> std::process::Output {
     child.wait_with_output().unwrap()
 }
 
-/// `hexopt run` of the default scenario at `seed` and `budget` into `dir`, quietly.
 /// `hexopt simulate SCENARIO ARGS... --out DIR`, which must succeed; its standard output.
 fn simulate_into(dir: &std::path::Path, scenario: &std::path::Path, args: &[&std::ffi::OsStr]) -> String {
     let out = hexopt().arg("simulate").arg(scenario).args(args).arg("--out").arg(dir).output().unwrap();
@@ -41,6 +40,7 @@ fn simulate_into(dir: &std::path::Path, scenario: &std::path::Path, args: &[&std
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// `hexopt run` of the default scenario at `seed` and `budget` into `dir`, quietly.
 fn run_default(seed: u64, budget: usize, dir: &std::path::Path) -> std::process::Output {
     let (seed, budget) = (seed.to_string(), budget.to_string());
     let scenario = default_scenario();

@@ -45,6 +45,7 @@ impl TableLookup {
             }
         }
     }
+
     /// The largest magnitude input `axis` takes: the grid's extent along it, or the training
     /// data's.
     pub(super) fn largest_input(&self, axis: usize) -> f64 {
