@@ -38,7 +38,9 @@ fn the_report_plays_offline_in_chromium_and_shows_the_arm_over_the_truck() {
     assert!(result.best.reached, "the best motion reaches the dump pose");
     let page = dir.join("report.html");
 
-    let mut browser = Browser::launch(&dir, 1320, 1000);
+    // At this width Chromium's software renderer once drew the ground over the turntable and the
+    // foot of the arm (the ground's two large triangles crossed the camera's plane).
+    let mut browser = Browser::launch(&dir, 1100, 1000);
     let url = format!("file://{}", page.canonicalize().unwrap().display());
     browser.open(&url);
     assert_eq!(browser.eval("!!(window.hexoptReport && window.hexoptReport.ready)"), Value::Bool(true));
@@ -101,7 +103,7 @@ fn the_report_plays_offline_in_chromium_and_shows_the_arm_over_the_truck() {
             })
         })
         .count();
-    assert!(on_arm * 4 >= mids.len() * 3, "only {on_arm} of {} links are drawn in the arm's colour", mids.len());
+    assert_eq!(on_arm, mids.len(), "only {on_arm} of {} links are drawn in the arm's colour", mids.len());
 
     // The keys: Home goes to the start, Space plays (the clock runs), End goes to the end.
     let key = |k: &str| format!("document.dispatchEvent(new KeyboardEvent('keydown', {{ key: '{k}' }}))");

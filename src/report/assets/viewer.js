@@ -96,8 +96,11 @@
   if (renderer) {
     // The ground at grade, a grid on it, and the swing axis's turntable.
     const groundSize = 4 * size;
+    // Cut into 32 × 32 cells: the ground reaches past the camera, and a software rasteriser
+    // (Chromium's SwiftShader, at some canvas sizes) mis-interpolated the depth of its two
+    // triangles that crossed the camera's plane, drawing the ground over the turntable.
     const ground = new THREE.Mesh(
-      new THREE.BoxGeometry(groundSize, 0.02 * size, groundSize),
+      new THREE.BoxGeometry(groundSize, 0.02 * size, groundSize, 32, 1, 32),
       new THREE.MeshBasicMaterial({ color: 0xd9dccb })
     );
     // Its top a hair below grade, so a box whose top is at grade does not flicker against it.
