@@ -93,6 +93,24 @@ pub enum SimulationError {
         /// What the model saw.
         reason: String,
     },
+    /// An actuator's force left the limits its model states
+    /// ([`ActuatorModel::force_limits`](crate::traits::ActuatorModel::force_limits)).
+    #[error(
+        "the {joint} actuator's force {force:.4e} at t = {t:.4} s is beyond what it can exert ({least:.4e} to \
+         {greatest:.4e}): the model has left its physical envelope"
+    )]
+    ForceBeyondLimits {
+        /// The joint's name.
+        joint: String,
+        /// The force the model reported, in its unit (N or N·m).
+        force: f64,
+        /// The least force it can exert.
+        least: f64,
+        /// The greatest force it can exert.
+        greatest: f64,
+        /// Simulated time, in s.
+        t: f64,
+    },
     /// A search vector could not be turned into a command program.
     #[error("the search space rejected the vector: {reason}")]
     Decode {

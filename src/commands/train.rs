@@ -63,9 +63,10 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
     // The scenario's name, not its path: the same scenario trained from anywhere gives the same
     // bytes.
     let scenario_name = base.name().to_string();
-    let (samples, provenance) = if command.logs.is_empty() {
+    let (samples, provenance, force_limits) = if command.logs.is_empty() {
         let (teacher, pump_control) = teacher_table(&base, command.teacher)?;
         let mut samples = [Vec::new(), Vec::new()];
+        let mut force_limits = None;
         let mut generator = rng::seeded(seed);
         for &payload in &command.payloads {
             if !(payload.is_finite() && payload >= 0.0) {
@@ -76,6 +77,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             overrides.push(parse(&format!("machine.actuator={teacher}"))?);
             let scenario = crate::load_scenario_with(&command.scenario, &overrides)?;
             let mut machine = scenario.machine()?;
+            force_limits = machine.actuator.force_limits();
             let found = lwr::teacher_samples(
                 machine.actuator.as_mut(),
                 machine.linkage.as_ref(),
@@ -96,7 +98,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             seed,
             pump_control: Some(pump_control),
         };
-        (samples, provenance)
+        (samples, provenance, force_limits)
     } else {
         let mut samples = Vec::new();
         for log in &command.logs {
@@ -117,9 +119,9 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             seed,
             pump_control: None,
         };
-        (samples, provenance)
+        (samples, provenance, None)
     };
-    fit_and_write(&samples, &provenance, &command.out, command.threads)
+    fit_and_write(&samples, &provenance, force_limits.as_deref(), &command.out, command.threads)
 }
 
 fn parse(text: &str) -> Result<Override, HexoptError> {
@@ -160,10 +162,12 @@ fn teacher_table(scenario: &Scenario, mode: TeacherMode) -> Result<(String, Pump
 }
 
 /// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
-/// swing's), on up to `threads` threads, one table each, and writes them in order.
+/// swing's), with the teacher's force limits (joint order) where it has them, on up to `threads`
+/// threads, one table each, and writes them in order.
 fn fit_and_write(
     samples: &[Vec<Sample>; 2],
     provenance: &Provenance,
+    force_limits: Option<&[[f64; 2]]>,
     out: &Path,
     threads: usize,
 ) -> Result<Vec<Table>, HexoptError> {
@@ -176,7 +180,10 @@ fn fit_and_write(
     let fitted: Vec<Result<Table, String>> = pool.install(|| {
         kinds
             .par_iter()
-            .map(|&kind| lwr::fit_table(kind, &samples[usize::from(kind.is_swing_stick())], provenance.clone()))
+            .map(|&kind| {
+                let limits = force_limits.map(|limits| limits[kind.joint()]);
+                lwr::fit_table(kind, &samples[usize::from(kind.is_swing_stick())], provenance.clone(), limits)
+            })
             .collect()
     });
     let mut tables = Vec::new();

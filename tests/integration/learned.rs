@@ -63,12 +63,22 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
     let swing = dir.join("swing.json");
     let text = std::fs::read_to_string(&swing).unwrap();
-    std::fs::write(&swing, text.replacen("\"version\":3", "\"version\":99", 1)).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":4", "\"version\":99", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
     std::fs::copy(shipped.join("boom.json"), &swing).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("holds table `boom`") && e.contains("expected `swing`"), "{e}");
+    // A cylinder's force limits must hold it both ways.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let boom = dir.join("boom.json");
+    let text = std::fs::read_to_string(&boom).unwrap();
+    let at = text.find("\"force_limits\":[").unwrap();
+    let end = at + text[at..].find(']').unwrap() + 1;
+    std::fs::write(&boom, format!("{}\"force_limits\":[1.0,2.0]{}", &text[..at], &text[end..])).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("boom.json") && e.contains("`force_limits` [1.0, 2.0]"), "{e}");
+    std::fs::copy(shipped.join("boom.json"), &boom).unwrap();
     let e = with_tables(&dir.join("missing")).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("boom.json"), "{e}");
     // The pumps' pressure tables belong with the others: one trained from other motions (here

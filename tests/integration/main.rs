@@ -7,6 +7,7 @@ mod browser;
 mod cli;
 mod determinism;
 mod energy;
+mod force_limits;
 mod fuzz;
 mod hydraulics;
 mod learned;

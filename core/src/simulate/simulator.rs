@@ -63,6 +63,7 @@ impl Simulator {
         let mut linkage = machine.linkage_for(loaded).clone();
         let joints = machine.linkage.joints();
         let channels = machine.actuator.channels();
+        let force_limits = if channels.force { machine.actuator.force_limits() } else { None };
         self.rollout.clear(joints, channels, task.horizon);
         if self.rollout.extra_names.is_empty() {
             self.rollout.extra_names = machine.actuator.extra_channels();
@@ -135,6 +136,9 @@ impl Simulator {
             machine.actuator.step(&input, &mut self.state, &mut out)?;
             self.state.t = (k + 1) as f64 * self.dt;
             check_finite(&self.state, joints)?;
+            if let Some(limits) = &force_limits {
+                check_force_limits(&self.force, limits, joints, self.state.t)?;
+            }
         }
         if !task.obstacles.is_empty() {
             self.check_collisions(machine, task);
@@ -201,6 +205,21 @@ impl Simulator {
             r.tip.push(machine.linkage.tip(q));
         }
     }
+}
+
+/// Fails where an actuator's force lies beyond the limits its model states.
+fn check_force_limits(
+    force: &[f64],
+    limits: &[[f64; 2]],
+    joints: &[crate::model::Joint],
+    t: f64,
+) -> Result<(), SimulationError> {
+    for ((&f, &[least, greatest]), joint) in force.iter().zip(limits).zip(joints) {
+        if !(least..=greatest).contains(&f) {
+            return Err(SimulationError::ForceBeyondLimits { joint: joint.name.clone(), force: f, least, greatest, t });
+        }
+    }
+    Ok(())
 }
 
 fn check_finite(state: &MachineState, joints: &[crate::model::Joint]) -> Result<(), SimulationError> {

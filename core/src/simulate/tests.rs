@@ -194,6 +194,50 @@ fn a_non_finite_state_stops_the_rollout_with_a_reason() {
     assert!(error.to_string().contains("joint `x`"));
 }
 
+/// Moves at 1 m/s, reporting a force that grows 1 kN each step, and states that it can exert at
+/// most `most` N either way.
+struct Pushing {
+    most: f64,
+    pushed: f64,
+}
+impl ActuatorModel for Pushing {
+    fn command_kind(&self) -> CommandKind {
+        CommandKind::PositionTarget
+    }
+    fn channels(&self) -> crate::traits::ActuatorChannels {
+        crate::traits::ActuatorChannels { force: true, ..Default::default() }
+    }
+    fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
+        Some(vec![[-self.most, self.most]])
+    }
+    fn reset(&mut self, _state: &MachineState) {
+        self.pushed = 0.0;
+    }
+    fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult {
+        self.pushed += 1.0e3;
+        out.force[0] = self.pushed;
+        state.qd[0] = 1.0;
+        state.q[0] += input.dt;
+        Ok(())
+    }
+}
+
+#[test]
+fn a_force_beyond_what_the_model_says_its_actuator_exerts_fails_the_rollout_with_a_reason() {
+    let joint = Joint { name: "x".into(), kind: JointKind::Prismatic, min: -5.0, max: 5.0 };
+    let run = |most: f64| {
+        let model = Pushing { most, pushed: 0.0 };
+        let mut machine = Machine::new(Arc::new(Slider(vec![joint.clone()])), Box::new(model), Box::new(PassThrough));
+        Simulator::new(1, 0.01).run(machine.as_mut().unwrap(), &mut GoalProgram::new(&[1.0]), &task()).cloned()
+    };
+    // 0.9 s to the goal, 90 steps, 90 kN at most: within 100 kN the rollout reaches it ...
+    assert!(run(1.0e5).unwrap().reached);
+    // ... within 50 kN it fails at the 51st step, naming the joint and the limits.
+    let error = run(5.0e4).err().unwrap();
+    assert!(matches!(error, SimulationError::ForceBeyondLimits { t, .. } if (t - 0.51).abs() < 1e-9), "{error}");
+    assert!(error.to_string().contains("the x actuator's force 5.1000e4"), "{error}");
+}
+
 #[test]
 fn a_failed_evaluation_costs_the_failure_cost_and_is_counted() {
     let costs = CostFunction::new(vec![Weighted { name: "time", weight: 1.0, term: Box::new(TimeTerm) }]);

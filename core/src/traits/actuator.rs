@@ -131,6 +131,14 @@ pub trait ActuatorModel: Send {
         0.0
     }
 
+    /// The least and the greatest force each actuator can exert, `[least, greatest]` per joint
+    /// in the force channel's units, where the model bounds them (a cylinder's line reliefs
+    /// on its two sides); every force `step` reports lies within them. `None` where the model
+    /// states no such bound.
+    fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
+        None
+    }
+
     /// Whether the simulator works out the linkage's actuator loads before each step
     /// ([`ActuatorStep::loads`]); a model that works them out itself, from the actuator geometry
     /// it keeps, says no and gets `None`.

@@ -3,6 +3,7 @@
 pub mod first_order_two_joint;
 pub mod hydraulic;
 pub mod ideal_joints;
+mod line_relief;
 pub mod lwr;
 
 use hexopt_core::error::BuildError;

@@ -164,6 +164,8 @@ pub struct Circuits {
     pub power: PowerUnit,
     /// The functions on pump 1 and on pump 2.
     pub pumps: [Vec<Function>; 2],
+    /// The line reliefs on every cylinder port, Pa: the most a cylinder's trapped oil holds.
+    pub line_relief: f64,
 }
 
 impl Function {
@@ -369,6 +371,21 @@ impl Circuits {
         let mut own: Vec<FunctionInput> = inputs[first..first + self.pumps[pump].len()].to_vec();
         own[function - first].blocked = true;
         self.solve_pump(pump, &own, other)
+    }
+
+    /// The least and the greatest force of each function's actuator (circuit order over both
+    /// pumps): a cylinder's, N, with one chamber at the line relief and the other at tank,
+    /// `[−annulus, cap]`·`line_relief` (positive pushes it out); the motor's, N·m, at its
+    /// crossover reliefs, ±`displacement`·`relief`.
+    pub fn force_limits(&self) -> Vec<[f64; 2]> {
+        self.pumps
+            .iter()
+            .flatten()
+            .map(|f| match f.drive {
+                Drive::Cylinder { cap, annulus } => [-annulus * self.line_relief, cap * self.line_relief],
+                Drive::Motor { displacement, relief } => [-displacement * relief, displacement * relief],
+            })
+            .collect()
     }
 
     /// The pump (0 or 1) that feeds `function` (circuit order over both pumps).

@@ -31,8 +31,6 @@ pub struct DynamicParameters {
     pub pump_volume: f64,
     /// Dead volume of each chamber or motor port (hoses, fittings), m³.
     pub dead_volume: f64,
-    /// Line relief pressure, Pa.
-    pub line_relief: f64,
     /// Viscous friction of a cylinder, N·s/m.
     pub friction: f64,
     /// Coulomb friction of a cylinder as a fraction of its chambers' pressure forces (seals
@@ -59,7 +57,6 @@ impl Default for DynamicParameters {
             bulk_modulus: 1.0e9,
             pump_volume: 0.005,
             dead_volume: 0.002,
-            line_relief: 37.0e6,
             friction: 5.0e3,
             coulomb: 0.01,
             coulomb_speed: 0.005,
@@ -184,7 +181,7 @@ impl DynamicHydraulic {
         let functions = self.functions;
         let volumes = self.volumes(x);
         let beta = self.params.bulk_modulus;
-        let line = |p: f64| valve(p, self.params.line_relief, power.max_flow / power.relief_override);
+        let line = |p: f64| valve(p, self.circuits.line_relief, power.max_flow / power.relief_override);
         let make_up = |p: f64| valve(-p, 0.0, power.max_flow / 1.0e5);
         let mut flow = [0.0f64; 10];
         let mut slope = [0.0f64; 10];

@@ -230,6 +230,7 @@ pub fn excavator_circuits() -> Circuits {
                 Function { valve, drive: Drive::Motor { displacement: 74.0e3 / 106.0 / 29.4e6, relief: 29.4e6 } },
             ],
         ],
+        line_relief: 37.0e6,
     }
 }
 

@@ -12,6 +12,7 @@ use hexopt_core::{Joint, MachineState};
 use serde::{Deserialize, Serialize};
 
 use super::{Circuits, FUNCTION_OF_JOINT, FunctionInput, SteadyState};
+use crate::actuators::line_relief::over_line_relief;
 
 /// How a cylinder comes up to its steady speed in the steady-state mode (Step #3), its link's
 /// inertia taking it there by backward Euler.
@@ -45,6 +46,8 @@ pub struct Hydraulic {
     bracket: [SteadyState; 2],
     /// The fastest each function can move (`Circuits::speed_envelope`).
     envelope: Vec<f64>,
+    /// Each joint's actuator force limits (`Circuits::force_limits`), joint order.
+    force_limits: Vec<[f64; 2]>,
     /// Mechanical power the actuators deliver to the linkage in the last step, W.
     actuator_power: f64,
 }
@@ -53,8 +56,10 @@ impl Hydraulic {
     /// A model of `circuits` for an excavator's four joints, its cylinders taken up to speed as
     /// `take_up` says.
     pub fn new(circuits: Circuits, gear_ratio: f64, joints: &[Joint], take_up: TakeUp) -> Self {
+        let limits = circuits.force_limits();
         Hydraulic {
             envelope: circuits.speed_envelope(),
+            force_limits: FUNCTION_OF_JOINT.iter().map(|&f| limits[f]).collect(),
             circuits,
             gear_ratio,
             take_up,
@@ -149,6 +154,11 @@ impl Hydraulic {
 impl ActuatorModel for Hydraulic {
     hydraulic_reports!();
 
+    /// The cylinders' line reliefs and the swing motor's crossover reliefs.
+    fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
+        Some(self.force_limits.clone())
+    }
+
     fn reset(&mut self, _state: &MachineState) {
         self.last = SteadyState::default();
         self.actuator_power = 0.0;
@@ -191,9 +201,9 @@ impl ActuatorModel for Hydraulic {
                 out.force[0] = function.torque;
             } else {
                 let mass = dynamics.mass[(j, j)] / (self.dlength[j] * self.dlength[j]);
-                let velocity = self.dlength[j] * state.qd[j];
+                let start = self.dlength[j] * state.qd[j];
                 let velocity = match self.take_up {
-                    TakeUp::SteadyPressure => with_inertia(function, velocity, mass, input.dt),
+                    TakeUp::SteadyPressure => with_inertia(function, start, mass, input.dt),
                     TakeUp::StalledPressure if function.velocity == 0.0 => 0.0,
                     TakeUp::StalledPressure => {
                         let c = FUNCTION_OF_JOINT[j];
@@ -201,11 +211,14 @@ impl ActuatorModel for Hydraulic {
                         let other = self.last.pump_pressure[1 - pump];
                         let pressures =
                             [self.last.pump_pressure[pump], self.circuits.stalled_pressure(&self.inputs, c, other)];
-                        with_rising_pressure(function, velocity, mass, input.dt, pressures)
+                        with_rising_pressure(function, start, mass, input.dt, pressures)
                     }
                 };
+                // A load beyond what the trapped oil holds opens the line relief it presses.
+                let (force, velocity) = over_line_relief(loads[j], self.force_limits[j], start, mass, input.dt)
+                    .unwrap_or((loads[j], velocity));
                 state.qd[j] = velocity / self.dlength[j];
-                out.force[j] = loads[j];
+                out.force[j] = force;
             }
             state.q[j] = self.joints[j].clamp(state.q[j] + state.qd[j] * input.dt);
         }

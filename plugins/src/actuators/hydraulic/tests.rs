@@ -290,14 +290,13 @@ mod dynamic_mode {
     #[test]
     fn pressures_stay_below_the_reliefs_and_the_engine_is_never_overloaded() {
         let c = excavator_circuits();
-        let p = DynamicParameters::default();
         run([0.011, 0.011, -0.011, 0.011], 300, |m, _| {
             let (pump, chambers) = m.pressures();
             for p_pump in pump {
                 assert!(p_pump <= c.power.relief + c.power.relief_override, "{p_pump}");
             }
             for p_chamber in chambers.iter().flatten() {
-                assert!(*p_chamber <= p.line_relief + c.power.relief_override && *p_chamber > -1e6, "{p_chamber}");
+                assert!(*p_chamber <= c.line_relief + c.power.relief_override && *p_chamber > -1e6, "{p_chamber}");
             }
             assert!(m.power() <= c.power.engine_power * (1.0 + 1e-9), "{}", m.power());
         });

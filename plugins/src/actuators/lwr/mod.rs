@@ -22,6 +22,7 @@ use hexopt_core::traits::{ActuatorConfig, ActuatorModel, BuildContext};
 use serde::{Deserialize, Serialize};
 
 pub use grid::{Axis, CornerPlan, Grid, Warp};
+use model::CylinderSettings;
 pub use model::Lwr;
 
 use lookup::TableLookup;
@@ -70,16 +71,21 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
             super::require_excavator(ctx, "the learned model")?;
             let folder = ctx.scenario_dir.join(&self.tables);
             let mut lookups = Vec::with_capacity(4);
-            let mut speed_limit = [0.0; 4];
-            let mut response_time = [0.0; 4];
-            let mut closed_band = [0.0; 4];
+            let mut cylinders = CylinderSettings {
+                speed_limit: [0.0; 4],
+                response_time: [0.0; 4],
+                closed_band: [0.0; 4],
+                force_limits: [None; 4],
+            };
             let mut trained_from = None;
             for kind in TableKind::ALL {
                 let table = read_table(&folder, kind)?;
                 trained_from.get_or_insert_with(|| table.trained_from.clone());
-                speed_limit[kind.joint()] = table.joint_speed_limit;
-                response_time[kind.joint()] = table.response_time;
-                closed_band[kind.joint()] = table.closed_band(kind);
+                let joint = kind.joint();
+                cylinders.speed_limit[joint] = table.joint_speed_limit;
+                cylinders.response_time[joint] = table.response_time;
+                cylinders.closed_band[joint] = table.closed_band(kind);
+                cylinders.force_limits[joint] = table.force_limits;
                 // The swing's step needs its table's slope along the swing's speed; the
                 // cylinders' need none, and take it along the first input.
                 let slope_axis = if kind == TableKind::Swing { 3 } else { 0 };
@@ -99,9 +105,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 pumps,
                 ctx.linkage.joints(),
                 1.5 * swing_velocity_limit,
-                speed_limit,
-                response_time,
-                closed_band,
+                cylinders,
             )))
         }
     }

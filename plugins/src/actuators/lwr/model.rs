@@ -11,6 +11,21 @@ use hexopt_core::{Joint, MachineState};
 use super::lookup::TableLookup;
 use super::pump_cut::PumpCut;
 use super::{Features, TableKind};
+use crate::actuators::line_relief::over_line_relief;
+
+/// What the tables say of each cylinder joint, in joint order (the swing's entries unused).
+pub(super) struct CylinderSettings {
+    /// Each cylinder joint is held within the speed its table's training stayed within, rad/s.
+    pub speed_limit: [f64; 4],
+    /// Each cylinder's first-order lag toward its table's steady velocity, s.
+    pub response_time: [f64; 4],
+    /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
+    /// it (`Table::closed_band`), m.
+    pub closed_band: [f64; 4],
+    /// The least and the greatest force each cylinder exerts, N, where its table holds them
+    /// (`Table::force_limits`): beyond them it yields over its line relief.
+    pub force_limits: [Option<[f64; 2]>; 4],
+}
 
 /// The learned model at run time.
 pub struct Lwr {
@@ -21,13 +36,8 @@ pub struct Lwr {
     joints: Vec<Joint>,
     /// Beyond this swing speed the tables know nothing: 1.5 times the fastest in training, rad/s.
     swing_velocity_limit: f64,
-    /// Each cylinder joint is held within the speed its table's training stayed within, rad/s.
-    speed_limit: [f64; 4],
-    /// Each cylinder's first-order lag toward its table's steady velocity, s.
-    response_time: [f64; 4],
-    /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
-    /// it (`Table::closed_band`), m.
-    closed_band: [f64; 4],
+    /// The cylinders' speed limits, lags, closed bands and force limits.
+    cylinders: CylinderSettings,
     /// The actuator map at `at`: each actuator's displacement and ∂C/∂θ.
     length: [f64; 4],
     dlength: [f64; 4],
@@ -57,25 +67,20 @@ pub struct Lwr {
 impl Lwr {
     /// The model of the tables in `lookups` (by the joint each moves) and the pumps' power
     /// control `pumps`, on a linkage of `joints`: the swing failed beyond `swing_velocity_limit`
-    /// (rad/s), each cylinder joint held within `speed_limit` (rad/s), lagging with
-    /// `response_time` (s) and held by its closed spool within `closed_band` (m).
+    /// (rad/s), the cylinders as `cylinders` says.
     pub(super) fn new(
         lookups: Vec<TableLookup>,
         pumps: Option<PumpCut>,
         joints: &[Joint],
         swing_velocity_limit: f64,
-        speed_limit: [f64; 4],
-        response_time: [f64; 4],
-        closed_band: [f64; 4],
+        cylinders: CylinderSettings,
     ) -> Lwr {
         Lwr {
             lookups,
             pumps,
             joints: joints.to_vec(),
             swing_velocity_limit,
-            speed_limit,
-            response_time,
-            closed_band,
+            cylinders,
             length: [0.0; 4],
             dlength: [0.0; 4],
             holding: [0.0; 4],
@@ -93,7 +98,8 @@ impl Lwr {
         match self.lag {
             Some((at, share)) if at.to_bits() == dt.to_bits() => share,
             _ => {
-                let share = self.response_time.map(|tau| if tau > 0.0 { 1.0 - (-dt / tau).exp() } else { 1.0 });
+                let share =
+                    self.cylinders.response_time.map(|tau| if tau > 0.0 { 1.0 - (-dt / tau).exp() } else { 1.0 });
                 self.lag = Some((dt, share));
                 share
             }
@@ -165,6 +171,14 @@ impl ActuatorModel for Lwr {
         false
     }
 
+    /// The cylinders' line reliefs where the tables hold them; the swing's torque is the swing
+    /// table's and unbounded here.
+    fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
+        let unbounded = [f64::NEG_INFINITY, f64::INFINITY];
+        let limits = self.cylinders.force_limits;
+        limits.iter().any(Option::is_some).then(|| limits.iter().map(|l| l.unwrap_or(unbounded)).collect())
+    }
+
     fn reset(&mut self, _state: &MachineState) {
         // A new rollout may start with another payload than the last one ended with (a loading
         // cycle ends empty at the dig and starts there full).
@@ -213,18 +227,30 @@ impl ActuatorModel for Lwr {
         let features = Features { swing_velocity: features.swing_velocity / flow_share[1], ..features };
         let held = Features { swing_velocity: features.swing_velocity, ..held };
         let mut x = [0.0; 4];
+        let mut force = loads;
         for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
             self.inputs_of(kind, &features, &mut x);
             let j = kind.joint();
-            state.qd[j] = if input.commands[j].abs() < self.closed_band[j] {
+            state.qd[j] = if input.commands[j].abs() < self.cylinders.closed_band[j] {
                 // The closed spool traps the cylinder's oil, which stops it at once, as in the
                 // teacher (its lag is the time a cylinder takes to come to speed).
                 0.0
             } else {
                 let velocity = flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x);
-                let steady = (velocity / self.dlength[j]).clamp(-self.speed_limit[j], self.speed_limit[j]);
+                let limit = self.cylinders.speed_limit[j];
+                let steady = (velocity / self.dlength[j]).clamp(-limit, limit);
                 state.qd[j] + share[j] * (steady - state.qd[j])
             };
+            // A load beyond what the trapped oil holds opens the line relief it presses, and the
+            // link moves under the difference (its own inertia, in cylinder terms).
+            if let Some(limits) = self.cylinders.force_limits[j] {
+                let dl = self.dlength[j];
+                let mass = mass[j][j] / (dl * dl);
+                if let Some((held, velocity)) = over_line_relief(loads[j], limits, dl * before[j], mass, input.dt) {
+                    state.qd[j] = velocity / dl;
+                    force[j] = held;
+                }
+            }
         }
         // The swing's torque follows pump 2's pressure, which the stick's holding load sets (the
         // stick's own table takes its load with the links' reactions, which move it). It falls
@@ -259,10 +285,14 @@ impl ActuatorModel for Lwr {
         }
         // Each actuator's own force: the cylinders' loads; the swing motor's torque, its load
         // plus what accelerates the upper structure, in motor terms.
-        out.force.copy_from_slice(&loads);
+        out.force.copy_from_slice(&force);
         out.force[0] = loads[0] + inertia * alpha / self.dlength[0];
+        // A joint that ends the step at rest was stopped at once, by its closed spool or at its
+        // stop: an idealisation whose one-step deceleration, momentum over one step, would load
+        // its neighbours with an impulse that grows as the step shrinks (the oil and the end
+        // cushions spread a real stop over a tenth of a second or so). Its stop is no load on them.
         for ((a, v), v0) in self.acceleration.iter_mut().zip(&state.qd).zip(before) {
-            *a = (v - v0) / dt;
+            *a = if *v == 0.0 { 0.0 } else { (v - v0) / dt };
         }
         if !self.geometry_and_holding(input.linkage, state) {
             return Err(fail(state.t, "the linkage has no actuator map or loads".into()));

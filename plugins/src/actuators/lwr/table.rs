@@ -35,8 +35,9 @@ pub const FORMAT: &str = "hexopt-lwr-table";
 /// The format version this build reads and writes (2: the stick and swing tables take the swing's
 /// velocity instead of its inertia, and the swing table maps the motor's torque; 3: the tables
 /// map the circuits at the pumps' demanded flow, with the two pump pressure tables and the
-/// teacher's power control beside them).
-pub const VERSION: u32 = 3;
+/// teacher's power control beside them; 4: each cylinder's table holds the force its line reliefs
+/// allow).
+pub const VERSION: u32 = 4;
 
 /// What a table predicts from, per time sample: spools and forces in joint order (swing, boom,
 /// stick, bucket).
@@ -303,6 +304,11 @@ pub struct Table {
     /// order lag, as the teacher's link inertia makes them (0 for the swing, whose table is its
     /// torque, for the pumps' pressures, and for tables trained from logs).
     pub response_time: f64,
+    /// A cylinder's table: the least and the greatest force the cylinder exerts, N, with one
+    /// chamber at the teacher's line relief and the other at tank; beyond them the learned
+    /// cylinder yields. `None` for the swing, the pumps, and tables trained from logs (which show
+    /// the forces a machine met, not what its reliefs hold).
+    pub force_limits: Option<[f64; 2]>,
     /// What it was trained from.
     pub trained_from: Provenance,
     /// The training samples.
@@ -370,6 +376,11 @@ impl Table {
             || !(table.response_time.is_finite() && (0.0..=10.0).contains(&table.response_time))
         {
             Some("its grid is malformed".to_string())
+        } else if let Some(limits) = table
+            .force_limits
+            .filter(|[least, greatest]| !(least.is_finite() && *least < 0.0 && *greatest > 0.0 && greatest.is_finite()))
+        {
+            Some(format!("`force_limits` {limits:?} are not a finite least force below 0 N and greatest above 0 N"))
         } else if table.samples.inputs.len() != table.samples.outputs.len()
             || table.samples.inputs.iter().any(|r| r.len() != expected.len())
         {

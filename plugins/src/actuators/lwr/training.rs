@@ -174,6 +174,12 @@ pub fn teacher_samples(
 ) -> Result<[Vec<Sample>; 2], String> {
     let joints = linkage.joints();
     let millimetres = (plan.stroke * 1000.0).round() as i64;
+    // A pose whose load some cylinder's trapped oil cannot hold has no steady state: the line
+    // relief gives way and the cylinder yields, which the learned model applies itself. Its
+    // samples would teach the tables a closed spool that moves.
+    let limits = teacher.force_limits();
+    let holdable =
+        |s: &Sample| limits.as_ref().is_none_or(|l| (1..4).all(|j| (l[j][0]..=l[j][1]).contains(&s.features.force[j])));
     let mut by_pair = [Vec::new(), Vec::new()];
     for (pair, samples) in [[1, 3], [0, 2]].into_iter().zip(&mut by_pair) {
         for a in -millimetres..=millimetres {
@@ -213,7 +219,7 @@ pub fn teacher_samples(
                 samples.extend(
                     kept.into_iter()
                         .enumerate()
-                        .filter(|(i, _)| swing_step == Some(*i) || *i == plan.settled)
+                        .filter(|(i, s)| (swing_step == Some(*i) || *i == plan.settled) && holdable(s))
                         .map(|(i, s)| Sample { settled: i == plan.settled, swing: swing_step == Some(i), ..s }),
                 );
             }
@@ -292,8 +298,14 @@ fn percentiles(inputs: &[Vec<f64>], d: usize, at: [f64; 2]) -> [f64; 2] {
 }
 
 /// Table `kind` fitted to `samples`: the regression's parameters by leave-one-out
-/// cross-validation, then tabulated on the grid.
-pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) -> Result<Table, String> {
+/// cross-validation, then tabulated on the grid. `force_limits` are the teacher's limits of the
+/// actuator the table moves (`ActuatorModel::force_limits`), which a cylinder's table keeps.
+pub fn fit_table(
+    kind: TableKind,
+    samples: &[Sample],
+    trained_from: Provenance,
+    force_limits: Option<[f64; 2]>,
+) -> Result<Table, String> {
     // The pump 2's pressure learns from the swing's samples, where the swing's speed runs
     // through its acceleration; pump 1's from the boom's, at the cylinders' steady velocities.
     let samples: Vec<&Sample> = samples
@@ -366,6 +378,7 @@ pub fn fit_table(kind: TableKind, samples: &[Sample], trained_from: Provenance) 
         grid_rms,
         joint_speed_limit,
         response_time,
+        force_limits: force_limits.filter(|_| !(kind == TableKind::Swing || kind.is_pump())),
         trained_from,
         samples: Samples {
             inputs: inputs.iter().map(|x| x.iter().map(|v| *v as f32).collect()).collect(),
