@@ -75,7 +75,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 speed_limit: [0.0; 4],
                 response_time: [0.0; 4],
                 closed_band: [0.0; 4],
-                force_limits: [None; 4],
+                force_limits: [[f64::NEG_INFINITY, f64::INFINITY]; 4],
             };
             let mut trained_from = None;
             for kind in TableKind::ALL {
@@ -85,7 +85,9 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 cylinders.speed_limit[joint] = table.joint_speed_limit;
                 cylinders.response_time[joint] = table.response_time;
                 cylinders.closed_band[joint] = table.closed_band(kind);
-                cylinders.force_limits[joint] = table.force_limits;
+                if let Some(limits) = table.force_limits {
+                    cylinders.force_limits[joint] = limits;
+                }
                 // The swing's step needs its table's slope along the swing's speed; the
                 // cylinders' need none, and take it along the first input.
                 let slope_axis = if kind == TableKind::Swing { 3 } else { 0 };

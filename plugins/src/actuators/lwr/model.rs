@@ -22,9 +22,9 @@ pub(super) struct CylinderSettings {
     /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
     /// it (`Table::closed_band`), m.
     pub closed_band: [f64; 4],
-    /// The least and the greatest force each cylinder exerts, N, where its table holds them
-    /// (`Table::force_limits`): beyond them it yields over its line relief.
-    pub force_limits: [Option<[f64; 2]>; 4],
+    /// The least and the greatest force each cylinder exerts, N (`Table::force_limits`; ±∞
+    /// where its table holds none): beyond them it yields over its line relief.
+    pub force_limits: [[f64; 2]; 4],
 }
 
 /// The learned model at run time.
@@ -174,9 +174,8 @@ impl ActuatorModel for Lwr {
     /// The cylinders' line reliefs where the tables hold them; the swing's torque is the swing
     /// table's and unbounded here.
     fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
-        let unbounded = [f64::NEG_INFINITY, f64::INFINITY];
         let limits = self.cylinders.force_limits;
-        limits.iter().any(Option::is_some).then(|| limits.iter().map(|l| l.unwrap_or(unbounded)).collect())
+        limits.iter().flatten().any(|f| f.is_finite()).then(|| limits.to_vec())
     }
 
     fn reset(&mut self, _state: &MachineState) {
@@ -243,7 +242,8 @@ impl ActuatorModel for Lwr {
             };
             // A load beyond what the trapped oil holds opens the line relief it presses, and the
             // link moves under the difference (its own inertia, in cylinder terms).
-            if let Some(limits) = self.cylinders.force_limits[j] {
+            let limits = self.cylinders.force_limits[j];
+            if !(limits[0]..=limits[1]).contains(&loads[j]) {
                 let dl = self.dlength[j];
                 let mass = mass[j][j] / (dl * dl);
                 if let Some((held, velocity)) = over_line_relief(loads[j], limits, dl * before[j], mass, input.dt) {

@@ -174,12 +174,6 @@ pub fn teacher_samples(
 ) -> Result<[Vec<Sample>; 2], String> {
     let joints = linkage.joints();
     let millimetres = (plan.stroke * 1000.0).round() as i64;
-    // A pose whose load some cylinder's trapped oil cannot hold has no steady state: the line
-    // relief gives way and the cylinder yields, which the learned model applies itself. Its
-    // samples would teach the tables a closed spool that moves.
-    let limits = teacher.force_limits();
-    let holdable =
-        |s: &Sample| limits.as_ref().is_none_or(|l| (1..4).all(|j| (l[j][0]..=l[j][1]).contains(&s.features.force[j])));
     let mut by_pair = [Vec::new(), Vec::new()];
     for (pair, samples) in [[1, 3], [0, 2]].into_iter().zip(&mut by_pair) {
         for a in -millimetres..=millimetres {
@@ -219,7 +213,7 @@ pub fn teacher_samples(
                 samples.extend(
                     kept.into_iter()
                         .enumerate()
-                        .filter(|(i, s)| (swing_step == Some(*i) || *i == plan.settled) && holdable(s))
+                        .filter(|(i, _)| swing_step == Some(*i) || *i == plan.settled)
                         .map(|(i, s)| Sample { settled: i == plan.settled, swing: swing_step == Some(i), ..s }),
                 );
             }
@@ -247,7 +241,10 @@ fn response_times(qd: &[[f64; 4]], settled: usize, dt: f64) -> [Option<f64>; 4] 
 }
 
 /// The proposal's serial scheme (Sec 6.2.2) with the teacher as the actuator model: `spool`
-/// held for `plan.steps` steps from `state`, the pose held.
+/// held for `plan.steps` steps from `state`, the pose held. The motion ends early where a
+/// cylinder's load passes what its trapped oil holds (the teacher's force limits): the line relief
+/// gives way there and the held pose has no steady state to learn (its samples would teach a
+/// closed spool that moves, and a yielding link held at its pose speeds up without end).
 fn drive(
     teacher: &mut dyn ActuatorModel,
     linkage: &dyn LinkageModel,
@@ -275,8 +272,14 @@ fn drive(
         t.pump_pressure.push([e[p1] * 1e6, e[p2] * 1e6]);
     };
     record(&mut trajectory, &state, &loads, &extras);
+    let limits = teacher.force_limits();
+    let holdable =
+        |loads: &[f64]| limits.as_ref().is_none_or(|l| (1..n).all(|j| (l[j][0]..=l[j][1]).contains(&loads[j])));
     for k in 0..plan.steps {
         linkage.actuator_loads(&state, &mut loads);
+        if !holdable(&loads) {
+            break;
+        }
         let input = ActuatorStep { commands: &spool, loads: Some(&loads), linkage, dt: plan.dt };
         let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
         teacher.step(&input, &mut state, &mut out).map_err(|e| e.to_string())?;
