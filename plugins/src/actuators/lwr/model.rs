@@ -242,14 +242,13 @@ impl ActuatorModel for Lwr {
             };
             // A load beyond what the trapped oil holds opens the line relief it presses, and the
             // link moves under the difference (its own inertia, in cylinder terms).
+            let dl = self.dlength[j];
             let limits = self.cylinders.force_limits[j];
-            if !(limits[0]..=limits[1]).contains(&loads[j]) {
-                let dl = self.dlength[j];
-                let mass = mass[j][j] / (dl * dl);
-                if let Some((held, velocity)) = over_line_relief(loads[j], limits, dl * before[j], mass, input.dt) {
-                    state.qd[j] = velocity / dl;
-                    force[j] = held;
-                }
+            if let Some((held, velocity)) =
+                over_line_relief(loads[j], limits, dl * before[j], mass[j][j] / (dl * dl), input.dt)
+            {
+                state.qd[j] = velocity / dl;
+                force[j] = held;
             }
         }
         // The swing's torque follows pump 2's pressure, which the stick's holding load sets (the
