@@ -405,10 +405,10 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 let label = if several { format!("{}: ", command.models[k]) } else { String::new() };
                 println!(
                     "{label}tip error: mean {:.3} m ({:.1}% of the mean distance from the boom foot), worst {:.3} m (at worst {:.1}% of that sample's distance); in {}",
-                    c.mean_error,
-                    100.0 * c.mean_relative,
-                    c.worst_error,
-                    100.0 * c.worst_relative,
+                    c.summary.mean_error,
+                    100.0 * c.summary.mean_relative,
+                    c.summary.worst_error,
+                    100.0 * c.summary.worst_relative,
                     c.dir.display()
                 );
             }

@@ -36,18 +36,12 @@ pub struct CompareCommand {
     pub threads: usize,
 }
 
-/// What `hexopt compare` measured for one model: the tip error against the tip's distance from
-/// the boom foot.
+/// What `hexopt compare` measured for one model, and where it wrote it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
-    /// Mean tip error, m.
-    pub mean_error: f64,
-    /// Worst tip error, m.
-    pub worst_error: f64,
-    /// Mean tip error over the mean distance from the boom foot.
-    pub mean_relative: f64,
-    /// The worst over the samples of the tip error over that sample's distance from the boom foot.
-    pub worst_relative: f64,
+    /// The tip error against the tip's distance from the boom foot, and each joint's share, as
+    /// the report shows them.
+    pub summary: ComparisonSummary,
     /// The directory written.
     pub dir: PathBuf,
 }
@@ -180,13 +174,7 @@ fn write_comparison(
             .collect(),
     };
     write_comparison_report(dir, scenario, reference, model, &summary)?;
-    Ok(Comparison {
-        mean_error: summary.mean_error,
-        worst_error: summary.worst_error,
-        mean_relative: summary.mean_relative,
-        worst_relative: summary.worst_relative,
-        dir: dir.to_path_buf(),
-    })
+    Ok(Comparison { summary, dir: dir.to_path_buf() })
 }
 
 /// The last `t` of a command file.

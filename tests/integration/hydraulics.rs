@@ -3,7 +3,7 @@
 
 use hexopt::core::scenario::Override;
 
-use super::support::{csv_column, scenarios_dir, temp_dir};
+use super::support::{scenarios_dir, temp_dir};
 
 /// The proposal's tests command the joints at full lever: proportional spools that saturate until
 /// 2° from the target.
@@ -239,19 +239,18 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
     // lift (1.8° behind the dynamic mode a second into the first); pushed by the pressure its
     // pump rises to while the boom takes less than its flow, it lifts with the dynamic mode.
     use hexopt::commands::{CompareCommand, compare};
-    let out = temp_dir("take-up");
     let models = [r#"{ type = "hydraulic" }"#, r#"{ type = "hydraulic", take_up = "stalled_pressure" }"#];
     let replays = compare(&CompareCommand {
         scenario: scenarios_dir().join("excavator_swing_dump.toml"),
         commands: scenarios_dir().join("commands/loading_cycles.csv"),
         models: models.map(String::from).to_vec(),
         reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-        out: Some(out.clone()),
+        out: Some(temp_dir("take-up")),
         overrides: Vec::new(),
         threads: 2,
     })
     .unwrap();
-    let (steady, stalled) = (replays[0].mean_relative, replays[1].mean_relative);
+    let (steady, stalled) = (replays[0].summary.mean_relative, replays[1].summary.mean_relative);
     assert!(stalled < 0.033, "rising pressure: mean tip error {:.2} % of the reach", 100.0 * stalled);
     assert!(
         stalled < 0.75 * steady,
@@ -259,12 +258,8 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
         100.0 * stalled,
         100.0 * steady
     );
-    let boom = |k: usize| {
-        let csv = std::fs::read_to_string(out.join(format!("model_{k}")).join("comparison.csv")).unwrap();
-        let rows = csv_column(&csv, "boom_tip_error");
-        rows.iter().map(|e| e.abs()).sum::<f64>() / rows.len() as f64
-    };
-    assert!(boom(2) < 0.5 * boom(1), "the boom's share: {:.3} m rising, {:.3} m steady", boom(2), boom(1));
+    let boom = |k: usize| replays[k].summary.joints.iter().find(|s| s.joint == "boom").expect("the boom's share").mean;
+    assert!(boom(1) < 0.5 * boom(0), "the boom's share: {:.3} m rising, {:.3} m steady", boom(1), boom(0));
     // The same levers with the load leaving at each dump and back at the next dig (the file's
     // `loaded` column): the lighter return swings keep the rising pressure nearer still.
     let dumping = compare(&CompareCommand {
@@ -277,7 +272,7 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
         threads: 2,
     })
     .unwrap();
-    let (steady, stalled) = (dumping[0].mean_relative, dumping[1].mean_relative);
+    let (steady, stalled) = (dumping[0].summary.mean_relative, dumping[1].summary.mean_relative);
     assert!(
         stalled < 0.03 && stalled < 0.5 * steady,
         "dumping its load: rising pressure {:.2} %, steady pressure {:.2} % of the reach",

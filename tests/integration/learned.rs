@@ -200,13 +200,17 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
     let learned_model = r#"{ type = "lwr", tables = "tables/excavator_25t" }"#;
     // A model against itself: no error anywhere.
     let same = compare(&command(r#"{ type = "hydraulic" }"#)).unwrap().remove(0);
-    assert!(same.worst_error == 0.0 && same.mean_relative == 0.0, "{same:?}");
+    assert!(same.summary.worst_error == 0.0 && same.summary.mean_relative == 0.0, "{same:?}");
     let drawn = report_in(&out);
     assert_eq!(drawn.names, ["reference", "model"]);
     assert_eq!(drawn.tips[0], drawn.tips[1], "the model against itself is drawn where the reference is");
     // The learned model: the error is measured, against a reach of metres.
     let learned = compare(&command(learned_model)).unwrap().remove(0);
-    assert!(learned.mean_error > 0.0 && learned.mean_error.is_finite() && learned.worst_error >= learned.mean_error);
+    assert!(
+        learned.summary.mean_error > 0.0
+            && learned.summary.mean_error.is_finite()
+            && learned.summary.worst_error >= learned.summary.mean_error
+    );
     let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
     // The report draws the two replays the comparison measured: at every sample the page's tips
     // lie as far apart as the file's tip error says (the page rounds to the millimetre), and its
@@ -227,8 +231,10 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
     assert!((drawn.t[drawn.t.len() - 1] - times[times.len() - 1]).abs() < 1e-3);
     assert!(drawn.t.windows(2).all(|w| w[1] - w[0] <= 0.05 + 1e-9), "a gap between frames");
     let summary = &drawn.summary;
-    let figures =
-        format!("<td class=\"mean\">{:.3}</td><td class=\"worst\">{:.3}</td>", learned.mean_error, learned.worst_error);
+    let figures = format!(
+        "<td class=\"mean\">{:.3}</td><td class=\"worst\">{:.3}</td>",
+        learned.summary.mean_error, learned.summary.worst_error
+    );
     assert!(summary.contains(&figures), "the summary does not give {figures}");
     for joint in ["swing", "boom", "stick", "bucket"] {
         assert!(summary.contains(&format!("data-share=\"{joint}\"")), "no share of the {joint}");
@@ -290,10 +296,12 @@ fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
     })
     .unwrap()
     .remove(0);
-    assert!(replay.mean_relative < 0.085, "mean tip error {:.1} % of the reach", 100.0 * replay.mean_relative);
-    let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
-    let rows = csv_column(&csv, "stick_tip_error");
-    let stick = rows.iter().sum::<f64>() / rows.len() as f64;
+    assert!(
+        replay.summary.mean_relative < 0.085,
+        "mean tip error {:.1} % of the reach",
+        100.0 * replay.summary.mean_relative
+    );
+    let stick = replay.summary.joints.iter().find(|s| s.joint == "stick").expect("the stick's share").mean;
     assert!(stick < 0.2, "the stick's mean share of the tip error: {stick:.3} m");
 }
 
@@ -478,13 +486,13 @@ fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_tea
             threads: 2,
         })
         .unwrap();
-        learned.push(both[0].mean_relative);
-        teacher.push(both[1].mean_relative);
+        learned.push(both[0].summary.mean_relative);
+        teacher.push(both[1].summary.mean_relative);
         assert!(
-            both[2].mean_relative < both[1].mean_relative,
+            both[2].summary.mean_relative < both[1].summary.mean_relative,
             "cycles {seed}: rising pressure {:.2} %, steady pressure {:.2} % of the reach",
-            100.0 * both[2].mean_relative,
-            100.0 * both[1].mean_relative
+            100.0 * both[2].summary.mean_relative,
+            100.0 * both[1].summary.mean_relative
         );
     }
     let median = |v: &mut Vec<f64>| {
