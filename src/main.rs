@@ -411,6 +411,9 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                     100.0 * c.summary.worst_relative,
                     c.dir.display()
                 );
+                let shares: Vec<String> =
+                    c.summary.joints.iter().map(|s| format!("{} {:.3} m", s.joint, s.mean)).collect();
+                println!("{label}each joint's mean share of it: {}", shares.join(", "));
             }
         }
         Command::Bound { scenario, resolution } => {

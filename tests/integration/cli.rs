@@ -669,3 +669,39 @@ fn every_drawing_shows_its_scenarios_obstacles_in_both_views() {
         assert!(filled > scenario.task.obstacles.len(), "{stem}: {filled} filled regions");
     }
 }
+
+#[test]
+fn compare_prints_each_models_tip_error_and_joint_shares_as_its_files_hold_them() {
+    // Two models against one replay of the reference: each gets a line of the tip error's
+    // figures and a line of each joint's mean share, named by the model, and the shares are the
+    // means of the joint's column in that model's comparison.csv.
+    let dir = temp_dir("cli-compare");
+    let models = [r#"{ type = "lwr", tables = "tables/excavator_25t" }"#, r#"{ type = "hydraulic" }"#];
+    let out = hexopt()
+        .arg("compare")
+        .arg(scenarios_dir().join("excavator_swing_dump.toml"))
+        .arg("--commands")
+        .arg(scenarios_dir().join("commands/loading_cycles.csv"))
+        .args(models.iter().flat_map(|m| ["--model", m]))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for (k, model) in models.iter().enumerate() {
+        let csv = std::fs::read_to_string(dir.join(format!("model_{}", k + 1)).join("comparison.csv")).unwrap();
+        let mean = |column: &str| {
+            let values = csv_column(&csv, column);
+            values.iter().sum::<f64>() / values.len() as f64
+        };
+        let tip = stdout.lines().find(|l| l.starts_with(&format!("{model}: tip error: mean "))).expect("a tip line");
+        assert!(tip.contains(&format!("mean {:.3} m", mean("tip_error"))), "{tip}");
+        let shares =
+            stdout.lines().find(|l| l.starts_with(&format!("{model}: each joint's mean share"))).expect("a share line");
+        for joint in ["swing", "boom", "stick", "bucket"] {
+            let printed = format!("{joint} {:.3} m", mean(&format!("{joint}_tip_error")));
+            assert!(shares.contains(&printed), "{shares} does not say {printed}");
+        }
+    }
+}
