@@ -555,3 +555,62 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
         }
     }
 }
+
+#[test]
+fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
+    // `stick_take_up_for_swing` is the time with which the swing table sees the stick's spool
+    // come up. Unset, it is the stick table's own response time: given as that time, the rollout
+    // is the same to the bit.
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let stick = Table::read(&TableKind::Stick.path_in(&scenarios_dir().join("tables/excavator_25t")), TableKind::Stick)
+        .unwrap()
+        .response_time;
+    let with = |time: Option<f64>| {
+        let table = match time {
+            Some(t) => format!(
+                r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {t:?} }}"#
+            ),
+            None => LEARNED.to_string(),
+        };
+        let path = scenarios_dir().join("excavator_swing_dump.toml");
+        let scenario = hexopt::load_scenario_with(&path, &[Override::parse(&table).unwrap()]).unwrap();
+        let rollout = scenario.evaluator().unwrap().rollout(None).unwrap().clone();
+        (scenario, rollout)
+    };
+    let (_, default) = with(None);
+    let (_, same) = with(Some(stick));
+    assert!(default.q == same.q && default.force == same.force, "the stick's own time changed the rollout");
+    // Seen as commanded, the stick opened with the swing from rest draws its steady share of
+    // pump 2 at once, and the swing, left less of the pump, accelerates less than while the stick
+    // takes it up: the swing's speed after 0.1 s falls at most poses (the table's torque need not
+    // fall with the stick's spool everywhere: with the stick drawn in to −125° and the bucket at
+    // 0° the taken-up spool's is the lower). The stick's own first step is the same either way:
+    // the setting is only what the swing table sees.
+    let (scenario, _) = with(Some(0.0));
+    let mut commanded = scenario.machine().unwrap();
+    let mut taken_up = learned_machine(2000.0);
+    let poses: Vec<Vec<f64>> = working_poses().into_iter().step_by(5).collect();
+    let mut slower = 0;
+    for pose in &poses {
+        let a = learned_steps(&mut commanded, pose, [-0.011, 0.0, -0.009, 0.0], 5);
+        let b = learned_steps(&mut taken_up, pose, [-0.011, 0.0, -0.009, 0.0], 5);
+        slower += usize::from(a[4].qd[0].abs() < b[4].qd[0].abs());
+        assert!(a[0].qd[2] == b[0].qd[2], "pose {pose:?}: the stick's first step moved with the setting");
+    }
+    assert!(4 * slower >= 3 * poses.len(), "the swing slower as commanded at {slower} of {} poses", poses.len());
+}
+
+#[test]
+fn a_stick_take_up_for_swing_outside_0_to_10_s_is_refused_naming_the_key() {
+    let path = scenarios_dir().join("excavator_swing_dump.toml");
+    for bad in ["-0.1", "10.5", "nan", "inf"] {
+        let set = format!(
+            r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {bad} }}"#
+        );
+        let error =
+            hexopt::load_scenario_with(&path, &[Override::parse(&set).unwrap()]).err().expect("refused").to_string();
+        for part in ["excavator_swing_dump.toml", "`machine.actuator.stick_take_up_for_swing`", "must lie in [0, 10]"] {
+            assert!(error.contains(part), "{bad}: `{part}` missing from: {error}");
+        }
+    }
+}

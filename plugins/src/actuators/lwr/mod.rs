@@ -53,6 +53,10 @@ pub struct LwrConfig {
     /// Grid interpolation or the regression itself.
     #[serde(default = "default_lookup")]
     pub lookup: Lookup,
+    /// The time with which the swing table sees the stick's spool come up as the stick takes up
+    /// its flow, s (0: as commanded). Unset, the stick table's own `response_time`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stick_take_up_for_swing: Option<f64>,
 }
 
 fn default_lookup() -> Lookup {
@@ -65,15 +69,20 @@ hexopt_core::plugin! {
     example: r#"type = "lwr"
 tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json, pump1.json, pump2.json (from `hexopt train`), relative to the scenario
 lookup = "grid"                   # "grid" (interpolated, fast) or "regression" (the local fit at every step)
+# stick_take_up_for_swing = 0.06  # s: how fast the swing table sees the stick's spool come up (default: the stick table's response_time)
 "#,
     impl ActuatorConfig for LwrConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
             super::require_excavator(ctx, "the learned model")?;
             let folder = ctx.scenario_dir.join(&self.tables);
             let mut lookups = Vec::with_capacity(4);
+            if let Some(time) = self.stick_take_up_for_swing {
+                BuildError::check_range("stick_take_up_for_swing", time, 0.0, 10.0)?;
+            }
             let mut cylinders = CylinderSettings {
                 speed_limit: [0.0; 4],
                 response_time: [0.0; 4],
+                seen_time: [0.0; 4],
                 closed_band: [0.0; 4],
                 force_limits: [[f64::NEG_INFINITY, f64::INFINITY]; 4],
             };
@@ -84,6 +93,10 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 let joint = kind.joint();
                 cylinders.speed_limit[joint] = table.joint_speed_limit;
                 cylinders.response_time[joint] = table.response_time;
+                cylinders.seen_time[joint] = match kind {
+                    TableKind::Stick => self.stick_take_up_for_swing.unwrap_or(table.response_time),
+                    _ => table.response_time,
+                };
                 cylinders.closed_band[joint] = table.closed_band(kind);
                 if let Some(limits) = table.force_limits {
                     cylinders.force_limits[joint] = limits;

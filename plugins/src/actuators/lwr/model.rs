@@ -19,6 +19,9 @@ pub(super) struct CylinderSettings {
     pub speed_limit: [f64; 4],
     /// Each cylinder's first-order lag toward its table's steady velocity, s.
     pub response_time: [f64; 4],
+    /// The lag with which the table sharing each cylinder's pump sees the cylinder's spool come
+    /// up as the cylinder takes up its flow, s (its response time unless the scenario says).
+    pub seen_time: [f64; 4],
     /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
     /// it (`Table::closed_band`), m.
     pub closed_band: [f64; 4],
@@ -47,16 +50,17 @@ pub struct Lwr {
     /// The joint positions and velocities `length`, `dlength` and `holding` belong to: the state
     /// a step ended in, which the next one starts from.
     at: Option<[f64; 8]>,
-    /// The share of the way to its steady velocity each cylinder covers in a step, and the step
-    /// it is for (the step is the scenario's, so the exponentials are taken once).
-    lag: Option<(f64, [f64; 4])>,
+    /// The share of the way to its steady velocity each cylinder covers in a step, the share of
+    /// the way its partner's reading of its spool covers, and the step they are for (the step is
+    /// the scenario's, so the exponentials are taken once).
+    lag: Option<(f64, [[f64; 4]; 2])>,
     /// The mass matrix (its diagonal each joint's inertia with the others held) and the boom,
     /// stick and bucket angles it was computed at: it does not depend on the swing angle and
     /// changes by a fraction of a percent over 0.01 rad of the others, so it is recomputed only
     /// when one of them has moved that far.
     mass: Option<([[f64; 4]; 4], [f64; 3])>,
     /// Each cylinder's spool as the joint sharing its pump sees it: the command followed with
-    /// the cylinder's response time, since a cylinder still taking up its flow draws less of the
+    /// the cylinder's `seen_time`, since a cylinder still taking up its flow draws less of the
     /// pump's than its spool's steady share, m.
     taking_up: [f64; 4],
     /// Each joint's acceleration over the last step, rad/s²: the other links' inertial reactions
@@ -93,15 +97,15 @@ impl Lwr {
     }
 
     /// The share of the way to its table's steady velocity each cylinder joint covers in a step
-    /// of `dt` under its first-order lag.
-    fn lag_shares(&mut self, dt: f64) -> [f64; 4] {
+    /// of `dt` under its first-order lag, and the share its partner's reading of its spool covers.
+    fn lag_shares(&mut self, dt: f64) -> [[f64; 4]; 2] {
         match self.lag {
-            Some((at, share)) if at.to_bits() == dt.to_bits() => share,
+            Some((at, shares)) if at.to_bits() == dt.to_bits() => shares,
             _ => {
-                let share =
-                    self.cylinders.response_time.map(|tau| if tau > 0.0 { 1.0 - (-dt / tau).exp() } else { 1.0 });
-                self.lag = Some((dt, share));
-                share
+                let share = |times: [f64; 4]| times.map(|tau| if tau > 0.0 { 1.0 - (-dt / tau).exp() } else { 1.0 });
+                let shares = [share(self.cylinders.response_time), share(self.cylinders.seen_time)];
+                self.lag = Some((dt, shares));
+                shares
             }
         }
     }
@@ -214,9 +218,9 @@ impl ActuatorModel for Lwr {
             swing_velocity: state.qd[0],
         };
         let held = Features { force: holding, ..features };
-        let share = self.lag_shares(input.dt);
+        let [share, seen] = self.lag_shares(input.dt);
         // The swing (0) takes up through its speed, which its table reads.
-        for ((taking_up, command), share) in self.taking_up[1..].iter_mut().zip(&input.commands[1..]).zip(&share[1..]) {
+        for ((taking_up, command), share) in self.taking_up[1..].iter_mut().zip(&input.commands[1..]).zip(&seen[1..]) {
             *taking_up += share * (command - *taking_up);
         }
         // Where the engine cuts the pumps' flow to a share of what their spools ask for, each
