@@ -337,10 +337,21 @@ fn a_learned_rollout_does_not_inherit_the_payload_of_the_one_before() {
 
 /// The learned machine of `excavator_swing_dump` with a bucket payload of `payload` kg.
 fn learned_machine(payload: f64) -> hexopt::core::simulate::Machine {
+    machine_with(LEARNED, payload)
+}
+
+/// The machine of `excavator_swing_dump` with the actuator override `actuator` and a bucket
+/// payload of `payload` kg.
+fn machine_with(actuator: &str, payload: f64) -> hexopt::core::simulate::Machine {
     let path = scenarios_dir().join("excavator_swing_dump.toml");
     let payload = Override::parse(&format!("machine.linkage.payload_mass={payload:.1}")).unwrap();
-    let scenario = hexopt::load_scenario_with(&path, &[Override::parse(LEARNED).unwrap(), payload]).unwrap();
+    let scenario = hexopt::load_scenario_with(&path, &[Override::parse(actuator).unwrap(), payload]).unwrap();
     scenario.machine().unwrap()
+}
+
+/// The learned actuator override with `stick_take_up_for_swing = time` (TOML).
+fn stick_take_up_for_swing(time: &str) -> String {
+    format!(r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {time} }}"#)
 }
 
 /// Steps `machine`'s actuators from rest at `pose` (rad) with joint-frame spools `commands` (m)
@@ -565,20 +576,13 @@ fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
     let stick = Table::read(&TableKind::Stick.path_in(&scenarios_dir().join("tables/excavator_25t")), TableKind::Stick)
         .unwrap()
         .response_time;
-    let with = |time: Option<f64>| {
-        let table = match time {
-            Some(t) => format!(
-                r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {t:?} }}"#
-            ),
-            None => LEARNED.to_string(),
-        };
+    let rollout = |actuator: &str| {
         let path = scenarios_dir().join("excavator_swing_dump.toml");
-        let scenario = hexopt::load_scenario_with(&path, &[Override::parse(&table).unwrap()]).unwrap();
-        let rollout = scenario.evaluator().unwrap().rollout(None).unwrap().clone();
-        (scenario, rollout)
+        let scenario = hexopt::load_scenario_with(&path, &[Override::parse(actuator).unwrap()]).unwrap();
+        scenario.evaluator().unwrap().rollout(None).unwrap().clone()
     };
-    let (_, default) = with(None);
-    let (_, same) = with(Some(stick));
+    let default = rollout(LEARNED);
+    let same = rollout(&stick_take_up_for_swing(&format!("{stick:?}")));
     assert!(default.q == same.q && default.force == same.force, "the stick's own time changed the rollout");
     // Seen as commanded, the stick opened with the swing from rest draws its steady share of
     // pump 2 at once, and the swing, left less of the pump, accelerates less than while the stick
@@ -586,8 +590,7 @@ fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
     // fall with the stick's spool everywhere: with the stick drawn in to −125° and the bucket at
     // 0° the taken-up spool's is the lower). The stick's own first step is the same either way:
     // the setting is only what the swing table sees.
-    let (scenario, _) = with(Some(0.0));
-    let mut commanded = scenario.machine().unwrap();
+    let mut commanded = machine_with(&stick_take_up_for_swing("0.0"), 2000.0);
     let mut taken_up = learned_machine(2000.0);
     let poses: Vec<Vec<f64>> = working_poses().into_iter().step_by(5).collect();
     let mut slower = 0;
@@ -604,9 +607,7 @@ fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
 fn a_stick_take_up_for_swing_outside_0_to_10_s_is_refused_naming_the_key() {
     let path = scenarios_dir().join("excavator_swing_dump.toml");
     for bad in ["-0.1", "10.5", "nan", "inf"] {
-        let set = format!(
-            r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {bad} }}"#
-        );
+        let set = stick_take_up_for_swing(bad);
         let error =
             hexopt::load_scenario_with(&path, &[Override::parse(&set).unwrap()]).err().expect("refused").to_string();
         for part in ["excavator_swing_dump.toml", "`machine.actuator.stick_take_up_for_swing`", "must lie in [0, 10]"] {
