@@ -175,8 +175,9 @@ impl ActuatorModel for Lwr {
         false
     }
 
-    /// The cylinders' line reliefs where the tables hold them; the swing's torque is the swing
-    /// table's and unbounded here.
+    /// The cylinders' line reliefs where the tables hold them. The swing's is not stated: its
+    /// torque is the swing table's, which stays within the torques of its samples (the regression
+    /// holds each prediction to its neighbours' outputs, the grid interpolates between its nodes).
     fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
         let limits = self.cylinders.force_limits;
         limits.iter().flatten().any(|f| f.is_finite()).then(|| limits.to_vec())
