@@ -349,6 +349,13 @@ fn machine_with(actuator: &str, payload: f64) -> hexopt::core::simulate::Machine
     scenario.machine().unwrap()
 }
 
+/// The shipped stick table's response time, s.
+fn stick_response_time() -> f64 {
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let folder = scenarios_dir().join("tables/excavator_25t");
+    Table::read(&TableKind::Stick.path_in(&folder), TableKind::Stick).unwrap().response_time
+}
+
 /// The learned actuator override with `stick_take_up_for_swing = time` (TOML).
 fn stick_take_up_for_swing(time: &str) -> String {
     format!(r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {time} }}"#)
@@ -425,8 +432,9 @@ fn the_learned_swing_gets_more_of_its_pump_while_the_stick_takes_up_its_flow() {
     // Both levers opened at once from rest: while the stick is still coming up to its speed it
     // draws less of pump 2's flow, the pump stays at a higher pressure and the swing accelerates
     // faster than once the stick runs at its steady velocity (the dynamic mode's behaviour at the
-    // start of every return swing).
-    let mut machine = learned_machine(2000.0);
+    // start of every return swing). Seen over the stick's own response time, the boost lasts
+    // past the first steps.
+    let mut machine = machine_with(&stick_take_up_for_swing(&format!("{:?}", stick_response_time())), 2000.0);
     for pose in working_poses().into_iter().step_by(5) {
         let states = learned_steps(&mut machine, &pose, [-0.011, 0.0, -0.009, 0.0], 40);
         let acceleration = |k: usize| (states[k + 1].qd[0] - states[k].qd[0]) / 0.02;
@@ -570,28 +578,28 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
 #[test]
 fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
     // `stick_take_up_for_swing` is the time with which the swing table sees the stick's spool
-    // come up. Unset, it is the stick table's own response time: given as that time, the rollout
-    // is the same to the bit.
-    use hexopt::plugins::actuators::lwr::{Table, TableKind};
-    let stick = Table::read(&TableKind::Stick.path_in(&scenarios_dir().join("tables/excavator_25t")), TableKind::Stick)
-        .unwrap()
-        .response_time;
+    // come up. Unset, it is the default's: given as that time, the rollout is the same to the
+    // bit, and given as the stick table's own response time, it is another rollout.
+    use hexopt::plugins::actuators::lwr::DEFAULT_STICK_TAKE_UP_FOR_SWING;
+    let stick = stick_response_time();
     let rollout = |actuator: &str| {
         let path = scenarios_dir().join("excavator_swing_dump.toml");
         let scenario = hexopt::load_scenario_with(&path, &[Override::parse(actuator).unwrap()]).unwrap();
         scenario.evaluator().unwrap().rollout(None).unwrap().clone()
     };
     let default = rollout(LEARNED);
-    let same = rollout(&stick_take_up_for_swing(&format!("{stick:?}")));
-    assert!(default.q == same.q && default.force == same.force, "the stick's own time changed the rollout");
+    let same = rollout(&stick_take_up_for_swing(&format!("{DEFAULT_STICK_TAKE_UP_FOR_SWING:?}")));
+    assert!(default.q == same.q && default.force == same.force, "the default's own time changed the rollout");
+    let own = rollout(&stick_take_up_for_swing(&format!("{stick:?}")));
+    assert!(default.q != own.q, "the stick's own time {stick} s gave the default's rollout");
     // Seen as commanded, the stick opened with the swing from rest draws its steady share of
     // pump 2 at once, and the swing, left less of the pump, accelerates less than while the stick
-    // takes it up: the swing's speed after 0.1 s falls at most poses (the table's torque need not
+    // takes it up over its own response time: the swing's speed after 0.1 s falls at most poses (the table's torque need not
     // fall with the stick's spool everywhere: with the stick drawn in to −125° and the bucket at
     // 0° the taken-up spool's is the lower). The stick's own first step is the same either way:
     // the setting is only what the swing table sees.
     let mut commanded = machine_with(&stick_take_up_for_swing("0.0"), 2000.0);
-    let mut taken_up = learned_machine(2000.0);
+    let mut taken_up = machine_with(&stick_take_up_for_swing(&format!("{stick:?}")), 2000.0);
     let poses: Vec<Vec<f64>> = working_poses().into_iter().step_by(5).collect();
     let mut slower = 0;
     for pose in &poses {

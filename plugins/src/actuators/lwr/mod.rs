@@ -54,13 +54,24 @@ pub struct LwrConfig {
     #[serde(default = "default_lookup")]
     pub lookup: Lookup,
     /// The time with which the swing table sees the stick's spool come up as the stick takes up
-    /// its flow, s (0: as commanded). Unset, the stick table's own `response_time`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stick_take_up_for_swing: Option<f64>,
+    /// its flow, s (0: as commanded). The stick itself follows its table with the table's own
+    /// `response_time`.
+    #[serde(default = "default_stick_take_up_for_swing")]
+    pub stick_take_up_for_swing: f64,
 }
 
 fn default_lookup() -> Lookup {
     Lookup::Grid
+}
+
+/// The default `stick_take_up_for_swing`, s: the stick's response time under the steady state
+/// that takes it up with its pump's pressure rising (`take_up = "stalled_pressure"`), as the
+/// dynamic mode's stick comes up to speed, where the shipped tables' steady-pressure teacher
+/// creeps up in 0.16 s.
+pub const DEFAULT_STICK_TAKE_UP_FOR_SWING: f64 = 0.06;
+
+fn default_stick_take_up_for_swing() -> f64 {
+    DEFAULT_STICK_TAKE_UP_FOR_SWING
 }
 
 hexopt_core::plugin! {
@@ -69,16 +80,14 @@ hexopt_core::plugin! {
     example: r#"type = "lwr"
 tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json, pump1.json, pump2.json (from `hexopt train`), relative to the scenario
 lookup = "grid"                   # "grid" (interpolated, fast) or "regression" (the local fit at every step)
-# stick_take_up_for_swing = 0.06  # s: how fast the swing table sees the stick's spool come up (default: the stick table's response_time)
+stick_take_up_for_swing = 0.06    # s: how fast the swing table sees the stick's spool come up (0: as commanded)
 "#,
     impl ActuatorConfig for LwrConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
             super::require_excavator(ctx, "the learned model")?;
             let folder = ctx.scenario_dir.join(&self.tables);
             let mut lookups = Vec::with_capacity(4);
-            if let Some(time) = self.stick_take_up_for_swing {
-                BuildError::check_range("stick_take_up_for_swing", time, 0.0, 10.0)?;
-            }
+            BuildError::check_range("stick_take_up_for_swing", self.stick_take_up_for_swing, 0.0, 10.0)?;
             let mut cylinders = CylinderSettings {
                 speed_limit: [0.0; 4],
                 response_time: [0.0; 4],
@@ -94,7 +103,7 @@ lookup = "grid"                   # "grid" (interpolated, fast) or "regression" 
                 cylinders.speed_limit[joint] = table.joint_speed_limit;
                 cylinders.response_time[joint] = table.response_time;
                 cylinders.seen_time[joint] = match kind {
-                    TableKind::Stick => self.stick_take_up_for_swing.unwrap_or(table.response_time),
+                    TableKind::Stick => self.stick_take_up_for_swing,
                     _ => table.response_time,
                 };
                 cylinders.closed_band[joint] = table.closed_band(kind);
