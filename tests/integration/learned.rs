@@ -278,31 +278,36 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
 
 #[test]
 fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
-    // The validation chapter's figure: the operator's three loading cycles, open loop, through
-    // the learned model and through the dynamic mode (the testbed's stand-in). The stick strays
-    // least when its table's load holds the other links' accelerations: a bucket snapped out to
-    // dump pulls on the stick that carries it (without them its share of the tip error was
+    // The validation chapter's figures: the operator's three loading cycles, open loop, through
+    // the learned model and through the dynamic mode (the testbed's stand-in), with the bucket
+    // full throughout and with the load dumped at the truck (there the swing table seeing the
+    // stick's spool come up as slowly as the stick itself is at speed strayed 9 %). The stick
+    // strays least when its table's load holds the other links' accelerations: a bucket snapped
+    // out to dump pulls on the stick that carries it (without them its share of the tip error was
     // 0.36 m, with them 0.13 m).
     use hexopt::commands::{CompareCommand, compare};
-    let out = temp_dir("replay-dynamic");
-    let replay = compare(&CompareCommand {
-        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-        commands: scenarios_dir().join("commands/loading_cycles.csv"),
-        models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
-        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-        out: Some(out.clone()),
-        overrides: Vec::new(),
-        threads: 2,
-    })
-    .unwrap()
-    .remove(0);
-    assert!(
-        replay.summary.mean_relative < 0.085,
-        "mean tip error {:.1} % of the reach",
-        100.0 * replay.summary.mean_relative
-    );
-    let stick = replay.summary.joints.iter().find(|s| s.joint == "stick").expect("the stick's share").mean;
-    assert!(stick < 0.2, "the stick's mean share of the tip error: {stick:.3} m");
+    for cycles in ["loading_cycles", "loading_cycles_dumping"] {
+        let replay = compare(&CompareCommand {
+            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+            commands: scenarios_dir().join(format!("commands/{cycles}.csv")),
+            models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
+            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+            out: Some(temp_dir(&format!("replay-dynamic-{cycles}"))),
+            overrides: Vec::new(),
+            threads: 2,
+        })
+        .unwrap()
+        .remove(0);
+        assert!(
+            replay.summary.mean_relative < 0.06,
+            "{cycles}: mean tip error {:.1} % of the reach",
+            100.0 * replay.summary.mean_relative
+        );
+        if cycles == "loading_cycles" {
+            let stick = replay.summary.joints.iter().find(|s| s.joint == "stick").expect("the stick's share").mean;
+            assert!(stick < 0.2, "the stick's mean share of the tip error: {stick:.3} m");
+        }
+    }
 }
 
 #[test]
