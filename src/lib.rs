@@ -7,6 +7,7 @@ pub mod commands;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod say;
 
 pub use hexopt_core as core;
 pub use hexopt_plugins as plugins;

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use hexopt::commands::{self, EvalOptions, KnotStudy, RunCommand, SimulateCommand};
+use hexopt::say;
 use hexopt_core::HexoptError;
 use hexopt_core::scenario::Override;
 
@@ -357,7 +358,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             } else {
                 "goal not reached".into()
             };
-            println!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
+            say!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
         Command::Train { scenario, out, from_log, payloads, seed, threads, teacher } => {
             let command = commands::TrainCommand {
@@ -376,7 +377,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let clock = std::time::Instant::now();
             let tables = commands::train(&command).map_err(text)?;
             for t in &tables {
-                println!(
+                say!(
                     "{:<7} {:>5} samples  leave-one-out RMS {:.4} {} (output RMS {:.4}); grid vs regression {:.4}",
                     t.table,
                     t.samples.outputs.len(),
@@ -386,7 +387,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                     t.grid_rms
                 );
             }
-            println!("tables in {} ({:.1} s)", out.display(), clock.elapsed().as_secs_f64());
+            say!("tables in {} ({:.1} s)", out.display(), clock.elapsed().as_secs_f64());
         }
         Command::Compare { scenario, commands: file, model, reference, out, threads } => {
             let command = commands::CompareCommand {
@@ -403,7 +404,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             let several = comparisons.len() > 1;
             for (k, c) in comparisons.iter().enumerate() {
                 let label = if several { format!("{}: ", command.models[k]) } else { String::new() };
-                println!(
+                say!(
                     "{label}tip error: mean {:.3} m ({:.1}% of the mean distance from the boom foot), worst {:.3} m (at worst {:.1}% of that sample's distance); in {}",
                     c.summary.mean_error,
                     100.0 * c.summary.mean_relative,
@@ -413,22 +414,22 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 );
                 let shares: Vec<String> =
                     c.summary.joints.iter().map(|s| format!("{} {:.3} m", s.joint, s.mean)).collect();
-                println!("{label}each joint's mean share of it: {}", shares.join(", "));
+                say!("{label}each joint's mean share of it: {}", shares.join(", "));
             }
         }
         Command::Bound { scenario, resolution } => {
             let scenario = load(&scenario)?;
             let limit = commands::bound(&scenario, resolution).map_err(text)?;
-            println!("{}", serde_json::to_string_pretty(&limit.report).map_err(|e| e.to_string())?);
+            say!("{}", serde_json::to_string_pretty(&limit.report).map_err(|e| e.to_string())?);
         }
         Command::Dynamics { scenario, q, qd, qdd } => {
             let scenario = load(&scenario)?;
             let report = commands::dynamics(&scenario, &q, qd.as_deref(), qdd.as_deref()).map_err(text)?;
-            println!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+            say!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
         }
         Command::Report { dir } => {
             let path = commands::report(&dir).map_err(text)?;
-            println!("report in {}", path.display());
+            say!("report in {}", path.display());
         }
         Command::Draw { scenario, pose, out } => {
             let scenario = load(&scenario)?;
@@ -445,13 +446,13 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 ));
             }
             hexopt::plot::plot_arm(&out, scenario.linkage.as_ref(), &poses, &scenario.task.obstacles).map_err(text)?;
-            println!("drawing in {}", out.display());
+            say!("drawing in {}", out.display());
         }
         Command::Validate { scenarios, threads } => {
             let mut failed = 0;
             for line in commands::validate(&scenarios, overrides, threads).map_err(text)? {
                 match line {
-                    Ok(ok) => println!("{ok}"),
+                    Ok(ok) => say!("{ok}"),
                     Err(e) => {
                         failed += 1;
                         eprintln!("error: {e}");
@@ -489,7 +490,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             })
             .map_err(text)?;
             if let Some(s) = shard {
-                println!(
+                say!(
                     "shard {}/{} in {}; `hexopt study merge {}` once every shard is done",
                     s.index,
                     s.count,
@@ -498,7 +499,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 );
             } else {
                 for r in rows.iter().filter(|r| r.motion_from.is_some()) {
-                    println!(
+                    say!(
                         "{} = {}: the motion optimized at {} is better here ({:.4}, {}) than its own ({:.4})",
                         study.param,
                         r.value,
@@ -508,12 +509,12 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                         r.optimized_cost
                     );
                 }
-                println!("study in {}", dir.display());
+                say!("study in {}", dir.display());
             }
         }
         Command::Study { study: Study::Merge { dir } } => {
             let merged = commands::merge_studies(&dir).map_err(text)?;
-            println!("merged {} in {}", merged.join(", "), dir.display());
+            say!("merged {} in {}", merged.join(", "), dir.display());
         }
         Command::Study {
             study: Study::Knots { scenario, from, to, resume, runs: StudyRuns { seed, budget, out, shard, threads } },
@@ -542,9 +543,9 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             })
             .map_err(text)?;
             if let Some(law) = law {
-                println!("computation time ~ {:.4} * L^{:.2}", law.factor, law.exponent);
+                say!("computation time ~ {:.4} * L^{:.2}", law.factor, law.exponent);
             }
-            println!("study in {}", dir.display());
+            say!("study in {}", dir.display());
         }
         Command::Plugins { markdown: true, .. } => print!("{}", commands::plugins_markdown()),
         Command::Plugins { name, .. } => print!("{}", commands::plugins(name.as_deref())?),

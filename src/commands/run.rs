@@ -16,6 +16,7 @@ use nalgebra::Point3;
 use crate::plot::{Motion, Style, plot_actuators, plot_history, plot_joint_paths, plot_machine, plot_tip_paths};
 use crate::progress::ProgressObserver;
 use crate::report::{REPORT, ReportMotion, write_report};
+use crate::say;
 
 /// Options of `hexopt run`.
 #[derive(Debug, Clone, Default)]
@@ -193,9 +194,9 @@ fn print_summary(result: &RunResult, dir: &Path) {
             .as_ref()
             .map(|c| format!("   hits `{}` at {:.2} s ({:.2} m deep)", c.obstacle, c.t, c.depth))
             .unwrap_or_default();
-        println!("  {name:<14} cost {:10.4}   time to goal {time}{collision}", e.cost);
+        say!("  {name:<14} cost {:10.4}   time to goal {time}{collision}", e.cost);
     };
-    println!("{}: {} with seed {}", result.scenario, result.optimizer, result.seed);
+    say!("{}: {} with seed {}", result.scenario, result.optimizer, result.seed);
     line("goal at once", &result.direct);
     if let Some(operator) = &result.operator {
         line("operator", operator);
@@ -206,7 +207,7 @@ fn print_summary(result: &RunResult, dir: &Path) {
         if other.reached && result.best.reached {
             let gain = 100.0 * (1.0 - result.best.time_s / other.time_s);
             let (amount, word) = if gain >= 0.0 { (gain, "sooner") } else { (-gain, "later") };
-            println!("  best reaches the goal {amount:.1}% {word} than {name}");
+            say!("  best reaches the goal {amount:.1}% {word} than {name}");
         }
     };
     against("commanding it at once", &result.direct);
@@ -220,31 +221,36 @@ fn print_summary(result: &RunResult, dir: &Path) {
     {
         let operator =
             result.operator.as_ref().and_then(energy).map(|e| format!(", operator {e:.0} kJ")).unwrap_or_default();
-        println!(
+        say!(
             "  engine energy: best {best:.0} kJ ({fuel:.0} g of fuel at {} g/kWh), goal at once {direct:.0} kJ{operator}",
             hexopt_core::evaluate::SPECIFIC_FUEL_CONSUMPTION
         );
     }
     if let Some(limit) = &result.time_optimal {
-        println!(
+        say!(
             "  least possible time between {:.3} s (proven lower bound) and {:.3} s (a shot command program); \
              estimate {:.3} s",
-            limit.lower_bound_s, limit.achieved_s, limit.estimate_s
+            limit.lower_bound_s,
+            limit.achieved_s,
+            limit.estimate_s
         );
         if result.best.reached {
-            println!(
+            say!(
                 "  the best time is at most {:.1}% above the least possible (best / lower bound = {:.3})",
                 100.0 * (result.best.time_s / limit.lower_bound_s - 1.0),
                 result.best.time_s / limit.lower_bound_s
             );
         }
     }
-    println!(
+    say!(
         "  {} evaluations in {:.2} s ({}); {} failed",
-        result.evaluations, result.wall_s, result.termination, result.failed_evaluations
+        result.evaluations,
+        result.wall_s,
+        result.termination,
+        result.failed_evaluations
     );
     if result.termination == Termination::Interrupted {
-        println!("  interrupted: these are the best results so far; `hexopt run --resume {}` continues", dir.display());
+        say!("  interrupted: these are the best results so far; `hexopt run --resume {}` continues", dir.display());
     }
-    println!("  results in {}", dir.display());
+    say!("  results in {}", dir.display());
 }

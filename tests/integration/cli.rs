@@ -705,3 +705,23 @@ fn compare_prints_each_models_tip_error_and_joint_shares_as_its_files_hold_them(
         }
     }
 }
+
+#[test]
+fn a_run_whose_reader_has_gone_away_still_finishes_and_writes_its_results() {
+    // `hexopt run ... | head -1`: the reader closes the pipe, and the summary's lines have
+    // nowhere to go. The run is not lost for it: it ends as it would have, its results written.
+    let dir = temp_dir("cli-closed-stdout");
+    let mut child = hexopt()
+        .args(["run", "--seed", "1", "--budget", "200", "--out"])
+        .arg(&dir)
+        .arg(default_scenario())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !stderr.contains("panicked"), "{:?}: {stderr}", out.status);
+    assert!(dir.join("result.json").is_file(), "no result.json in {}", dir.display());
+}
