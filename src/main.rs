@@ -547,8 +547,8 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             }
             say!("study in {}", dir.display());
         }
-        Command::Plugins { markdown: true, .. } => print!("{}", commands::plugins_markdown()),
-        Command::Plugins { name, .. } => print!("{}", commands::plugins(name.as_deref())?),
+        Command::Plugins { markdown: true, .. } => hexopt::say::text(format_args!("{}", commands::plugins_markdown())),
+        Command::Plugins { name, .. } => hexopt::say::text(format_args!("{}", commands::plugins(name.as_deref())?)),
     }
     Ok(())
 }
