@@ -39,6 +39,11 @@ pub struct JointShare {
 }
 
 impl ComparisonSummary {
+    /// Joint `joint`'s mean share of the tip error, m, if the comparison has that joint.
+    pub fn mean_share(&self, joint: &str) -> Option<f64> {
+        self.joints.iter().find(|s| s.joint == joint).map(|s| s.mean)
+    }
+
     /// The summary as HTML: a line naming the replay and its figures, and a table of the tip
     /// error and each joint's share (`#comparison`, a row a quantity).
     pub fn html(&self) -> String {

@@ -258,7 +258,7 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
         100.0 * stalled,
         100.0 * steady
     );
-    let boom = |k: usize| replays[k].summary.joints.iter().find(|s| s.joint == "boom").expect("the boom's share").mean;
+    let boom = |k: usize| replays[k].summary.mean_share("boom").expect("the boom's share");
     assert!(boom(1) < 0.5 * boom(0), "the boom's share: {:.3} m rising, {:.3} m steady", boom(1), boom(0));
     // The same levers with the load leaving at each dump and back at the next dig (the file's
     // `loaded` column): the lighter return swings keep the rising pressure nearer still.

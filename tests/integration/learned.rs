@@ -304,7 +304,7 @@ fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
             100.0 * replay.summary.mean_relative
         );
         if cycles == "loading_cycles" {
-            let stick = replay.summary.joints.iter().find(|s| s.joint == "stick").expect("the stick's share").mean;
+            let stick = replay.summary.mean_share("stick").expect("the stick's share");
             assert!(stick < 0.2, "the stick's mean share of the tip error: {stick:.3} m");
         }
     }
