@@ -20,7 +20,8 @@ pub(super) struct CylinderSettings {
     /// Each cylinder's first-order lag toward its table's steady velocity, s.
     pub response_time: [f64; 4],
     /// The lag with which the table sharing each cylinder's pump sees the cylinder's spool come
-    /// up as the cylinder takes up its flow, s (its response time unless the scenario says).
+    /// up as the cylinder takes up its flow, s: the boom's and the bucket's their response times,
+    /// the stick's the scenario's `stick_take_up_for_swing`.
     pub seen_time: [f64; 4],
     /// Within this spool of neutral a cylinder's steady velocity is 0: the closed spool holds
     /// it (`Table::closed_band`), m.
