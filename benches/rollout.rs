@@ -85,7 +85,8 @@ fn least_taking_turns(rounds: usize, items: usize, mut work: impl FnMut(usize)) 
 /// The three actuator models of the complete machine on one task: the swing–stick coupling test's
 /// direct command under the joint servos, through the learned tables, the analytic hydraulics in
 /// steady state and in dynamic mode (and the steady state with its cylinders taken up by their
-/// pumps' rising pressure). Each model's speed against real time (its least time over
+/// pumps' rising pressure, and the learned model with its cylinders stepped through their oil
+/// columns). Each model's speed against real time (its least time over
 /// fifteen interleaved rounds), and the learned model's speed-up over the other two, measured in
 /// this one run.
 fn machine_models(c: &mut Criterion) {
@@ -95,6 +96,11 @@ fn machine_models(c: &mut Criterion) {
         ("steady_state", r#"machine.actuator.mode="steady_state""#, 50),
         ("dynamic", r#"machine.actuator.mode="dynamic""#, 3),
         ("steady_state, stalled_pressure take-up", r#"machine.actuator.take_up="stalled_pressure""#, 50),
+        (
+            "lwr, oil_column take-up",
+            r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column" }"#,
+            500,
+        ),
     ];
     let mut timed = Vec::new();
     for (name, set, runs) in models {
@@ -132,6 +138,12 @@ fn machine_models(c: &mut Criterion) {
         "machine model lwr: {:.1}x faster than steady_state with the stalled_pressure take-up ({:.2}x the default take-up's time)",
         real_time[0] / real_time[3],
         real_time[1] / real_time[3]
+    );
+    println!(
+        "machine model lwr with the oil_column take-up: {:.1}x faster than steady_state, {:.0}x faster than dynamic ({:.2}x the lag's time)",
+        real_time[4] / real_time[1],
+        real_time[4] / real_time[2],
+        real_time[0] / real_time[4]
     );
     // The parts: one actuator step of each model alone, and the linkage loads every model needs.
     // The learned step works out its own loads (with the links' accelerations) and ignores those

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use hexopt_core::output::write_text;
 use hexopt_core::run::thread_pool;
 use hexopt_core::scenario::Override;
-use hexopt_core::traits::LinkageModel;
+use hexopt_core::traits::{LinkageModel, OilColumn};
 use hexopt_core::{HexoptError, Scenario, rng};
 use hexopt_plugins::actuators::hydraulic::HydraulicConfig;
 use hexopt_plugins::actuators::lwr::{self, MotionPlan, Provenance, PumpControl, Sample, Table, TableKind, Trajectory};
@@ -63,10 +63,11 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
     // The scenario's name, not its path: the same scenario trained from anywhere gives the same
     // bytes.
     let scenario_name = base.name().to_string();
-    let (samples, provenance, force_limits) = if command.logs.is_empty() {
+    let (samples, provenance, force_limits, oil_columns) = if command.logs.is_empty() {
         let (teacher, pump_control) = teacher_table(&base, command.teacher)?;
         let mut samples = [Vec::new(), Vec::new()];
         let mut force_limits = None;
+        let mut oil_columns = None;
         let mut generator = rng::seeded(seed);
         for &payload in &command.payloads {
             if !(payload.is_finite() && payload >= 0.0) {
@@ -78,6 +79,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             let scenario = crate::load_scenario_with(&command.scenario, &overrides)?;
             let mut machine = scenario.machine()?;
             force_limits = machine.actuator.force_limits();
+            oil_columns = machine.actuator.oil_columns();
             let found = lwr::teacher_samples(
                 machine.actuator.as_mut(),
                 machine.linkage.as_ref(),
@@ -98,7 +100,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             seed,
             pump_control: Some(pump_control),
         };
-        (samples, provenance, force_limits)
+        (samples, provenance, force_limits, oil_columns)
     } else {
         let mut samples = Vec::new();
         for log in &command.logs {
@@ -119,9 +121,13 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             seed,
             pump_control: None,
         };
-        (samples, provenance, None)
+        // The logs' machine is the scenario's: its cylinders' oil columns, where its actuator
+        // model builds and states them (a table without them refuses `take_up = "oil_column"`).
+        let oil_columns = base.machine().ok().and_then(|machine| machine.actuator.oil_columns());
+        (samples, provenance, None, oil_columns)
     };
-    fit_and_write(&samples, &provenance, force_limits.as_deref(), &command.out, command.threads)
+    let limits = Limits { force: force_limits.as_deref(), oil_columns: oil_columns.as_deref() };
+    fit_and_write(&samples, &provenance, limits, &command.out, command.threads)
 }
 
 fn parse(text: &str) -> Result<Override, HexoptError> {
@@ -164,10 +170,19 @@ fn teacher_table(scenario: &Scenario, mode: TeacherMode) -> Result<(String, Pump
 /// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
 /// swing's), with the teacher's force limits (joint order) where it has them, on up to `threads`
 /// threads, one table each, and writes them in order.
+/// What the source states of each joint's actuator (joint order), which the tables keep.
+#[derive(Clone, Copy)]
+struct Limits<'a> {
+    /// The actuators' force limits (`ActuatorModel::force_limits`).
+    force: Option<&'a [[f64; 2]]>,
+    /// The cylinders' oil columns (`ActuatorModel::oil_columns`).
+    oil_columns: Option<&'a [Option<OilColumn>]>,
+}
+
 fn fit_and_write(
     samples: &[Vec<Sample>; 2],
     provenance: &Provenance,
-    force_limits: Option<&[[f64; 2]]>,
+    limits: Limits<'_>,
     out: &Path,
     threads: usize,
 ) -> Result<Vec<Table>, HexoptError> {
@@ -181,8 +196,14 @@ fn fit_and_write(
         kinds
             .par_iter()
             .map(|&kind| {
-                let limits = force_limits.map(|limits| limits[kind.joint()]);
-                lwr::fit_table(kind, &samples[usize::from(kind.is_swing_stick())], provenance.clone(), limits)
+                let force = limits.force.map(|force| force[kind.joint()]);
+                let mut table =
+                    lwr::fit_table(kind, &samples[usize::from(kind.is_swing_stick())], provenance.clone(), force)?;
+                if kind.is_cylinder() {
+                    table.oil_column =
+                        limits.oil_columns.and_then(|columns| columns.get(kind.joint()).copied().flatten());
+                }
+                Ok(table)
             })
             .collect()
     });

@@ -155,43 +155,69 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
     // that flow to the engine's power as the teacher's pumps do: at no step may the learned
     // actuators together deliver more mechanical power than that engine's pumps give the oil (each
     // one's positive F·ẋ: an open-centre machine does not return a lowered load's power to the
-    // others).
+    // others). Through the oil columns a cylinder may also give back what its oil stored: F·ẋ =
+    // F·v_flow − dE/dt with E = F²/2k its column's energy, so there the bound is the pumps'
+    // power plus the columns' release.
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let tables = scenarios_dir().join("tables/excavator_25t");
     let table = Table::read(&tables.join("swing.json"), TableKind::Swing).unwrap();
     // What the engine's pumps can give the oil, W: the engine's power times their efficiency, as
     // the tables record the teacher's power control.
     let pumps = table.trained_from.pump_control.unwrap().hydraulic_power;
-    let mut most: f64 = 0.0;
-    let mut checked = 0;
-    for path in shipped_scenarios() {
-        let label = path.file_stem().unwrap().to_string_lossy().into_owned();
-        if hexopt::load_scenario(&path).unwrap().actuator.name != "hydraulic" {
-            continue;
-        }
-        let learned = load(&label, &[super::hydraulics::LEARNED]);
-        let mut evaluator = learned.evaluator().unwrap();
-        let mut length = vec![0.0; learned.joints().len()];
-        let mut rollouts = vec![evaluator.rollout(None).unwrap().clone()];
-        for v in vectors(&learned) {
-            rollouts.push(evaluator.rollout(Some(&v)).unwrap().clone());
-        }
-        for r in &rollouts {
-            for k in 0..r.len() {
-                let delivered: f64 = actuator_powers(&learned, r, k, &mut length).iter().map(|p| p.max(0.0)).sum();
-                assert!(
-                    delivered <= pumps,
-                    "{label}: at {:.2} s the learned actuators deliver {:.1} kW, the pumps have {:.1} kW",
-                    r.t[k],
-                    delivered / 1e3,
-                    pumps / 1e3
-                );
-                most = most.max(delivered);
+    let columns: Vec<_> = TableKind::CYLINDERS
+        .iter()
+        .map(|&kind| (kind.joint(), Table::read(&kind.path_in(&tables), kind).unwrap().oil_column.unwrap()))
+        .collect();
+    for take_up in ["lag", "oil_column"] {
+        let learned_with =
+            format!(r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", take_up = "{take_up}" }}"#);
+        let mut most: f64 = 0.0;
+        let mut checked = 0;
+        for path in shipped_scenarios() {
+            let label = path.file_stem().unwrap().to_string_lossy().into_owned();
+            if hexopt::load_scenario(&path).unwrap().actuator.name != "hydraulic" {
+                continue;
             }
+            let learned = load(&label, &[&learned_with]);
+            let travel = learned.linkage.actuator_travel();
+            let mut evaluator = learned.evaluator().unwrap();
+            let (mut length, mut dlength) = (vec![0.0; learned.joints().len()], vec![0.0; learned.joints().len()]);
+            let mut rollouts = vec![evaluator.rollout(None).unwrap().clone()];
+            for v in vectors(&learned) {
+                rollouts.push(evaluator.rollout(Some(&v)).unwrap().clone());
+            }
+            for r in &rollouts {
+                let mut stored = [0.0; 4];
+                for k in 0..r.len() {
+                    let delivered: f64 = actuator_powers(&learned, r, k, &mut length).iter().map(|p| p.max(0.0)).sum();
+                    // The columns' energy at this step, and what they released since the last.
+                    assert!(learned.linkage.actuator_geometry(r.q_at(k), &mut length, &mut dlength));
+                    let mut released = 0.0;
+                    for &(j, oil) in &columns {
+                        let [closed, stroke] = travel[j].unwrap();
+                        let force = r.force[k * r.joints + j];
+                        let energy = force * force / (2.0 * oil.stiffness(length[j] - closed, stroke));
+                        if take_up == "oil_column" && k > 0 {
+                            released += ((stored[j] - energy) / (r.t[k] - r.t[k - 1])).max(0.0);
+                        }
+                        stored[j] = energy;
+                    }
+                    assert!(
+                        delivered <= pumps + released,
+                        "{take_up}, {label}: at {:.2} s the learned actuators deliver {:.1} kW, the pumps have {:.1} kW and \
+                         the oil columns released {:.1} kW",
+                        r.t[k],
+                        delivered / 1e3,
+                        pumps / 1e3,
+                        released / 1e3
+                    );
+                    most = most.max(delivered);
+                }
+            }
+            checked += 1;
         }
-        checked += 1;
+        assert!(checked >= 5, "excavator scenarios checked: {checked}");
+        // Somewhere the machine draws a good part of its pumps' power: the bound is not vacuous.
+        assert!(most > 0.3 * pumps, "{take_up}: the most the learned actuators delivered: {:.1} kW", most / 1e3);
     }
-    assert!(checked >= 5, "excavator scenarios checked: {checked}");
-    // Somewhere the machine draws a good part of its pumps' power: the bound is not vacuous.
-    assert!(most > 0.3 * pumps, "the most the learned actuators delivered: {:.1} kW", most / 1e3);
 }

@@ -277,6 +277,71 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
 }
 
 #[test]
+fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nearer_the_dynamic_mode() {
+    // The cylinders' oil columns carry what the lag cannot: a full bucket curled in from the dump
+    // pulls on the stick's oil, whose give holds the bucket back as the dynamic mode's does. With
+    // the bucket full throughout the replay comes within 3 % of the reach, and on both cycles the
+    // bucket's share of the tip error falls to under half the lag's.
+    use hexopt::commands::{CompareCommand, compare};
+    for cycles in ["loading_cycles", "loading_cycles_dumping"] {
+        let models = ["lag", "oil_column"]
+            .map(|take_up| format!(r#"{{ type = "lwr", tables = "tables/excavator_25t", take_up = "{take_up}" }}"#));
+        let replays = compare(&CompareCommand {
+            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+            commands: scenarios_dir().join(format!("commands/{cycles}.csv")),
+            models: models.to_vec(),
+            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+            out: Some(temp_dir(&format!("replay-oil-column-{cycles}"))),
+            overrides: Vec::new(),
+            threads: 2,
+        })
+        .unwrap();
+        let [lag, oil] = [&replays[0].summary, &replays[1].summary];
+        if cycles == "loading_cycles" {
+            assert!(
+                oil.mean_relative < 0.03,
+                "{cycles}: mean tip error {:.1} % of the reach",
+                100.0 * oil.mean_relative
+            );
+        }
+        let bucket = |s: &hexopt::report::ComparisonSummary| s.mean_share("bucket").expect("the bucket's share");
+        assert!(
+            bucket(oil) < 0.5 * bucket(lag),
+            "{cycles}: the bucket's share {:.3} m through the oil columns, {:.3} m under the lag",
+            bucket(oil),
+            bucket(lag)
+        );
+    }
+}
+
+#[test]
+fn the_oil_columns_refuse_tables_without_them_and_a_lag_setting_naming_the_keys() {
+    let dir = temp_dir("oil-column-refusals");
+    let shipped = scenarios_dir().join("tables/excavator_25t");
+    for entry in std::fs::read_dir(&shipped).unwrap() {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, dir.join(path.file_name().unwrap())).unwrap();
+    }
+    // The boom's table as an older hexopt wrote it, without its oil column.
+    let boom = dir.join("boom.json");
+    let mut table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&boom).unwrap()).unwrap();
+    table["oil_column"] = serde_json::Value::Null;
+    std::fs::write(&boom, table.to_string()).unwrap();
+    let build = |actuator: String| {
+        let path = scenarios_dir().join("excavator_swing_dump.toml");
+        let set = Override::parse(&format!("machine.actuator={actuator}")).unwrap();
+        hexopt::load_scenario_with(&path, &[set]).map(|_| ()).unwrap_err().to_string()
+    };
+    let e = build(format!(r#"{{ type = "lwr", tables = {:?}, take_up = "oil_column" }}"#, dir.display().to_string()));
+    assert!(e.contains("take_up") && e.contains("boom.json") && e.contains("oil column"), "{e}");
+    let e = build(
+        r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column", stick_take_up_for_swing = 0.06 }"#
+            .to_string(),
+    );
+    assert!(e.contains("stick_take_up_for_swing") && e.contains("\"lag\" only"), "{e}");
+}
+
+#[test]
 fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
     // The validation chapter's figures: the operator's three loading cycles, open loop, through
     // the learned model and through the dynamic mode (the testbed's stand-in), with the bucket
@@ -411,25 +476,91 @@ fn working_poses() -> Vec<Vec<f64>> {
 fn a_learned_cylinder_whose_spool_is_closed_holds_whatever_its_pump_partner_does() {
     // The closed spool blocks the cylinder's ports: its table's fit, smoothed across the dead
     // band, must not creep it. The boom held while the bucket moves at full lever either way, the
-    // bucket while the boom does, the stick while the swing does; empty and full.
-    let closed = 0.0004; // m: inside the valve's 1 mm dead band
+    // bucket while the boom does, the stick while the swing does; empty and full. Under the lag
+    // the trapped oil is stiff, and the cylinder does not move at all.
     for payload in [0.0, 2000.0] {
         let mut machine = learned_machine(payload);
         for pose in working_poses() {
-            for lever in [-0.011, 0.011] {
-                for (commands, held) in
-                    [([0.0, closed, 0.0, lever], 1), ([0.0, lever, 0.0, -closed], 3), ([lever, 0.0, closed, 0.0], 2)]
-                {
-                    let states = learned_steps(&mut machine, &pose, commands, 40);
-                    let drift = (states.last().unwrap().q[held] - pose[held]).abs();
-                    assert!(
-                        drift == 0.0,
-                        "pose {pose:?}, {payload} kg, spools {commands:?}: joint {held} moved {drift} rad"
-                    );
-                }
+            for (commands, held) in held_while_partner_moves() {
+                let states = learned_steps(&mut machine, &pose, commands, 40);
+                let drift = (states.last().unwrap().q[held] - pose[held]).abs();
+                assert!(
+                    drift == 0.0,
+                    "pose {pose:?}, {payload} kg, spools {commands:?}: joint {held} moved {drift} rad"
+                );
             }
         }
     }
+}
+
+#[test]
+fn through_its_oil_column_a_closed_cylinder_gives_no_more_than_the_dynamic_modes_oil() {
+    // The same motions through the oil columns: the cylinder whose spool is closed rides on the
+    // oil it traps, and gives under its partner's pull (up to 4 degrees of a full bucket when the
+    // lowering boom lands on its stop) about as far as the dynamic mode's oil gives: within twice
+    // as far and half a degree (the learned boom lands on its stop at once, the dynamic mode's on
+    // its cushion), never creeping on as a leaking column would.
+    let oil = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column" }"#;
+    let dynamic = r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#;
+    let margin = 0.5f64.to_radians();
+    for payload in [0.0, 2000.0] {
+        let (mut learned, mut reference) = (machine_with(oil, payload), machine_with(dynamic, payload));
+        for pose in working_poses().into_iter().step_by(2) {
+            for (commands, held) in held_while_partner_moves() {
+                let drift = |states: Vec<hexopt::core::MachineState>| {
+                    states.iter().map(|s| (s.q[held] - pose[held]).abs()).fold(0.0, f64::max)
+                };
+                let (given, gives) = (
+                    drift(learned_steps(&mut learned, &pose, commands, 40)),
+                    drift(steps_with_loads(&mut reference, &pose, commands, 40)),
+                );
+                assert!(
+                    given <= 2.0 * gives + margin,
+                    "pose {pose:?}, {payload} kg, spools {commands:?}: joint {held} gave {:.2} deg, the dynamic mode's {:.2}",
+                    given.to_degrees(),
+                    gives.to_degrees()
+                );
+            }
+        }
+    }
+}
+
+/// Spool commands with one cylinder's spool closed (inside the valve's 1 mm dead band) while the
+/// joint sharing its pump moves at full lever either way, and that cylinder's joint: the boom
+/// held while the bucket moves, the bucket while the boom does, the stick while the swing does.
+fn held_while_partner_moves() -> Vec<([f64; 4], usize)> {
+    let closed = 0.0004;
+    [-0.011, 0.011]
+        .into_iter()
+        .flat_map(|lever| {
+            [([0.0, closed, 0.0, lever], 1), ([0.0, lever, 0.0, -closed], 3), ([lever, 0.0, closed, 0.0], 2)]
+        })
+        .collect()
+}
+
+/// As [`learned_steps`], for a model that takes the linkage's loads from the simulator.
+fn steps_with_loads(
+    machine: &mut hexopt::core::simulate::Machine,
+    pose: &[f64],
+    commands: [f64; 4],
+    steps: usize,
+) -> Vec<hexopt::core::MachineState> {
+    use hexopt::core::MachineState;
+    use hexopt::core::traits::{ActuatorOutput, ActuatorStep};
+    let linkage = machine.linkage.clone();
+    let mut state = MachineState::at_rest(pose);
+    machine.actuator.reset(&state);
+    let (mut force, mut displacement, mut loads) = (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
+    (0..steps)
+        .map(|_| {
+            linkage.actuator_loads(&state, &mut loads);
+            let input = ActuatorStep { commands: &commands, loads: Some(&loads), linkage: linkage.as_ref(), dt: 0.02 };
+            let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
+            machine.actuator.step(&input, &mut state, &mut out).unwrap();
+            state.t += 0.02;
+            state.clone()
+        })
+        .collect()
 }
 
 #[test]

@@ -139,6 +139,13 @@ pub trait ActuatorModel: Send {
         None
     }
 
+    /// Each joint's hydraulic cylinder as an oil column, where the model drives the joint with
+    /// one (`None` for the others and for a model without cylinders): what a model that steps the
+    /// oil's compliance needs of the machine.
+    fn oil_columns(&self) -> Option<Vec<Option<OilColumn>>> {
+        None
+    }
+
     /// Whether the simulator works out the linkage's actuator loads before each step
     /// ([`ActuatorStep::loads`]); a model that works them out itself, from the actuator geometry
     /// it keeps, says no and gets `None`.
@@ -156,6 +163,33 @@ pub trait ActuatorModel: Send {
     /// Advances `state` by `input.dt`, writing forces and displacements into `out` where
     /// `channels` says so.
     fn step(&mut self, input: &ActuatorStep<'_>, state: &mut MachineState, out: &mut ActuatorOutput<'_>) -> StepResult;
+}
+
+/// A hydraulic cylinder's oil as a spring between the flow its valve passes and its piston: the
+/// chambers' areas and the oil's stiffness, with the friction that damps the piston.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OilColumn {
+    /// The cap side's area, m² (all the joint's cylinders together).
+    pub cap_area: f64,
+    /// The rod side's area, m².
+    pub annulus_area: f64,
+    /// Each chamber's volume beyond the piston's sweep (hoses, fittings), m³.
+    pub dead_volume: f64,
+    /// The effective bulk modulus of the oil, hoses and walls, Pa.
+    pub bulk_modulus: f64,
+    /// The piston's viscous friction, N·s/m.
+    pub friction: f64,
+}
+
+impl OilColumn {
+    /// Its stiffness at a piston `extension` (m) of `stroke` (m): both chambers' springs
+    /// (β·A²/V) side by side, N/m.
+    pub fn stiffness(&self, extension: f64, stroke: f64) -> f64 {
+        let x = extension.clamp(0.0, stroke);
+        let cap = self.dead_volume + self.cap_area * x;
+        let annulus = self.dead_volume + self.annulus_area * (stroke - x);
+        self.bulk_modulus * (self.cap_area * self.cap_area / cap + self.annulus_area * self.annulus_area / annulus)
+    }
 }
 
 /// Where the least possible time to goal lies (`result.json`'s `time_optimal`).

@@ -369,6 +369,11 @@ impl DynamicHydraulic {
 impl ActuatorModel for DynamicHydraulic {
     hydraulic_reports!();
 
+    /// The cylinders' oil as this mode steps it.
+    fn oil_columns(&self) -> Option<Vec<Option<hexopt_core::traits::OilColumn>>> {
+        Some(super::oil_columns(&self.circuits, &self.params))
+    }
+
     /// Starts with the pump nodes at rest; the chambers are set at the first step to the
     /// pressures that hold the loads there (the oil trapped behind closed spools).
     fn reset(&mut self, _state: &MachineState) {

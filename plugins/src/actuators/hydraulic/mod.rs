@@ -201,6 +201,25 @@ pub(crate) const FUNCTION_OF_JOINT: [usize; 4] = {
     inverse
 };
 
+/// Each joint's cylinder as an oil column (joint order; the swing motor's `None`): the circuits'
+/// areas with the oil's stiffness, the hoses' volume and the pistons' friction of `parameters`.
+fn oil_columns(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Option<hexopt_core::traits::OilColumn>> {
+    let functions: Vec<&Function> = circuits.pumps.iter().flatten().collect();
+    FUNCTION_OF_JOINT
+        .iter()
+        .map(|&f| match functions[f].drive {
+            Drive::Cylinder { cap, annulus } => Some(hexopt_core::traits::OilColumn {
+                cap_area: cap,
+                annulus_area: annulus,
+                dead_volume: parameters.dead_volume,
+                bulk_modulus: parameters.bulk_modulus,
+                friction: parameters.friction,
+            }),
+            Drive::Motor { .. } => None,
+        })
+        .collect()
+}
+
 /// Piston area of a bore, m².
 fn area(diameter: f64) -> f64 {
     std::f64::consts::PI / 4.0 * diameter * diameter

@@ -154,6 +154,11 @@ impl Hydraulic {
 impl ActuatorModel for Hydraulic {
     hydraulic_reports!();
 
+    /// The cylinders' oil as the dynamic mode steps it, which the steady state takes as stiff.
+    fn oil_columns(&self) -> Option<Vec<Option<hexopt_core::traits::OilColumn>>> {
+        Some(super::oil_columns(&self.circuits, &super::DynamicParameters::default()))
+    }
+
     /// The cylinders' line reliefs and the swing motor's crossover reliefs.
     fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
         Some(self.force_limits.clone())

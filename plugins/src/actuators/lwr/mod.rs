@@ -10,6 +10,7 @@
 mod grid;
 mod lookup;
 mod model;
+mod oil_column;
 mod pump_cut;
 mod regression;
 mod table;
@@ -24,6 +25,7 @@ use serde::{Deserialize, Serialize};
 pub use grid::{Axis, CornerPlan, Grid, Warp};
 use model::CylinderSettings;
 pub use model::Lwr;
+use oil_column::{Column, OilColumns};
 
 use lookup::TableLookup;
 use pump_cut::PumpCut;
@@ -42,6 +44,20 @@ pub enum Lookup {
     Regression,
 }
 
+/// How the learned cylinders come up to the speed their tables give.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TakeUp {
+    /// Each follows its table's steady velocity with a first-order lag of the table's
+    /// `response_time`, its teacher's: the proposal's scheme.
+    #[default]
+    Lag,
+    /// Each cylinder's oil is a spring between the flow its table passes and its piston, and
+    /// the arm's links move under those springs through the full mass matrix (the tables'
+    /// `oil_column`s, from their teacher).
+    OilColumn,
+}
+
 /// Configuration of the learned model.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -53,11 +69,15 @@ pub struct LwrConfig {
     /// Grid interpolation or the regression itself.
     #[serde(default = "default_lookup")]
     pub lookup: Lookup,
-    /// The time with which the swing table sees the stick's spool come up as the stick takes up
-    /// its flow, s (0: as commanded). The stick itself follows its table with the table's own
-    /// `response_time`.
-    #[serde(default = "default_stick_take_up_for_swing")]
-    pub stick_take_up_for_swing: f64,
+    /// How the cylinders come up to speed (`lag` unless given).
+    #[serde(default)]
+    pub take_up: Option<TakeUp>,
+    /// Under the lag: the time with which the swing table sees the stick's spool come up as the
+    /// stick takes up its flow, s (0: as commanded; [`DEFAULT_STICK_TAKE_UP_FOR_SWING`] unless
+    /// given). The stick itself follows its table with the table's own `response_time`. The oil
+    /// columns take their flow at once, and every table sees its partner's spool as commanded.
+    #[serde(default)]
+    pub stick_take_up_for_swing: Option<f64>,
 }
 
 fn default_lookup() -> Lookup {
@@ -70,24 +90,38 @@ fn default_lookup() -> Lookup {
 /// creeps up in 0.16 s.
 pub const DEFAULT_STICK_TAKE_UP_FOR_SWING: f64 = 0.06;
 
-fn default_stick_take_up_for_swing() -> f64 {
-    DEFAULT_STICK_TAKE_UP_FOR_SWING
-}
-
 hexopt_core::plugin! {
     name: "lwr",
     summary: "Actuators learned by locally weighted regression: the proposal's four tables and two pump pressures",
     example: r#"type = "lwr"
 tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json, pump1.json, pump2.json (from `hexopt train`), relative to the scenario
 lookup = "grid"                   # "grid" (interpolated, fast) or "regression" (the local fit at every step)
-stick_take_up_for_swing = 0.06    # s: how fast the swing table sees the stick's spool come up (0: as commanded)
+take_up = "lag"                   # "lag" (each cylinder follows its table with its teacher's response time) or "oil_column" (through its oil's compliance)
+stick_take_up_for_swing = 0.06    # s, under the lag: how fast the swing table sees the stick's spool come up (0: as commanded)
 "#,
     impl ActuatorConfig for LwrConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
             super::require_excavator(ctx, "the learned model")?;
             let folder = ctx.scenario_dir.join(&self.tables);
             let mut lookups = Vec::with_capacity(4);
-            BuildError::check_range("stick_take_up_for_swing", self.stick_take_up_for_swing, 0.0, 10.0)?;
+            let take_up = self.take_up.unwrap_or_default();
+            let stick_take_up_for_swing = match (take_up, self.stick_take_up_for_swing) {
+                (TakeUp::OilColumn, Some(_)) => {
+                    return Err(BuildError::new(
+                        "stick_take_up_for_swing",
+                        "applies to take_up = \"lag\" only: the oil columns take their flow at once, and every table \
+                         sees its partner's spool as commanded",
+                    ));
+                }
+                (TakeUp::OilColumn, None) => 0.0,
+                (TakeUp::Lag, time) => {
+                    let time = time.unwrap_or(DEFAULT_STICK_TAKE_UP_FOR_SWING);
+                    BuildError::check_range("stick_take_up_for_swing", time, 0.0, 10.0)?;
+                    time
+                }
+            };
+            let travel = ctx.linkage.actuator_travel();
+            let mut columns = [None; 4];
             let mut cylinders = CylinderSettings {
                 speed_limit: [0.0; 4],
                 response_time: [0.0; 4],
@@ -102,17 +136,21 @@ stick_take_up_for_swing = 0.06    # s: how fast the swing table sees the stick's
                 let joint = kind.joint();
                 cylinders.speed_limit[joint] = table.joint_speed_limit;
                 cylinders.response_time[joint] = table.response_time;
-                cylinders.seen_time[joint] = match kind {
-                    TableKind::Stick => self.stick_take_up_for_swing,
-                    _ => table.response_time,
+                cylinders.seen_time[joint] = match (kind, take_up) {
+                    (TableKind::Stick, _) => stick_take_up_for_swing,
+                    (_, TakeUp::OilColumn) => 0.0,
+                    (_, TakeUp::Lag) => table.response_time,
                 };
+                if take_up == TakeUp::OilColumn && kind.is_cylinder() {
+                    columns[joint] = Some(oil_column(&folder, kind, &table, travel.get(joint).copied().flatten())?);
+                }
                 cylinders.closed_band[joint] = table.closed_band(kind);
                 if let Some(limits) = table.force_limits {
                     cylinders.force_limits[joint] = limits;
                 }
-                // The swing's step needs its table's slope along the swing's speed; the
-                // cylinders' need none, and take it along the first input.
-                let slope_axis = if kind == TableKind::Swing { 3 } else { 0 };
+                // The swing's step needs its table's slope along the swing's speed, the oil columns'
+                // a cylinder's along its own load.
+                let slope_axis = if kind == TableKind::Swing { 3 } else { kind.own_force() };
                 lookups.push((kind.joint(), TableLookup::new(table, self.lookup, slope_axis)));
             }
             // In the order of the joints the tables move, so that a joint indexes its table.
@@ -124,15 +162,30 @@ stick_take_up_for_swing = 0.06    # s: how fast the swing table sees the stick's
                 _ => None,
             };
             // Beyond 1.5 times the fastest swing of the training the tables know nothing.
-            Ok(Box::new(Lwr::new(
-                lookups,
-                pumps,
-                ctx.linkage.joints(),
-                1.5 * swing_velocity_limit,
-                cylinders,
-            )))
+            let oil = (take_up == TakeUp::OilColumn).then(|| OilColumns::new(columns));
+            Ok(Box::new(Lwr::new(lookups, pumps, ctx.linkage.joints(), 1.5 * swing_velocity_limit, cylinders, oil)))
         }
     }
+}
+
+/// The oil column of the cylinder `kind`'s table holds, on a cylinder of `travel` (closed length
+/// and stroke, m, from the linkage).
+fn oil_column(folder: &Path, kind: TableKind, table: &Table, travel: Option<[f64; 2]>) -> Result<Column, BuildError> {
+    let oil = table.oil_column.ok_or_else(|| {
+        BuildError::new(
+            "take_up",
+            format!(
+                "\"oil_column\" needs each cylinder's oil column, and {} holds none (tables from logs recorded on a \
+                 scenario without the hydraulic model, or from an older hexopt): retrain the folder with `hexopt train`, \
+                 or use take_up = \"lag\"",
+                kind.path_in(folder).display()
+            ),
+        )
+    })?;
+    let travel = travel.ok_or_else(|| {
+        BuildError::new("take_up", format!("\"oil_column\" needs the linkage's travel of the {} cylinder", kind.name()))
+    })?;
+    Ok(Column { oil, travel })
 }
 
 /// Table `kind` read and checked from `folder`, an error naming the `tables` key and the file.

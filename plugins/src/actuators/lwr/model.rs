@@ -9,6 +9,7 @@ use hexopt_core::traits::{
 use hexopt_core::{Joint, MachineState};
 
 use super::lookup::TableLookup;
+use super::oil_column::{Arm, Flows, OilColumns};
 use super::pump_cut::PumpCut;
 use super::{Features, TableKind};
 use crate::actuators::line_relief::over_line_relief;
@@ -67,18 +68,26 @@ pub struct Lwr {
     /// Each joint's acceleration over the last step, rad/s²: the other links' inertial reactions
     /// in this step's loads.
     acceleration: [f64; 4],
+    /// The cylinders' oil columns, where they take up their flow through them
+    /// (`take_up = "oil_column"`) instead of the first-order lag.
+    oil: Option<OilColumns>,
+    /// The swing motor's power over the last step, W: what the oil columns leave it of the
+    /// pumps' power.
+    swing_power: f64,
 }
 
 impl Lwr {
     /// The model of the tables in `lookups` (by the joint each moves) and the pumps' power
     /// control `pumps`, on a linkage of `joints`: the swing failed beyond `swing_velocity_limit`
-    /// (rad/s), the cylinders as `cylinders` says.
+    /// (rad/s), the cylinders as `cylinders` says, taken up through their oil columns `oil`
+    /// where given.
     pub(super) fn new(
         lookups: Vec<TableLookup>,
         pumps: Option<PumpCut>,
         joints: &[Joint],
         swing_velocity_limit: f64,
         cylinders: CylinderSettings,
+        oil: Option<OilColumns>,
     ) -> Lwr {
         Lwr {
             lookups,
@@ -94,6 +103,8 @@ impl Lwr {
             mass: None,
             taking_up: [0.0; 4],
             acceleration: [0.0; 4],
+            oil,
+            swing_power: 0.0,
         }
     }
 
@@ -163,6 +174,128 @@ impl Lwr {
     }
 }
 
+/// What a step gives the cylinders' update: the step, the tables' inputs, the pumps' flow
+/// shares, the mass matrix, the loads of Step #1 and the joints' velocities at its start.
+struct CylinderStep<'a> {
+    input: &'a ActuatorStep<'a>,
+    features: &'a Features,
+    flow_share: [f64; 2],
+    mass: &'a [[f64; 4]; 4],
+    loads: &'a [f64; 4],
+    before: &'a [f64; 4],
+}
+
+impl Lwr {
+    /// Step #3 for the cylinders under the first-order lag: each follows its table's steady
+    /// velocity at its load, covering `share` of the way in a step; a closed spool stops it at
+    /// once, and a load beyond its line relief moves it. Each actuator's force goes into `force`.
+    fn lagged(&self, step: &CylinderStep<'_>, share: [f64; 4], state: &mut MachineState, force: &mut [f64; 4]) {
+        let mut x = [0.0; 4];
+        for kind in TableKind::CYLINDERS {
+            self.inputs_of(kind, step.features, &mut x);
+            let j = kind.joint();
+            state.qd[j] = if step.input.commands[j].abs() < self.cylinders.closed_band[j] {
+                // The closed spool traps the cylinder's oil, which stops it at once, as in the
+                // teacher (its lag is the time a cylinder takes to come to speed).
+                0.0
+            } else {
+                let velocity = step.flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x);
+                let limit = self.cylinders.speed_limit[j];
+                let steady = (velocity / self.dlength[j]).clamp(-limit, limit);
+                state.qd[j] + share[j] * (steady - state.qd[j])
+            };
+            // A load beyond what the trapped oil holds opens the line relief it presses, and the
+            // link moves under the difference (its own inertia, in cylinder terms).
+            let dl = self.dlength[j];
+            let limits = self.cylinders.force_limits[j];
+            if let Some((held, velocity)) =
+                over_line_relief(step.loads[j], limits, dl * step.before[j], step.mass[j][j] / (dl * dl), step.input.dt)
+            {
+                state.qd[j] = velocity / dl;
+                force[j] = held;
+            }
+        }
+    }
+
+    /// Step #3 for the cylinders through their oil columns: each table gives the flow its valve
+    /// passes at its column's force, and the columns and the arm's links are stepped together
+    /// ([`OilColumns::step`]). Each column's force goes into `force`; `None` where the arm's
+    /// solve has none.
+    fn through_oil_columns(
+        &mut self,
+        step: &CylinderStep<'_>,
+        state: &mut MachineState,
+        force: &mut [f64; 4],
+    ) -> Option<()> {
+        let mut x = [0.0; 4];
+        let mut flows = Flows::default();
+        // Every cylinder table reads the cylinders' loads as their columns bear them.
+        let column_force = self.oil.as_ref()?.forces(&self.holding);
+        let mut features = *step.features;
+        for kind in TableKind::CYLINDERS {
+            features.force[kind.joint()] = column_force[kind.joint()];
+        }
+        for kind in TableKind::CYLINDERS {
+            let j = kind.joint();
+            if step.input.commands[j].abs() < self.cylinders.closed_band[j] {
+                // The closed spool passes no oil: the column holds what it traps.
+                continue;
+            }
+            self.inputs_of(kind, &features, &mut x);
+            let (velocity, slope) = self.lookups[j].value_and_slope(&x);
+            let share = step.flow_share[usize::from(kind.is_swing_stick())];
+            let limit = self.cylinders.speed_limit[j] * self.dlength[j].abs();
+            flows.velocity[j] = (share * velocity).clamp(-limit, limit);
+            flows.slope[j] = (share * slope).min(0.0);
+        }
+        // The pumps give the oil no more power than the engine has: where the columns would take
+        // more at their forces than is left beside the swing's motor, every cylinder's flow is
+        // cut alike (the pump tables know the pressures of held poses, not of links the columns
+        // are accelerating).
+        if let Some(pumps) = self.pumps.as_ref() {
+            let taken: f64 = TableKind::CYLINDERS
+                .iter()
+                .map(|k| (column_force[k.joint()] * flows.velocity[k.joint()]).max(0.0))
+                .sum();
+            let left = (pumps.hydraulic_power() - self.swing_power.max(0.0)).max(0.0);
+            if taken > left {
+                let cut = left / taken;
+                for j in 1..4 {
+                    flows.velocity[j] *= cut;
+                    flows.slope[j] *= cut;
+                }
+            }
+        }
+        let at_stop = std::array::from_fn(|j| {
+            let joint = &self.joints[j];
+            if state.q[j] >= joint.max {
+                1
+            } else if state.q[j] <= joint.min {
+                -1
+            } else {
+                0
+            }
+        });
+        let arm = Arm {
+            mass: step.mass,
+            length: &self.length,
+            dlength: &self.dlength,
+            holding: &self.holding,
+            velocity: *step.before,
+            swing_acceleration: self.acceleration[0],
+            at_stop,
+            force_limits: &self.cylinders.force_limits,
+        };
+        let (velocity, forces) = self.oil.as_mut()?.step(&flows, &arm, step.input.dt)?;
+        for kind in TableKind::CYLINDERS {
+            let j = kind.joint();
+            state.qd[j] = velocity[j];
+            force[j] = forces[j];
+        }
+        Some(())
+    }
+}
+
 impl ActuatorModel for Lwr {
     fn command_kind(&self) -> CommandKind {
         CommandKind::Spool
@@ -192,6 +325,10 @@ impl ActuatorModel for Lwr {
         // The machine starts at rest, its spools closed.
         self.taking_up = [0.0; 4];
         self.acceleration = [0.0; 4];
+        if let Some(oil) = self.oil.as_mut() {
+            oil.reset();
+        }
+        self.swing_power = 0.0;
     }
 
     fn linkage_changed(&mut self) {
@@ -233,29 +370,14 @@ impl ActuatorModel for Lwr {
         let held = Features { swing_velocity: features.swing_velocity, ..held };
         let mut x = [0.0; 4];
         let mut force = loads;
-        for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
-            self.inputs_of(kind, &features, &mut x);
-            let j = kind.joint();
-            state.qd[j] = if input.commands[j].abs() < self.cylinders.closed_band[j] {
-                // The closed spool traps the cylinder's oil, which stops it at once, as in the
-                // teacher (its lag is the time a cylinder takes to come to speed).
-                0.0
-            } else {
-                let velocity = flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x);
-                let limit = self.cylinders.speed_limit[j];
-                let steady = (velocity / self.dlength[j]).clamp(-limit, limit);
-                state.qd[j] + share[j] * (steady - state.qd[j])
-            };
-            // A load beyond what the trapped oil holds opens the line relief it presses, and the
-            // link moves under the difference (its own inertia, in cylinder terms).
-            let dl = self.dlength[j];
-            let limits = self.cylinders.force_limits[j];
-            if let Some((held, velocity)) =
-                over_line_relief(loads[j], limits, dl * before[j], mass[j][j] / (dl * dl), input.dt)
-            {
-                state.qd[j] = velocity / dl;
-                force[j] = held;
-            }
+        let cylinders =
+            CylinderStep { input, features: &features, flow_share, mass: &mass, loads: &loads, before: &before };
+        if self.oil.is_some() {
+            self.through_oil_columns(&cylinders, state, &mut force).ok_or_else(|| {
+                fail(state.t, "the arm's oil columns have no solution: its mass matrix is singular".into())
+            })?;
+        } else {
+            self.lagged(&cylinders, share, state, &mut force);
         }
         // The swing's torque follows pump 2's pressure, which the stick's holding load sets (the
         // stick's own table takes its load with the links' reactions, which move it). It falls
@@ -292,6 +414,7 @@ impl ActuatorModel for Lwr {
         // plus what accelerates the upper structure, in motor terms.
         out.force.copy_from_slice(&force);
         out.force[0] = loads[0] + inertia * alpha / self.dlength[0];
+        self.swing_power = out.force[0] * self.dlength[0] * state.qd[0];
         // A joint that ends the step at rest was stopped at once, by its closed spool or at its
         // stop: an idealisation whose one-step deceleration, momentum over one step, would load
         // its neighbours with an impulse that grows as the step shrinks (the oil and the end

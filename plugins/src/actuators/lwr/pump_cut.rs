@@ -42,6 +42,11 @@ impl PumpCut {
         Ok(PumpCut { pressure: [read(TableKind::Pump1)?, read(TableKind::Pump2)?], control })
     }
 
+    /// What the engine's pumps can give the oil, W.
+    pub(super) fn hydraulic_power(&self) -> f64 {
+        self.control.hydraulic_power
+    }
+
     /// The share of its demanded flow each pump delivers at `features`.
     pub(super) fn flow_shares(&self, features: &Features) -> [f64; 2] {
         let mut x = [0.0; 4];

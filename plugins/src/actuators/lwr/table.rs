@@ -25,6 +25,7 @@
 
 use std::path::{Path, PathBuf};
 
+use hexopt_core::traits::OilColumn;
 use serde::{Deserialize, Serialize};
 
 use super::grid::{Grid, Warp};
@@ -126,6 +127,14 @@ impl TableKind {
         }
     }
 
+    /// The cylinders' tables.
+    pub const CYLINDERS: [TableKind; 3] = [TableKind::Boom, TableKind::Stick, TableKind::Bucket];
+
+    /// Whether it is a cylinder's table (the boom's, the stick's or the bucket's).
+    pub fn is_cylinder(self) -> bool {
+        matches!(self, TableKind::Boom | TableKind::Stick | TableKind::Bucket)
+    }
+
     /// Whether it is a pump's pressure table.
     pub fn is_pump(self) -> bool {
         matches!(self, TableKind::Pump1 | TableKind::Pump2)
@@ -152,6 +161,13 @@ impl TableKind {
             TableKind::Boom | TableKind::Swing | TableKind::Pump1 | TableKind::Pump2 => 0,
             TableKind::Bucket | TableKind::Stick => 1,
         }
+    }
+
+    /// The input that is a cylinder's own load: the bucket's fourth, every other table's third
+    /// (the boom's and the stick's own force; the swing's and the pumps' the stick's or the
+    /// boom's).
+    pub fn own_force(self) -> usize {
+        if self == TableKind::Bucket { 3 } else { 2 }
     }
 
     /// The input that is the spool of the cylinder sharing the joint's pump, and that cylinder's
@@ -309,6 +325,12 @@ pub struct Table {
     /// cylinder yields. `None` for the swing, the pumps, and tables trained from logs (which show
     /// the forces a machine met, not what its reliefs hold).
     pub force_limits: Option<[f64; 2]>,
+    /// A cylinder's table: the cylinder as an oil column (its areas, the oil's stiffness, the
+    /// hoses' volume, its friction), from the teacher or the scenario the logs were recorded on,
+    /// which the learned model's `take_up = "oil_column"` steps. `None` for the swing, the pumps,
+    /// and where the source states none.
+    #[serde(default)]
+    pub oil_column: Option<OilColumn>,
     /// What it was trained from.
     pub trained_from: Provenance,
     /// The training samples.
@@ -381,6 +403,15 @@ impl Table {
             .filter(|[least, greatest]| !(least.is_finite() && *least < 0.0 && *greatest > 0.0 && greatest.is_finite()))
         {
             Some(format!("`force_limits` {limits:?} are not a finite least force below 0 N and greatest above 0 N"))
+        } else if let Some(oil) = table.oil_column.filter(|o| {
+            let positive =
+                [o.cap_area, o.annulus_area, o.dead_volume, o.bulk_modulus].iter().all(|v| v.is_finite() && *v > 0.0);
+            !(positive && o.friction.is_finite() && o.friction >= 0.0)
+        }) {
+            Some(format!(
+                "`oil_column` {oil:?} is not a cylinder: its areas, dead volume and bulk modulus must be finite and above \
+                 0, its friction finite and at least 0"
+            ))
         } else if table.samples.inputs.len() != table.samples.outputs.len()
             || table.samples.inputs.iter().any(|r| r.len() != expected.len())
         {

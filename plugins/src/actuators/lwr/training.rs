@@ -382,6 +382,7 @@ pub fn fit_table(
         joint_speed_limit,
         response_time,
         force_limits: force_limits.filter(|_| !(kind == TableKind::Swing || kind.is_pump())),
+        oil_column: None,
         trained_from,
         samples: Samples {
             inputs: inputs.iter().map(|x| x.iter().map(|v| *v as f32).collect()).collect(),
