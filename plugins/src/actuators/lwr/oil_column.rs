@@ -117,7 +117,7 @@ impl OilColumns {
                 m[(i, i)] = 1.0;
                 r[i] = 0.0;
             }
-            velocity = m.lu().solve(&r)?;
+            velocity = m.try_inverse()? * r;
             let mut more = false;
             for (i, &j) in ARM.iter().enumerate() {
                 let into = f64::from(arm.at_stop[j]) * velocity[i] > 0.0;
