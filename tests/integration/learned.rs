@@ -431,9 +431,22 @@ fn stick_take_up_for_swing(time: &str) -> String {
     format!(r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {time} }}"#)
 }
 
-/// Steps `machine`'s actuators from rest at `pose` (rad) with joint-frame spools `commands` (m)
-/// for `steps` steps of 20 ms; returns the state after every step.
+/// Steps `machine`'s learned actuators from rest at `pose` (rad) with joint-frame spools
+/// `commands` (m) for `steps` steps of 20 ms; returns the state after every step.
 fn learned_steps(
+    machine: &mut hexopt::core::simulate::Machine,
+    pose: &[f64],
+    commands: [f64; 4],
+    steps: usize,
+) -> Vec<hexopt::core::MachineState> {
+    // The learned step works out its own loads (`needs_loads` is false).
+    assert!(!machine.actuator.needs_loads());
+    steps_from_rest(machine, pose, commands, steps)
+}
+
+/// As [`learned_steps`], for any actuator model: the linkage's loads passed in where the model
+/// takes them from the simulator.
+fn steps_from_rest(
     machine: &mut hexopt::core::simulate::Machine,
     pose: &[f64],
     commands: [f64; 4],
@@ -444,12 +457,15 @@ fn learned_steps(
     let linkage = machine.linkage.clone();
     let mut state = MachineState::at_rest(pose);
     machine.actuator.reset(&state);
-    // The learned step works out its own loads (`needs_loads` is false).
-    assert!(!machine.actuator.needs_loads());
-    let (mut force, mut displacement) = (vec![0.0; 4], vec![0.0; 4]);
+    let needs_loads = machine.actuator.needs_loads();
+    let (mut force, mut displacement, mut loads) = (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
     (0..steps)
         .map(|_| {
-            let input = ActuatorStep { commands: &commands, loads: None, linkage: linkage.as_ref(), dt: 0.02 };
+            if needs_loads {
+                linkage.actuator_loads(&state, &mut loads);
+            }
+            let loads = needs_loads.then_some(loads.as_slice());
+            let input = ActuatorStep { commands: &commands, loads, linkage: linkage.as_ref(), dt: 0.02 };
             let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
             machine.actuator.step(&input, &mut state, &mut out).unwrap();
             state.t += 0.02;
@@ -512,7 +528,7 @@ fn through_its_oil_column_a_closed_cylinder_gives_no_more_than_the_dynamic_modes
                 };
                 let (given, gives) = (
                     drift(learned_steps(&mut learned, &pose, commands, 40)),
-                    drift(steps_with_loads(&mut reference, &pose, commands, 40)),
+                    drift(steps_from_rest(&mut reference, &pose, commands, 40)),
                 );
                 assert!(
                     given <= 2.0 * gives + margin,
@@ -534,31 +550,6 @@ fn held_while_partner_moves() -> Vec<([f64; 4], usize)> {
         .into_iter()
         .flat_map(|lever| {
             [([0.0, closed, 0.0, lever], 1), ([0.0, lever, 0.0, -closed], 3), ([lever, 0.0, closed, 0.0], 2)]
-        })
-        .collect()
-}
-
-/// As [`learned_steps`], for a model that takes the linkage's loads from the simulator.
-fn steps_with_loads(
-    machine: &mut hexopt::core::simulate::Machine,
-    pose: &[f64],
-    commands: [f64; 4],
-    steps: usize,
-) -> Vec<hexopt::core::MachineState> {
-    use hexopt::core::MachineState;
-    use hexopt::core::traits::{ActuatorOutput, ActuatorStep};
-    let linkage = machine.linkage.clone();
-    let mut state = MachineState::at_rest(pose);
-    machine.actuator.reset(&state);
-    let (mut force, mut displacement, mut loads) = (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
-    (0..steps)
-        .map(|_| {
-            linkage.actuator_loads(&state, &mut loads);
-            let input = ActuatorStep { commands: &commands, loads: Some(&loads), linkage: linkage.as_ref(), dt: 0.02 };
-            let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
-            machine.actuator.step(&input, &mut state, &mut out).unwrap();
-            state.t += 0.02;
-            state.clone()
         })
         .collect()
 }
