@@ -75,10 +75,11 @@ impl OilColumns {
 
     /// One step of `dt` (s), backward Euler on the columns' forces and the arm's velocities
     /// together: each column's force F′ = F + dt·k·(v_flow(F′) − v′), its flow linear in F′ about
-    /// F, and M·(q̇′ − q̇)/dt = D·(F′ − F_hold) − c·D²·q̇′ − M_·swing·q̈_swing over the arm's joints,
+    /// F, and M·(q̇′ − q̇)/dt = D·(F′ − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over the arm's joints,
     /// with D the cylinders' ∂C/∂θ and c their friction. A joint driven into its stop is held
     /// there and left out of the solve. Returns the joints' new velocities (rad/s; the swing's
-    /// entry 0) and the columns' new forces, within their line reliefs.
+    /// entry 0) and the columns' new forces, within their line reliefs; `None` where the arm's
+    /// system is singular.
     pub(super) fn step(&mut self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<([f64; 4], [f64; 4])> {
         let force = self.forces(arm.holding);
         // F′ = a + b·v′ for each column.
