@@ -108,21 +108,11 @@ impl OilColumns {
         // A joint driven into its stop is held by it: its row becomes q̇′ = 0, and the others
         // are solved again without it.
         let mut held = [false; 3];
-        let mut velocity;
+        let mut velocity = matrix.try_inverse()? * rhs;
         loop {
-            let mut m = matrix;
-            let mut r = rhs;
-            for (i, _) in held.iter().enumerate().filter(|(_, h)| **h) {
-                m.row_mut(i).fill(0.0);
-                m.column_mut(i).fill(0.0);
-                m[(i, i)] = 1.0;
-                r[i] = 0.0;
-            }
-            velocity = m.try_inverse()? * r;
             let mut more = false;
             for (i, &j) in ARM.iter().enumerate() {
-                let into = f64::from(arm.at_stop[j]) * velocity[i] > 0.0;
-                if into && !held[i] {
+                if !held[i] && f64::from(arm.at_stop[j]) * velocity[i] > 0.0 {
                     held[i] = true;
                     more = true;
                 }
@@ -130,6 +120,14 @@ impl OilColumns {
             if !more {
                 break;
             }
+            let (mut m, mut r) = (matrix, rhs);
+            for i in (0..3).filter(|&i| held[i]) {
+                m.row_mut(i).fill(0.0);
+                m.column_mut(i).fill(0.0);
+                m[(i, i)] = 1.0;
+                r[i] = 0.0;
+            }
+            velocity = m.try_inverse()? * r;
         }
         let (mut qd, mut forces) = ([0.0; 4], force);
         for (i, &j) in ARM.iter().enumerate() {
