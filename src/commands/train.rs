@@ -167,9 +167,6 @@ fn teacher_table(scenario: &Scenario, mode: TeacherMode) -> Result<(String, Pump
     Ok((toml::Value::Table(table).to_string(), control))
 }
 
-/// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
-/// swing's), with the teacher's force limits (joint order) where it has them, on up to `threads`
-/// threads, one table each, and writes them in order.
 /// What the source states of each joint's actuator (joint order), which the tables keep.
 #[derive(Clone, Copy)]
 struct Limits<'a> {
@@ -179,6 +176,9 @@ struct Limits<'a> {
     oil_columns: Option<&'a [Option<OilColumn>]>,
 }
 
+/// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
+/// swing's), with the source's force limits and oil columns `limits` where it has them, on up to
+/// `threads` threads, one table each, and writes them in order.
 fn fit_and_write(
     samples: &[Vec<Sample>; 2],
     provenance: &Provenance,

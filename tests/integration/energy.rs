@@ -181,7 +181,7 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
             let learned = load(&label, &[&learned_with]);
             let travel = learned.linkage.actuator_travel();
             let mut evaluator = learned.evaluator().unwrap();
-            let (mut length, mut dlength) = (vec![0.0; learned.joints().len()], vec![0.0; learned.joints().len()]);
+            let mut length = vec![0.0; learned.joints().len()];
             let mut rollouts = vec![evaluator.rollout(None).unwrap().clone()];
             for v in vectors(&learned) {
                 rollouts.push(evaluator.rollout(Some(&v)).unwrap().clone());
@@ -189,9 +189,9 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
             for r in &rollouts {
                 let mut stored = [0.0; 4];
                 for k in 0..r.len() {
+                    // (`actuator_powers` leaves the actuators' lengths at this step in `length`.)
                     let delivered: f64 = actuator_powers(&learned, r, k, &mut length).iter().map(|p| p.max(0.0)).sum();
                     // The columns' energy at this step, and what they released since the last.
-                    assert!(learned.linkage.actuator_geometry(r.q_at(k), &mut length, &mut dlength));
                     let mut released = 0.0;
                     for &(j, oil) in &columns {
                         let [closed, stroke] = travel[j].unwrap();

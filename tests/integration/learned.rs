@@ -48,13 +48,19 @@ fn the_shipped_tables_are_the_bytes_training_writes_for_their_scenario_and_seed(
     }
 }
 
-#[test]
-fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
-    let dir = temp_dir("bad-tables");
+/// A fresh folder `name` holding a copy of the shipped tables, and the shipped tables' folder.
+fn copy_of_the_shipped_tables(name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = temp_dir(name);
     let shipped = scenarios_dir().join("tables/excavator_25t");
     for name in ["boom", "bucket", "stick", "swing", "pump1", "pump2"] {
         std::fs::copy(shipped.join(format!("{name}.json")), dir.join(format!("{name}.json"))).unwrap();
     }
+    (dir, shipped)
+}
+
+#[test]
+fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
+    let (dir, shipped) = copy_of_the_shipped_tables("bad-tables");
     let scenario = scenarios_dir().join("coupling_swing_stick.toml");
     let with_tables = |folder: &std::path::Path| {
         let set = format!("machine.actuator={{ type = \"lwr\", tables = {:?} }}", folder.display().to_string());
@@ -316,12 +322,7 @@ fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nea
 
 #[test]
 fn the_oil_columns_refuse_tables_without_them_and_a_lag_setting_naming_the_keys() {
-    let dir = temp_dir("oil-column-refusals");
-    let shipped = scenarios_dir().join("tables/excavator_25t");
-    for entry in std::fs::read_dir(&shipped).unwrap() {
-        let path = entry.unwrap().path();
-        std::fs::copy(&path, dir.join(path.file_name().unwrap())).unwrap();
-    }
+    let (dir, _) = copy_of_the_shipped_tables("oil-column-refusals");
     // The boom's table as an older hexopt wrote it, without its oil column.
     let boom = dir.join("boom.json");
     let mut table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&boom).unwrap()).unwrap();
@@ -334,6 +335,13 @@ fn the_oil_columns_refuse_tables_without_them_and_a_lag_setting_naming_the_keys(
     };
     let e = build(format!(r#"{{ type = "lwr", tables = {:?}, take_up = "oil_column" }}"#, dir.display().to_string()));
     assert!(e.contains("take_up") && e.contains("boom.json") && e.contains("oil column"), "{e}");
+    // An oil column that no cylinder has is refused on reading, under either take-up.
+    table["oil_column"] = serde_json::json!({
+        "cap_area": 0.0286, "annulus_area": 0.0247, "dead_volume": 0.002, "bulk_modulus": -1.0e9, "friction": 5000.0
+    });
+    std::fs::write(&boom, table.to_string()).unwrap();
+    let e = build(format!(r#"{{ type = "lwr", tables = {:?} }}"#, dir.display().to_string()));
+    assert!(e.contains("boom.json") && e.contains("`oil_column`") && e.contains("above 0"), "{e}");
     let e = build(
         r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column", stick_take_up_for_swing = 0.06 }"#
             .to_string(),

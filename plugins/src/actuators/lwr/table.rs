@@ -132,7 +132,7 @@ impl TableKind {
 
     /// Whether it is a cylinder's table (the boom's, the stick's or the bucket's).
     pub fn is_cylinder(self) -> bool {
-        matches!(self, TableKind::Boom | TableKind::Stick | TableKind::Bucket)
+        TableKind::CYLINDERS.contains(&self)
     }
 
     /// Whether it is a pump's pressure table.
@@ -354,7 +354,7 @@ impl Table {
     /// the band's edge into it, so the learned model holds the cylinder there itself. 0 for the
     /// swing, whose motor brakes on its reliefs with the spool closed, and for the pumps.
     pub fn closed_band(&self, kind: TableKind) -> f64 {
-        if kind == TableKind::Swing || kind.is_pump() {
+        if !kind.is_cylinder() {
             return 0.0;
         }
         let still = 0.01 * self.output_rms;

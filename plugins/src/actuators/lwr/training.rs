@@ -361,11 +361,7 @@ pub fn fit_table(
     let output_range = outputs.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], y| [lo.min(*y), hi.max(*y)]);
     let mut times: Vec<f64> = samples.iter().filter_map(|s| s.response_time[kind.joint()]).collect();
     times.sort_by(f64::total_cmp);
-    let response_time = if kind == TableKind::Swing || kind.is_pump() {
-        0.0
-    } else {
-        times.get(times.len() / 2).copied().unwrap_or(0.0)
-    };
+    let response_time = if kind.is_cylinder() { times.get(times.len() / 2).copied().unwrap_or(0.0) } else { 0.0 };
     let mut speeds: Vec<f64> = samples.iter().map(|s| s.joint_velocity[kind.joint()].abs()).collect();
     speeds.sort_by(f64::total_cmp);
     let joint_speed_limit = speeds[((speeds.len() - 1) as f64 * 0.99).round() as usize].max(1e-3);
@@ -381,7 +377,7 @@ pub fn fit_table(
         grid_rms,
         joint_speed_limit,
         response_time,
-        force_limits: force_limits.filter(|_| !(kind == TableKind::Swing || kind.is_pump())),
+        force_limits: force_limits.filter(|_| kind.is_cylinder()),
         oil_column: None,
         trained_from,
         samples: Samples {
