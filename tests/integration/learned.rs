@@ -69,15 +69,25 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
     let swing = dir.join("swing.json");
     let text = std::fs::read_to_string(&swing).unwrap();
-    std::fs::write(&swing, text.replacen("\"version\":4", "\"version\":99", 1)).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":5", "\"version\":99", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
+    // A table of the version before, whose oil column has no cushions, is told its version and
+    // to retrain, not which field it lacks.
+    let boom = dir.join("boom.json");
+    let text = std::fs::read_to_string(&boom).unwrap();
+    let at = text.find(",\"cushion_length\"").unwrap();
+    let end = at + text[at..].find('}').unwrap();
+    std::fs::write(&boom, format!("{}{}", &text[..at], &text[end..]).replacen("\"version\":5", "\"version\":4", 1))
+        .unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("boom.json") && e.contains("version 4") && e.contains("retrain"), "{e}");
+    std::fs::copy(shipped.join("boom.json"), &boom).unwrap();
     std::fs::copy(shipped.join("boom.json"), &swing).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("holds table `boom`") && e.contains("expected `swing`"), "{e}");
     // A cylinder's force limits must hold it both ways.
     std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
-    let boom = dir.join("boom.json");
     let text = std::fs::read_to_string(&boom).unwrap();
     let at = text.find("\"force_limits\":[").unwrap();
     let end = at + text[at..].find(']').unwrap() + 1;
@@ -337,11 +347,18 @@ fn the_oil_columns_refuse_tables_without_them_and_a_lag_setting_naming_the_keys(
     assert!(e.contains("take_up") && e.contains("boom.json") && e.contains("oil column"), "{e}");
     // An oil column that no cylinder has is refused on reading, under either take-up.
     table["oil_column"] = serde_json::json!({
-        "cap_area": 0.0286, "annulus_area": 0.0247, "dead_volume": 0.002, "bulk_modulus": -1.0e9, "friction": 5000.0
+        "cap_area": 0.0286, "annulus_area": 0.0247, "dead_volume": 0.002, "bulk_modulus": -1.0e9, "friction": 5000.0,
+        "cushion_length": 0.03, "cushion_speed": 0.05
     });
     std::fs::write(&boom, table.to_string()).unwrap();
     let e = build(format!(r#"{{ type = "lwr", tables = {:?} }}"#, dir.display().to_string()));
     assert!(e.contains("boom.json") && e.contains("`oil_column`") && e.contains("above 0"), "{e}");
+    // So is a cushion whose groove passes nothing.
+    table["oil_column"]["bulk_modulus"] = serde_json::json!(1.0e9);
+    table["oil_column"]["cushion_speed"] = serde_json::json!(0.0);
+    std::fs::write(&boom, table.to_string()).unwrap();
+    let e = build(format!(r#"{{ type = "lwr", tables = {:?} }}"#, dir.display().to_string()));
+    assert!(e.contains("boom.json") && e.contains("cushion speed finite and above 0"), "{e}");
     let e = build(
         r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column", stick_take_up_for_swing = 0.06 }"#
             .to_string(),
@@ -544,6 +561,78 @@ fn through_its_oil_column_a_closed_cylinder_gives_no_more_than_the_dynamic_modes
                     given.to_degrees(),
                     gives.to_degrees()
                 );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_learned_cylinder_driven_to_its_stroke_end_is_slowed_by_its_cushion_and_still_gets_there() {
+    // Each cylinder at full lever towards either stroke end, under both take-ups, from poses over
+    // the working range: over the last of its travel the piston never runs faster than its
+    // cushion's groove lets the oil out at the line relief's pressure, and the cushion still lets
+    // it through to its end where the dynamic mode's piston gets there.
+    use hexopt::core::traits::OilColumn;
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let folder = scenarios_dir().join("tables/excavator_25t");
+    let dynamic = r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#;
+    for payload in [0.0, 2000.0] {
+        let mut reference = machine_with(dynamic, payload);
+        let linkage = reference.linkage.clone();
+        let travel = linkage.actuator_travel();
+        for take_up in ["lag", "oil_column"] {
+            let set = format!(
+                r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", take_up = "{take_up}" }}"#
+            );
+            let mut learned = machine_with(&set, payload);
+            for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
+                let j = kind.joint();
+                let oil: OilColumn = Table::read(&kind.path_in(&folder), kind).unwrap().oil_column.unwrap();
+                let [closed, stroke] = travel[j].unwrap();
+                for pose in working_poses().into_iter().step_by(5) {
+                    for lever in [0.011, -0.011] {
+                        let mut commands = [0.0; 4];
+                        commands[j] = lever;
+                        let (mut length, mut dlength) = (vec![0.0; 4], vec![0.0; 4]);
+                        let mut cushioned = 0;
+                        // Each step's velocity against the cushion's bound where the step began.
+                        let mut at_end = |states: &[hexopt::core::MachineState], check: bool| {
+                            let mut before = pose.clone();
+                            states
+                                .iter()
+                                .position(|s| {
+                                    assert!(linkage.actuator_geometry(&before, &mut length, &mut dlength));
+                                    let [least, greatest] = oil.cushioned_rates(length[j] - closed, stroke);
+                                    assert!(linkage.actuator_geometry(&s.q, &mut length, &mut dlength));
+                                    let rate = dlength[j] * s.qd[j];
+                                    if check && (least.is_finite() || greatest.is_finite()) {
+                                        cushioned += 1;
+                                        assert!(
+                                            rate >= least - 1e-3 * least.abs().min(1.0)
+                                                && rate <= greatest + 1e-3 * greatest.min(1.0),
+                                            "{take_up}, {payload} kg, {} at {:.1} deg, lever {lever}: the piston ran at \
+                                             {rate:.3} m/s, its cushion lets [{least:.3}, {greatest:.3}] through",
+                                            kind.name(),
+                                            s.q[j].to_degrees()
+                                        );
+                                    }
+                                    before.clone_from(&s.q);
+                                    let extension = length[j] - closed;
+                                    extension.min(stroke - extension) < 0.002
+                                })
+                                .unwrap_or(states.len())
+                        };
+                        let learned_end = at_end(&learned_steps(&mut learned, &pose, commands, 150), true);
+                        let reference_end = at_end(&steps_from_rest(&mut reference, &pose, commands, 150), false);
+                        assert!(
+                            reference_end >= 100 || learned_end < 150,
+                            "{take_up}, {payload} kg, {} from {pose:?}, lever {lever}: the dynamic mode's piston came \
+                             within 2 mm of its end after {reference_end} steps, the learned one not in 150",
+                            kind.name()
+                        );
+                        assert!(cushioned > 0 || learned_end == 150, "{}: never in a cushion", kind.name());
+                    }
+                }
             }
         }
     }

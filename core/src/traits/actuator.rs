@@ -141,7 +141,7 @@ pub trait ActuatorModel: Send {
 
     /// Each joint's hydraulic cylinder as an oil column, where the model drives the joint with
     /// one (`None` for the others and for a model without cylinders): what a model that steps the
-    /// oil's compliance needs of the machine.
+    /// oil's compliance, or slows a piston in its end cushions, needs of the machine.
     fn oil_columns(&self) -> Option<Vec<Option<OilColumn>>> {
         None
     }
@@ -166,7 +166,8 @@ pub trait ActuatorModel: Send {
 }
 
 /// A hydraulic cylinder's oil as a spring between the flow its valve passes and its piston: the
-/// chambers' areas and the oil's stiffness, with the friction that damps the piston.
+/// chambers' areas and the oil's stiffness, with the friction that damps the piston, and the end
+/// cushions whose oil slows the piston over the last of its travel.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OilColumn {
     /// The cap side's area, m² (all the joint's cylinders together).
@@ -179,6 +180,13 @@ pub struct OilColumn {
     pub bulk_modulus: f64,
     /// The piston's viscous friction, N·s/m.
     pub friction: f64,
+    /// The length of the end cushions, m: over its last `cushion_length` of travel towards either
+    /// end, the oil trapped between the piston and that end leaves through a groove that narrows
+    /// to the end (0: no cushions).
+    pub cushion_length: f64,
+    /// The piston speed a cushion's groove passes at the end of its travel with the line relief's
+    /// pressure behind it, m/s: what sizes the groove.
+    pub cushion_speed: f64,
 }
 
 impl OilColumn {
@@ -189,6 +197,22 @@ impl OilColumn {
         let cap = self.dead_volume + self.cap_area * x;
         let annulus = self.dead_volume + self.annulus_area * (stroke - x);
         self.bulk_modulus * (self.cap_area * self.cap_area / cap + self.annulus_area * self.annulus_area / annulus)
+    }
+
+    /// The least and the greatest piston rate (m/s, positive extending) its cushions let through at
+    /// a piston `extension` (m) of `stroke` (m): within `cushion_length` of an end, the speed the
+    /// narrowing groove passes at the line relief's pressure, `cushion_speed / (1 − left / length)`
+    /// with `left` the travel left to that end; unbounded elsewhere.
+    pub fn cushioned_rates(&self, extension: f64, stroke: f64) -> [f64; 2] {
+        let length = self.cushion_length;
+        let limit = |left: f64| {
+            if length > 0.0 && left < length {
+                self.cushion_speed / (1.0 - left.max(0.0) / length)
+            } else {
+                f64::INFINITY
+            }
+        };
+        [-limit(extension), limit(stroke - extension)]
     }
 }
 
@@ -226,5 +250,46 @@ pub trait ActuatorConfig: std::fmt::Debug + Send + Sync {
     /// model can compute one (an optional capability); `None` where it cannot.
     fn time_optimal_limit(&self, _ctx: &BuildContext<'_>, _resolution: f64) -> Option<Result<TimeLimit, BuildError>> {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::OilColumn;
+    use proptest::prelude::*;
+
+    fn column(cushion_length: f64, cushion_speed: f64) -> OilColumn {
+        OilColumn {
+            cap_area: 0.02,
+            annulus_area: 0.015,
+            dead_volume: 0.002,
+            bulk_modulus: 1e9,
+            friction: 5e3,
+            cushion_length,
+            cushion_speed,
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn a_cushion_slows_the_piston_only_over_its_length_and_most_at_the_end(
+            length in 0.001f64..0.1, speed in 0.01f64..0.5, stroke in 0.5f64..3.0, at in 0.0f64..1.0, nearer in 0.0f64..1.0,
+        ) {
+            let oil = column(length, speed);
+            let extension = at * stroke;
+            let [least, greatest] = oil.cushioned_rates(extension, stroke);
+            prop_assert!(least < 0.0 && greatest > 0.0);
+            // Unbounded beyond the cushion's length from either end, bounded within it.
+            prop_assert_eq!(least.is_finite(), extension < length);
+            prop_assert_eq!(greatest.is_finite(), stroke - extension < length);
+            // At an end the groove passes its own speed; nearer the end, less.
+            prop_assert!((oil.cushioned_rates(0.0, stroke)[0] + speed).abs() < 1e-12);
+            prop_assert!((oil.cushioned_rates(stroke, stroke)[1] - speed).abs() < 1e-12);
+            if least.is_finite() {
+                prop_assert!(-least >= speed && oil.cushioned_rates(nearer * extension, stroke)[0] >= least);
+            }
+            // No cushion, no bound.
+            prop_assert_eq!(column(0.0, speed).cushioned_rates(extension, stroke), [f64::NEG_INFINITY, f64::INFINITY]);
+        }
     }
 }

@@ -202,7 +202,8 @@ pub(crate) const FUNCTION_OF_JOINT: [usize; 4] = {
 };
 
 /// Each joint's cylinder as an oil column (joint order; the swing motor's `None`): the circuits'
-/// areas with the oil's stiffness, the hoses' volume and the pistons' friction of `parameters`.
+/// areas with the oil's stiffness, the hoses' volume, the pistons' friction and the end cushions
+/// of `parameters`.
 fn oil_columns(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Option<hexopt_core::traits::OilColumn>> {
     let functions: Vec<&Function> = circuits.pumps.iter().flatten().collect();
     FUNCTION_OF_JOINT
@@ -214,6 +215,8 @@ fn oil_columns(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Optio
                 dead_volume: parameters.dead_volume,
                 bulk_modulus: parameters.bulk_modulus,
                 friction: parameters.friction,
+                cushion_length: parameters.cushion_length,
+                cushion_speed: parameters.cushion_speed,
             }),
             Drive::Motor { .. } => None,
         })

@@ -128,6 +128,7 @@ stick_take_up_for_swing = 0.06    # s, under the lag: how fast the swing table s
                 seen_time: [0.0; 4],
                 closed_band: [0.0; 4],
                 force_limits: [[f64::NEG_INFINITY, f64::INFINITY]; 4],
+                cushions: [None; 4],
             };
             let mut trained_from = None;
             for kind in TableKind::ALL {
@@ -143,6 +144,10 @@ stick_take_up_for_swing = 0.06    # s, under the lag: how fast the swing table s
                 };
                 if take_up == TakeUp::OilColumn && kind.is_cylinder() {
                     columns[joint] = Some(oil_column(&folder, kind, &table, travel.get(joint).copied().flatten())?);
+                }
+                // Either take-up slows a piston in its end cushions, where the table states them.
+                if let (Some(oil), Some(Some(travel))) = (table.oil_column, travel.get(joint)) {
+                    cylinders.cushions[joint] = Some(Column { oil, travel: *travel });
                 }
                 cylinders.closed_band[joint] = table.closed_band(kind);
                 if let Some(limits) = table.force_limits {
@@ -162,7 +167,7 @@ stick_take_up_for_swing = 0.06    # s, under the lag: how fast the swing table s
                 _ => None,
             };
             // Beyond 1.5 times the fastest swing of the training the tables know nothing.
-            let oil = (take_up == TakeUp::OilColumn).then(|| OilColumns::new(columns));
+            let oil = (take_up == TakeUp::OilColumn).then(|| OilColumns::new(&columns));
             Ok(Box::new(Lwr::new(lookups, pumps, ctx.linkage.joints(), 1.5 * swing_velocity_limit, cylinders, oil)))
         }
     }

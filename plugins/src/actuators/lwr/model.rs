@@ -9,7 +9,7 @@ use hexopt_core::traits::{
 use hexopt_core::{Joint, MachineState};
 
 use super::lookup::TableLookup;
-use super::oil_column::{Arm, Flows, OilColumns};
+use super::oil_column::{Arm, Column, Flows, OilColumns};
 use super::pump_cut::PumpCut;
 use super::{Features, TableKind};
 use crate::actuators::line_relief::over_line_relief;
@@ -30,6 +30,9 @@ pub(super) struct CylinderSettings {
     /// The least and the greatest force each cylinder exerts, N (`Table::force_limits`; ±∞
     /// where its table holds none): beyond them it yields over its line relief.
     pub force_limits: [[f64; 2]; 4],
+    /// Each cylinder's oil column and travel, whose end cushions slow its piston near its stroke
+    /// ends (`None` where its table holds no oil column).
+    pub cushions: [Option<Column>; 4],
 }
 
 /// The learned model at run time.
@@ -151,6 +154,31 @@ impl Lwr {
         })
     }
 
+    /// The least and the greatest velocity each cylinder joint may take at `state`, rad/s (the
+    /// swing's unbounded): none towards a stop it is against, and near a stroke end no more than
+    /// the end's cushion lets its piston through (from the actuator map at `state`).
+    fn velocity_bounds(&self, state: &MachineState) -> [[f64; 2]; 4] {
+        std::array::from_fn(|j| {
+            let joint = &self.joints[j];
+            let mut bounds = [f64::NEG_INFINITY, f64::INFINITY];
+            if j == 0 {
+                return bounds;
+            }
+            if let Some(Column { oil, travel: [closed, stroke] }) = self.cylinders.cushions[j] {
+                let dl = self.dlength[j];
+                let [least, greatest] = oil.cushioned_rates(self.length[j] - closed, stroke).map(|rate| rate / dl);
+                bounds = if dl > 0.0 { [least, greatest] } else { [greatest, least] };
+            }
+            if state.q[j] >= joint.max {
+                bounds[1] = 0.0;
+            }
+            if state.q[j] <= joint.min {
+                bounds[0] = 0.0;
+            }
+            bounds
+        })
+    }
+
     /// Table `kind`'s inputs at `features`, with the spool of the cylinder sharing its pump as
     /// that cylinder is taking it up.
     fn inputs_of(&self, kind: TableKind, features: &Features, x: &mut [f64; 4]) {
@@ -175,7 +203,8 @@ impl Lwr {
 }
 
 /// What a step gives the cylinders' update: the step, the tables' inputs, the pumps' flow
-/// shares, the mass matrix, the loads of Step #1 and the joints' velocities at its start.
+/// shares, the mass matrix, the loads of Step #1, the joints' velocities at its start and the
+/// bounds their stops and cushions set.
 struct CylinderStep<'a> {
     input: &'a ActuatorStep<'a>,
     features: &'a Features,
@@ -183,6 +212,7 @@ struct CylinderStep<'a> {
     mass: &'a [[f64; 4]; 4],
     loads: &'a [f64; 4],
     before: &'a [f64; 4],
+    velocity_bounds: &'a [[f64; 2]; 4],
 }
 
 impl Lwr {
@@ -214,6 +244,8 @@ impl Lwr {
                 state.qd[j] = velocity / dl;
                 force[j] = held;
             }
+            let [least, greatest] = step.velocity_bounds[j];
+            state.qd[j] = state.qd[j].clamp(least, greatest);
         }
     }
 
@@ -266,16 +298,6 @@ impl Lwr {
                 }
             }
         }
-        let at_stop = std::array::from_fn(|j| {
-            let joint = &self.joints[j];
-            if state.q[j] >= joint.max {
-                1
-            } else if state.q[j] <= joint.min {
-                -1
-            } else {
-                0
-            }
-        });
         let arm = Arm {
             mass: step.mass,
             length: &self.length,
@@ -283,7 +305,7 @@ impl Lwr {
             holding: &self.holding,
             velocity: *step.before,
             swing_acceleration: self.acceleration[0],
-            at_stop,
+            velocity_bounds: step.velocity_bounds,
             force_limits: &self.cylinders.force_limits,
         };
         let (velocity, forces) = self.oil.as_mut()?.step(&flows, &arm, step.input.dt)?;
@@ -370,8 +392,16 @@ impl ActuatorModel for Lwr {
         let held = Features { swing_velocity: features.swing_velocity, ..held };
         let mut x = [0.0; 4];
         let mut force = loads;
-        let cylinders =
-            CylinderStep { input, features: &features, flow_share, mass: &mass, loads: &loads, before: &before };
+        let velocity_bounds = self.velocity_bounds(state);
+        let cylinders = CylinderStep {
+            input,
+            features: &features,
+            flow_share,
+            mass: &mass,
+            loads: &loads,
+            before: &before,
+            velocity_bounds: &velocity_bounds,
+        };
         if self.oil.is_some() {
             self.through_oil_columns(&cylinders, state, &mut force).ok_or_else(|| {
                 fail(state.t, "the arm's oil columns have no solution: its mass matrix is singular".into())
@@ -416,11 +446,13 @@ impl ActuatorModel for Lwr {
         out.force[0] = loads[0] + inertia * alpha / self.dlength[0];
         self.swing_power = out.force[0] * self.dlength[0] * state.qd[0];
         // A joint that ends the step at rest was stopped at once, by its closed spool or at its
-        // stop: an idealisation whose one-step deceleration, momentum over one step, would load
-        // its neighbours with an impulse that grows as the step shrinks (the oil and the end
-        // cushions spread a real stop over a tenth of a second or so). Its stop is no load on them.
-        for ((a, v), v0) in self.acceleration.iter_mut().zip(&state.qd).zip(before) {
-            *a = if *v == 0.0 { 0.0 } else { (v - v0) / dt };
+        // stop, and one held at its cushion's speed was slowed to it at once: idealisations whose
+        // one-step deceleration, momentum over one step, would load its neighbours with an impulse
+        // that grows as the step shrinks (the oil and the cushions' rising pressure spread a real
+        // stop over a tenth of a second or so). Its stop is no load on them.
+        for (j, ((a, v), v0)) in self.acceleration.iter_mut().zip(&state.qd).zip(before).enumerate() {
+            let cushioned = velocity_bounds[j].iter().any(|bound| bound.is_finite() && bound.to_bits() == v.to_bits());
+            *a = if *v == 0.0 || cushioned { 0.0 } else { (v - v0) / dt };
         }
         if !self.geometry_and_holding(input.linkage, state) {
             return Err(fail(state.t, "the linkage has no actuator map or loads".into()));

@@ -43,8 +43,9 @@ pub(super) struct Arm<'a> {
     pub velocity: [f64; 4],
     /// The swing's acceleration over the last step, rad/s²: its reaction on the arm.
     pub swing_acceleration: f64,
-    /// Each joint against a stop: +1 at its greatest angle, −1 at its least, 0 free.
-    pub at_stop: [i8; 4],
+    /// The least and the greatest velocity each joint may take, rad/s: 0 towards a stop it is
+    /// against, the cushion's speed near a stroke end, unbounded elsewhere.
+    pub velocity_bounds: &'a [[f64; 2]; 4],
     /// Each cylinder's line reliefs, N: its column's force stays within them.
     pub force_limits: &'a [[f64; 2]; 4],
 }
@@ -59,8 +60,8 @@ pub(super) struct OilColumns {
 
 impl OilColumns {
     /// The columns of the cylinder joints (joint order; `None` for the swing).
-    pub(super) fn new(columns: [Option<Column>; 4]) -> OilColumns {
-        OilColumns { columns, force: None }
+    pub(super) fn new(columns: &[Option<Column>; 4]) -> OilColumns {
+        OilColumns { columns: *columns, force: None }
     }
 
     /// A new rollout: the columns take up the holding loads at its first step.
@@ -76,8 +77,9 @@ impl OilColumns {
     /// One step of `dt` (s), backward Euler on the columns' forces and the arm's velocities
     /// together: each column's force F′ = F + dt·k·(v_flow(F′) − v′), its flow linear in F′ about
     /// F, and M·(q̇′ − q̇)/dt = D·(F′ − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over the arm's joints,
-    /// with D the cylinders' ∂C/∂θ and c their friction. A joint driven into its stop is held
-    /// there and left out of the solve. Returns the joints' new velocities (rad/s; the swing's
+    /// with D the cylinders' ∂C/∂θ and c their friction. A joint driven beyond its velocity
+    /// bounds (into its stop, or faster than its cushion lets it) is held at the bound and the
+    /// others solved without it. Returns the joints' new velocities (rad/s; the swing's
     /// entry 0) and the columns' new forces, within their line reliefs; `None` where the arm's
     /// system is singular.
     pub(super) fn step(&mut self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<([f64; 4], [f64; 4])> {
@@ -105,15 +107,16 @@ impl OilColumns {
             matrix[(r, r)] += d * d * (friction[j] - b[j]);
             rhs[r] += d * (a[j] - arm.holding[j]) - arm.mass[j][0] * arm.swing_acceleration;
         }
-        // A joint driven into its stop is held by it: its row becomes q̇′ = 0, and the others
-        // are solved again without it.
-        let mut held = [false; 3];
+        // A joint driven beyond a bound is held at it: its row becomes q̇′ = bound, its column's
+        // terms move to the others' right-hand sides, and they are solved again without it.
+        let mut held: [Option<f64>; 3] = [None; 3];
         let mut velocity = matrix.try_inverse()? * rhs;
         loop {
             let mut more = false;
             for (i, &j) in ARM.iter().enumerate() {
-                if !held[i] && f64::from(arm.at_stop[j]) * velocity[i] > 0.0 {
-                    held[i] = true;
+                let [least, greatest] = arm.velocity_bounds[j];
+                if held[i].is_none() && !(least..=greatest).contains(&velocity[i]) {
+                    held[i] = Some(velocity[i].clamp(least, greatest));
                     more = true;
                 }
             }
@@ -121,11 +124,15 @@ impl OilColumns {
                 break;
             }
             let (mut m, mut r) = (matrix, rhs);
-            for i in (0..3).filter(|&i| held[i]) {
+            for (i, bound) in held.iter().enumerate() {
+                let Some(bound) = *bound else { continue };
+                for k in (0..3).filter(|&k| k != i) {
+                    r[k] -= m[(k, i)] * bound;
+                }
                 m.row_mut(i).fill(0.0);
                 m.column_mut(i).fill(0.0);
                 m[(i, i)] = 1.0;
-                r[i] = 0.0;
+                r[i] = bound;
             }
             velocity = m.try_inverse()? * r;
         }

@@ -37,8 +37,8 @@ pub const FORMAT: &str = "hexopt-lwr-table";
 /// velocity instead of its inertia, and the swing table maps the motor's torque; 3: the tables
 /// map the circuits at the pumps' demanded flow, with the two pump pressure tables and the
 /// teacher's power control beside them; 4: each cylinder's table holds the force its line reliefs
-/// allow).
-pub const VERSION: u32 = 4;
+/// allow; 5: each cylinder's oil column holds its end cushions).
+pub const VERSION: u32 = 5;
 
 /// What a table predicts from, per time sample: spools and forces in joint order (swing, boom,
 /// stick, bucket).
@@ -289,6 +289,13 @@ pub struct Samples {
     pub outputs: Vec<f32>,
 }
 
+/// What a table file says of itself before anything else: its format and version.
+#[derive(Deserialize)]
+struct Header {
+    format: String,
+    version: u32,
+}
+
 /// A learned table file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Table {
@@ -326,9 +333,10 @@ pub struct Table {
     /// the forces a machine met, not what its reliefs hold).
     pub force_limits: Option<[f64; 2]>,
     /// A cylinder's table: the cylinder as an oil column (its areas, the oil's stiffness, the
-    /// hoses' volume, its friction), from the teacher or the scenario the logs were recorded on,
-    /// which the learned model's `take_up = "oil_column"` steps. `None` for the swing, the pumps,
-    /// and where the source states none.
+    /// hoses' volume, its friction, its end cushions), from the teacher or the scenario the logs
+    /// were recorded on, which the learned model's `take_up = "oil_column"` steps and whose
+    /// cushions slow the learned piston near its ends under either take-up. `None` for the swing,
+    /// the pumps, and where the source states none (the learned cylinder then has no cushions).
     #[serde(default)]
     pub oil_column: Option<OilColumn>,
     /// What it was trained from.
@@ -372,18 +380,25 @@ impl Table {
     /// Reads and checks the table of `kind` from `path`.
     pub fn read(path: &Path, kind: TableKind) -> Result<Table, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let table: Table =
-            serde_json::from_str(&text).map_err(|e| format!("{}: not a table file: {e}", path.display()))?;
+        let not_a_table = |e: serde_json::Error| format!("{}: not a table file: {e}", path.display());
+        // The format and its version first, so that a table of another version is told so
+        // rather than which of this version's fields it lacks.
+        let header: Header = serde_json::from_str(&text).map_err(not_a_table)?;
+        if header.format != FORMAT || header.version != VERSION {
+            let problem = if header.format == FORMAT {
+                format!(
+                    "format version {}, this build reads version {VERSION}: retrain with `hexopt train`",
+                    header.version
+                )
+            } else {
+                format!("format `{}`, expected `{FORMAT}`", header.format)
+            };
+            return Err(format!("{}: {problem}", path.display()));
+        }
+        let table: Table = serde_json::from_str(&text).map_err(not_a_table)?;
         let inputs: Vec<&str> = table.inputs.iter().map(|c| c.name.as_str()).collect();
         let expected: Vec<&str> = kind.inputs().iter().map(|(n, _)| *n).collect();
-        let problem = if table.format != FORMAT {
-            Some(format!("format `{}`, expected `{FORMAT}`", table.format))
-        } else if table.version != VERSION {
-            Some(format!(
-                "format version {}, this build reads version {VERSION}: retrain with `hexopt train`",
-                table.version
-            ))
-        } else if table.table != kind.name() || inputs != expected {
+        let problem = if table.table != kind.name() || inputs != expected {
             Some(format!(
                 "holds table `{}` of inputs {inputs:?}, expected `{}` of {expected:?}",
                 table.table,
@@ -406,11 +421,15 @@ impl Table {
         } else if let Some(oil) = table.oil_column.filter(|o| {
             let positive =
                 [o.cap_area, o.annulus_area, o.dead_volume, o.bulk_modulus].iter().all(|v| v.is_finite() && *v > 0.0);
-            !(positive && o.friction.is_finite() && o.friction >= 0.0)
+            let cushions = o.cushion_length.is_finite()
+                && o.cushion_length >= 0.0
+                && o.cushion_speed.is_finite()
+                && o.cushion_speed > 0.0;
+            !(positive && o.friction.is_finite() && o.friction >= 0.0 && cushions)
         }) {
             Some(format!(
                 "`oil_column` {oil:?} is not a cylinder: its areas, dead volume and bulk modulus must be finite and above \
-                 0, its friction finite and at least 0"
+                 0, its friction and cushion length finite and at least 0, its cushion speed finite and above 0"
             ))
         } else if table.samples.inputs.len() != table.samples.outputs.len()
             || table.samples.inputs.iter().any(|r| r.len() != expected.len())
