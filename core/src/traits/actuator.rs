@@ -289,7 +289,8 @@ mod tests {
                 prop_assert!(-least >= speed && oil.cushioned_rates(nearer * extension, stroke)[0] >= least);
             }
             // No cushion, no bound.
-            prop_assert_eq!(column(0.0, speed).cushioned_rates(extension, stroke), [f64::NEG_INFINITY, f64::INFINITY]);
+            let [least, greatest] = column(0.0, speed).cushioned_rates(extension, stroke);
+            prop_assert!(least == f64::NEG_INFINITY && greatest == f64::INFINITY);
         }
     }
 }
