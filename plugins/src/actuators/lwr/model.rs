@@ -46,9 +46,11 @@ pub struct Lwr {
     swing_velocity_limit: f64,
     /// The cylinders' speed limits, lags, closed bands and force limits.
     cylinders: CylinderSettings,
-    /// The actuator map at `at`: each actuator's displacement and ∂C/∂θ.
+    /// The actuator map at `at`: each actuator's displacement and ∂C/∂θ, and 1 / ∂C/∂θ (the
+    /// steps divide by it often).
     length: [f64; 4],
     dlength: [f64; 4],
+    inverse_dlength: [f64; 4],
     /// The loads that hold the linkage at `at`, without the links' reactions (N; the swing
     /// motor's torque in motor terms).
     holding: [f64; 4],
@@ -100,6 +102,7 @@ impl Lwr {
             cylinders,
             length: [0.0; 4],
             dlength: [0.0; 4],
+            inverse_dlength: [0.0; 4],
             holding: [0.0; 4],
             at: None,
             lag: None,
@@ -150,7 +153,7 @@ impl Lwr {
     fn loads(&self, mass: &[[f64; 4]; 4]) -> [f64; 4] {
         std::array::from_fn(|j| {
             let reaction: f64 = (0..4).filter(|&k| k != j).map(|k| mass[j][k] * self.acceleration[k]).sum();
-            self.holding[j] + reaction / self.dlength[j]
+            self.holding[j] + reaction * self.inverse_dlength[j]
         })
     }
 
@@ -158,25 +161,32 @@ impl Lwr {
     /// swing's unbounded): none towards a stop it is against, and near a stroke end no more than
     /// the end's cushion lets its piston through (from the actuator map at `state`).
     fn velocity_bounds(&self, state: &MachineState) -> [[f64; 2]; 4] {
-        std::array::from_fn(|j| {
-            let joint = &self.joints[j];
-            let mut bounds = [f64::NEG_INFINITY, f64::INFINITY];
-            if j == 0 {
-                return bounds;
-            }
-            if let Some(Column { oil, travel: [closed, stroke] }) = self.cylinders.cushions[j] {
+        let mut bounds = [[f64::NEG_INFINITY, f64::INFINITY]; 4];
+        for kind in TableKind::CYLINDERS {
+            let j = kind.joint();
+            let bound = &mut bounds[j];
+            if let Some(column) = &self.cylinders.cushions[j] {
+                let [closed, stroke] = column.travel;
+                let [least, greatest] = column.oil.cushioned_rates(self.length[j] - closed, stroke);
+                // In joint terms, dividing only a bound that binds (outside the cushions the
+                // rates are unbounded, and most steps are there).
                 let dl = self.dlength[j];
-                let [least, greatest] = oil.cushioned_rates(self.length[j] - closed, stroke).map(|rate| rate / dl);
-                bounds = if dl > 0.0 { [least, greatest] } else { [greatest, least] };
+                let joint_terms = |rate: f64| if rate.is_finite() { rate / dl } else { rate * dl.signum() };
+                *bound = if dl > 0.0 {
+                    [joint_terms(least), joint_terms(greatest)]
+                } else {
+                    [joint_terms(greatest), joint_terms(least)]
+                };
             }
+            let joint = &self.joints[j];
             if state.q[j] >= joint.max {
-                bounds[1] = 0.0;
+                bound[1] = 0.0;
             }
             if state.q[j] <= joint.min {
-                bounds[0] = 0.0;
+                bound[0] = 0.0;
             }
-            bounds
-        })
+        }
+        bounds
     }
 
     /// Table `kind`'s inputs at `features`, with the spool of the cylinder sharing its pump as
@@ -197,6 +207,7 @@ impl Lwr {
             return true;
         }
         let ok = linkage.actuator_geometry_and_loads(state, &mut self.length, &mut self.dlength, &mut self.holding);
+        self.inverse_dlength = self.dlength.map(|d| 1.0 / d);
         self.at = ok.then_some(at);
         ok
     }
@@ -231,7 +242,7 @@ impl Lwr {
             } else {
                 let velocity = step.flow_share[usize::from(kind.is_swing_stick())] * self.lookups[j].value(&x);
                 let limit = self.cylinders.speed_limit[j];
-                let steady = (velocity / self.dlength[j]).clamp(-limit, limit);
+                let steady = (velocity * self.inverse_dlength[j]).clamp(-limit, limit);
                 state.qd[j] + share[j] * (steady - state.qd[j])
             };
             // A load beyond what the trapped oil holds opens the line relief it presses, and the
@@ -416,8 +427,9 @@ impl ActuatorModel for Lwr {
         // chattering about it.
         self.inputs_of(TableKind::Swing, &held, &mut x);
         let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value_and_slope(&x);
-        let acceleration = (torque - self.dlength[0] * loads[0]) / inertia;
-        let slope = torque_slope / flow_share[1] / inertia;
+        let per_inertia = 1.0 / inertia;
+        let acceleration = (torque - self.dlength[0] * loads[0]) * per_inertia;
+        let slope = torque_slope / flow_share[1] * per_inertia;
         let dt = input.dt;
         let speed = state.qd[0];
         let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
@@ -443,7 +455,7 @@ impl ActuatorModel for Lwr {
         // Each actuator's own force: the cylinders' loads; the swing motor's torque, its load
         // plus what accelerates the upper structure, in motor terms.
         out.force.copy_from_slice(&force);
-        out.force[0] = loads[0] + inertia * alpha / self.dlength[0];
+        out.force[0] = loads[0] + inertia * alpha * self.inverse_dlength[0];
         self.swing_power = out.force[0] * self.dlength[0] * state.qd[0];
         // A joint that ends the step at rest was stopped at once, by its closed spool or at its
         // stop, and one held at its cushion's speed was slowed to it at once: idealisations whose

@@ -261,7 +261,8 @@ impl PumpControl {
     /// pump's displacement follows the widest opening of its spools (pump 1: boom and bucket;
     /// pump 2: swing and stick).
     pub fn flow_shares(&self, spool: &[f64; 4], pressure: [f64; 2]) -> [f64; 2] {
-        let opening = |s: f64| ((s.abs() - self.dead_band) / (self.stroke - self.dead_band)).clamp(0.0, 1.0);
+        let per_stroke = 1.0 / (self.stroke - self.dead_band);
+        let opening = |s: f64| ((s.abs() - self.dead_band) * per_stroke).clamp(0.0, 1.0);
         let demanded = |a: f64, b: f64| {
             self.max_flow * (self.idle_fraction + (1.0 - self.idle_fraction) * opening(a).max(opening(b)))
         };
