@@ -255,8 +255,10 @@ impl Lwr {
                 state.qd[j] = velocity / dl;
                 force[j] = held;
             }
+            // Within its stops' and cushion's bounds (`max` and `min`, not `clamp`, which would
+            // panic on the crossed bounds of a degenerate actuator map).
             let [least, greatest] = step.velocity_bounds[j];
-            state.qd[j] = state.qd[j].clamp(least, greatest);
+            state.qd[j] = state.qd[j].max(least).min(greatest);
         }
     }
 

@@ -116,7 +116,7 @@ impl OilColumns {
             for (i, &j) in ARM.iter().enumerate() {
                 let [least, greatest] = arm.velocity_bounds[j];
                 if held[i].is_none() && !(least..=greatest).contains(&velocity[i]) {
-                    held[i] = Some(velocity[i].clamp(least, greatest));
+                    held[i] = Some(velocity[i].max(least).min(greatest));
                     more = true;
                 }
             }

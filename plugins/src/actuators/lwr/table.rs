@@ -381,22 +381,33 @@ impl Table {
     /// Reads and checks the table of `kind` from `path`.
     pub fn read(path: &Path, kind: TableKind) -> Result<Table, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let not_a_table = |e: serde_json::Error| format!("{}: not a table file: {e}", path.display());
-        // The format and its version first, so that a table of another version is told so
-        // rather than which of this version's fields it lacks.
-        let header: Header = serde_json::from_str(&text).map_err(not_a_table)?;
-        if header.format != FORMAT || header.version != VERSION {
-            let problem = if header.format == FORMAT {
-                format!(
+        let header_problem = |header: &Header| {
+            if header.format != FORMAT {
+                Some(format!("format `{}`, expected `{FORMAT}`", header.format))
+            } else if header.version != VERSION {
+                Some(format!(
                     "format version {}, this build reads version {VERSION}: retrain with `hexopt train`",
                     header.version
-                )
+                ))
             } else {
-                format!("format `{}`, expected `{FORMAT}`", header.format)
-            };
+                None
+            }
+        };
+        let table: Table = match serde_json::from_str(&text) {
+            Ok(table) => table,
+            // A file of another format or version is told so, not which of this version's
+            // fields it lacks: its header is read only when the whole does not parse.
+            Err(e) => {
+                let problem = serde_json::from_str::<Header>(&text)
+                    .ok()
+                    .and_then(|header| header_problem(&header))
+                    .unwrap_or_else(|| format!("not a table file: {e}"));
+                return Err(format!("{}: {problem}", path.display()));
+            }
+        };
+        if let Some(problem) = header_problem(&Header { format: table.format.clone(), version: table.version }) {
             return Err(format!("{}: {problem}", path.display()));
         }
-        let table: Table = serde_json::from_str(&text).map_err(not_a_table)?;
         let inputs: Vec<&str> = table.inputs.iter().map(|c| c.name.as_str()).collect();
         let expected: Vec<&str> = kind.inputs().iter().map(|(n, _)| *n).collect();
         let problem = if table.table != kind.name() || inputs != expected {
