@@ -585,7 +585,7 @@ fn a_learned_cylinder_driven_to_its_stroke_end_is_slowed_by_its_cushion_and_stil
                 r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", take_up = "{take_up}" }}"#
             );
             let mut learned = machine_with(&set, payload);
-            for kind in [TableKind::Boom, TableKind::Stick, TableKind::Bucket] {
+            for kind in TableKind::CYLINDERS {
                 let j = kind.joint();
                 let oil: OilColumn = Table::read(&kind.path_in(&folder), kind).unwrap().oil_column.unwrap();
                 let [closed, stroke] = travel[j].unwrap();

@@ -381,13 +381,12 @@ impl Table {
     /// Reads and checks the table of `kind` from `path`.
     pub fn read(path: &Path, kind: TableKind) -> Result<Table, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let header_problem = |header: &Header| {
-            if header.format != FORMAT {
-                Some(format!("format `{}`, expected `{FORMAT}`", header.format))
-            } else if header.version != VERSION {
+        let header_problem = |format: &str, version: u32| {
+            if format != FORMAT {
+                Some(format!("format `{format}`, expected `{FORMAT}`"))
+            } else if version != VERSION {
                 Some(format!(
-                    "format version {}, this build reads version {VERSION}: retrain with `hexopt train`",
-                    header.version
+                    "format version {version}, this build reads version {VERSION}: retrain with `hexopt train`"
                 ))
             } else {
                 None
@@ -400,12 +399,12 @@ impl Table {
             Err(e) => {
                 let problem = serde_json::from_str::<Header>(&text)
                     .ok()
-                    .and_then(|header| header_problem(&header))
+                    .and_then(|header| header_problem(&header.format, header.version))
                     .unwrap_or_else(|| format!("not a table file: {e}"));
                 return Err(format!("{}: {problem}", path.display()));
             }
         };
-        if let Some(problem) = header_problem(&Header { format: table.format.clone(), version: table.version }) {
+        if let Some(problem) = header_problem(&table.format, table.version) {
             return Err(format!("{}: {problem}", path.display()));
         }
         let inputs: Vec<&str> = table.inputs.iter().map(|c| c.name.as_str()).collect();
@@ -431,13 +430,11 @@ impl Table {
         {
             Some(format!("`force_limits` {limits:?} are not a finite least force below 0 N and greatest above 0 N"))
         } else if let Some(oil) = table.oil_column.filter(|o| {
-            let positive =
-                [o.cap_area, o.annulus_area, o.dead_volume, o.bulk_modulus].iter().all(|v| v.is_finite() && *v > 0.0);
-            let cushions = o.cushion_length.is_finite()
-                && o.cushion_length >= 0.0
-                && o.cushion_speed.is_finite()
-                && o.cushion_speed > 0.0;
-            !(positive && o.friction.is_finite() && o.friction >= 0.0 && cushions)
+            let positive = [o.cap_area, o.annulus_area, o.dead_volume, o.bulk_modulus, o.cushion_speed]
+                .iter()
+                .all(|v| v.is_finite() && *v > 0.0);
+            let non_negative = [o.friction, o.cushion_length].iter().all(|v| v.is_finite() && *v >= 0.0);
+            !(positive && non_negative)
         }) {
             Some(format!(
                 "`oil_column` {oil:?} is not a cylinder: its areas, dead volume and bulk modulus must be finite and above \
