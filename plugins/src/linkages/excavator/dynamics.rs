@@ -262,6 +262,84 @@ impl Arm {
         tau
     }
 
+    /// The joint torques that hold the arm laid out as `plane` moving at `qd` with no joint
+    /// accelerations, V(q, q̇) + G(q): [`Arm::inverse_dynamics_at`] with q̈ = 0 and full gravity,
+    /// to the last bit. The loads every step of the learned model and of the steady state take,
+    /// so where the arm lies in its plane (see [`Arm::lies_in_its_plane`]) the pass is written out
+    /// without the terms that vanish there and at q̈ = 0.
+    pub fn holding_at(&self, plane: &Plane, qd: &[f64]) -> [f64; 4] {
+        if !self.lies_in_its_plane() {
+            return self.inverse_dynamics_at(plane, qd, &[0.0; 4], 1.0);
+        }
+        let Plane { turn, joint, com, .. } = plane;
+        // ω = (0, q̇₀, Σq̇) and α = (q̇₀·Σq̇, 0, 0) of each frame; every offset r below has r.z = 0.
+        let swing = qd[0];
+        let mut rate = [0.0; 4];
+        for k in 1..4 {
+            rate[k] = rate[k - 1] + qd[k];
+        }
+        // The acceleration of a point at `r` in frame k, with r.z = 0, added to its frame
+        // origin's `a`: a + α × r + ω × (ω × r), summed in that order.
+        let accelerated = |k: usize, a: [f64; 3], [rx, ry]: [f64; 2]| -> [f64; 3] {
+            let (wy, wz, ax) = (swing, rate[k], swing * rate[k]);
+            let (ux, uy, uz) = (-(wz * ry), wz * rx, -(wy * rx));
+            [a[0] + (wy * uz - wz * uy), a[1] + wz * ux, (a[2] + ax * ry) - wy * ux]
+        };
+        let mut a_joint = [[0.0; 3]; 4];
+        for k in 1..4 {
+            let r = [joint[k].x - joint[k - 1].x, joint[k].y - joint[k - 1].y];
+            a_joint[k] = accelerated(k - 1, a_joint[k - 1], r);
+        }
+        let (mut force_sum, mut moment_sum) = ([0.0; 3], [0.0; 3]);
+        let mut tau = [0.0; 4];
+        for (b, body) in self.bodies.iter().enumerate().rev() {
+            let f = FRAME_OF[b];
+            let [cx, cy] = [com[b].x, com[b].y];
+            let a = accelerated(f, a_joint[f], [cx - joint[f].x, cy - joint[f].y]);
+            let m = body.mass;
+            let force = [a[0] * m, (a[1] + GRAVITY) * m, a[2] * m];
+            // Euler's equation in the body's frame, turned back: ω and α in the body's frame are
+            // (s·q̇₀, c·q̇₀, Σq̇) and (c·αx, −s·αx, 0), its inertia has no products with z.
+            let (s, c) = turn[f];
+            let i = &body.inertia;
+            let (wx, wy, wz) = (s * swing, c * swing, rate[f]);
+            let spin = swing * rate[f];
+            let (ax, ay) = (c * spin, -(s * spin));
+            let (hx, hy, hz) = (i[(0, 0)] * wx + i[(0, 1)] * wy, i[(1, 0)] * wx + i[(1, 1)] * wy, i[(2, 2)] * wz);
+            let own = [
+                i[(0, 0)] * ax + i[(0, 1)] * ay + (wy * hz - wz * hy),
+                i[(1, 0)] * ax + i[(1, 1)] * ay + (wz * hx - wx * hz),
+                wx * hy - wy * hx,
+            ];
+            let moment = [c * own[0] - s * own[1], s * own[0] + c * own[1], own[2]];
+            let about_origin = [cy * force[2], -(cx * force[2]), cx * force[1] - cy * force[0]];
+            for d in 0..3 {
+                force_sum[d] += force[d];
+                moment_sum[d] += moment[d] + about_origin[d];
+            }
+            if b < 4 {
+                // Body b is the innermost one joint b moves: the swing's axis is y (through the
+                // bearing, the origin), the others' z.
+                tau[b] = if b == 0 {
+                    moment_sum[1]
+                } else {
+                    moment_sum[2] - (joint[b].x * force_sum[1] - joint[b].y * force_sum[0])
+                };
+            }
+        }
+        tau
+    }
+
+    /// Whether every body's centre of mass lies in the arm's plane (z = 0) with no product of
+    /// inertia with z, and the boom pivot too: as the data sheet's bodies do.
+    pub fn lies_in_its_plane(&self) -> bool {
+        self.boom_pivot.z == 0.0
+            && self.bodies.iter().all(|b| {
+                let i = &b.inertia;
+                b.com.z == 0.0 && [i[(0, 2)], i[(1, 2)], i[(2, 0)], i[(2, 1)]].iter().all(|&v| v == 0.0)
+            })
+    }
+
     /// The mass matrix M(q), column by column from inverse dynamics with unit accelerations.
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
         let plane = self.plane(q);

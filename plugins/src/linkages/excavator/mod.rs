@@ -226,8 +226,13 @@ impl LinkageModel for Excavator {
     /// Cylinder forces (N) and swing motor torque (N·m) that hold the current state with no
     /// joint acceleration: τ = V(q, q̇) + G(q), mapped through τ = f·∂C/∂θ.
     fn actuator_loads(&self, state: &MachineState, out: &mut [f64]) -> bool {
+        if [state.q.len(), state.qd.len(), out.len()].iter().any(|&n| n != 4) {
+            return false;
+        }
         let (_, dl) = self.actuators(&state.q);
-        self.actuator_loads_accelerating(state, &[0.0; 4], &dl, out)
+        let tau = self.arm.holding_at(&self.arm.plane(&state.q), &state.qd);
+        forces_from_torques(&tau, &dl, out);
+        true
     }
 
     /// The joints' sines and cosines taken once for the cylinder map and the inverse-dynamics
@@ -244,7 +249,7 @@ impl LinkageModel for Excavator {
         }
         let turns = Turns::at(&state.q);
         let (l, dl) = self.actuators_turned(state.q[0], turns.own);
-        let tau = self.arm.inverse_dynamics_at(&self.arm.plane_at(&turns.body), &state.qd, &[0.0; 4], 1.0);
+        let tau = self.arm.holding_at(&self.arm.plane_at(&turns.body), &state.qd);
         length.copy_from_slice(&l);
         dlength.copy_from_slice(&dl);
         forces_from_torques(&tau, &dl, loads);

@@ -188,6 +188,25 @@ proptest! {
     }
 
     #[test]
+    fn the_holding_pass_is_inverse_dynamics_at_rest_accelerations_to_the_last_bit(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.5f64..1.5), payload in 0.0f64..2000.0) {
+        // The pass written out for an arm in its plane leaves out only terms that are 0 there:
+        // the same numbers as the general pass, bit for bit (a signed zero aside, + 0.0).
+        let e = machine(payload);
+        prop_assert!(e.arm.lies_in_its_plane());
+        let plane = e.arm.plane(&at(&e, u));
+        let held = e.arm.holding_at(&plane, &qd);
+        let general = e.arm.inverse_dynamics_at(&plane, &qd, &[0.0; 4], 1.0);
+        prop_assert_eq!(held.map(|t| (t + 0.0).to_bits()), general.map(|t| (t + 0.0).to_bits()));
+        // An arm out of its plane takes the general pass.
+        let mut tilted = e.arm.clone();
+        tilted.bodies[2].com.z = 0.3;
+        prop_assert!(!tilted.lies_in_its_plane());
+        let plane = tilted.plane(&at(&e, u));
+        let general = tilted.inverse_dynamics_at(&plane, &qd, &[0.0; 4], 1.0);
+        prop_assert_eq!(tilted.holding_at(&plane, &qd).map(f64::to_bits), general.map(f64::to_bits));
+    }
+
+    #[test]
     fn the_map_and_the_loads_in_one_call_are_the_two_calls_results(u in proptest::array::uniform4(0.0f64..1.0), qd in proptest::array::uniform4(-1.0f64..1.0), payload in 0.0f64..2000.0) {
         // One call shares the joints' sines and cosines (the stick's and the bucket's own angles
         // from the bodies' by the angle-difference formulas): the same numbers to rounding.
