@@ -137,7 +137,10 @@ impl Grid {
             let last_cell = i32::try_from(axis.nodes - 2).unwrap_or(i32::MAX);
             *plan = AxisPlan { inverse_step: 1.0 / axis.step, last_node: f64::from(last_cell) + 1.0, last_cell };
         }
-        CornerPlan { slope_axis, order, stride, offsets, axes }
+        let axis = &self.axes[slope_axis];
+        let slope_span = [axis.node(0), axis.node(axis.nodes - 1)];
+        let slope_widths = (0..axis.nodes - 1).map(|i| axis.node(i + 1) - axis.node(i)).collect();
+        CornerPlan { slope_axis, order, stride, offsets, axes, slope_span, slope_widths }
     }
 
     /// [`Grid::interpolate`] along the plan's slope axis. The cell's 2^d corner values are
@@ -145,10 +148,9 @@ impl Grid {
     /// its two remaining values give the value and the slope.
     pub fn interpolate_with(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64) {
         let (v0, v1, fraction, cell) = self.reduce(plan, x);
-        let axis = &self.axes[plan.slope_axis];
-        let inside = x.get(plan.slope_axis).is_some_and(|&s| s >= axis.start && s <= axis.node(axis.nodes - 1));
-        let width = axis.node(cell + 1) - axis.node(cell);
-        (v0 + fraction * (v1 - v0), if inside { (v1 - v0) / width } else { 0.0 })
+        let [first, last] = plan.slope_span;
+        let inside = x.get(plan.slope_axis).is_some_and(|&s| s >= first && s <= last);
+        (v0 + fraction * (v1 - v0), if inside { (v1 - v0) / plan.slope_widths[cell] } else { 0.0 })
     }
 
     /// The interpolated value at `x` (clamped into the grid), without the slope.
@@ -205,6 +207,10 @@ pub struct CornerPlan {
     stride: [usize; MAX_AXES],
     offsets: [usize; 1 << MAX_AXES],
     axes: [AxisPlan; MAX_AXES],
+    /// The slope axis's first and last nodes, in its input's own terms (not its warp's).
+    slope_span: [f64; 2],
+    /// The width of each of the slope axis's cells, in its input's terms.
+    slope_widths: Vec<f64>,
 }
 
 /// One axis's terms of a [`CornerPlan`].
@@ -261,5 +267,11 @@ mod tests {
         assert!((grid.interpolate(&[5.0], 0).0 - 2.0).abs() < 1e-12);
         assert!(grid.interpolate(&[5.0], 0).1.abs() < 1e-12);
         assert!((grid.interpolate(&[-5.0], 0).0).abs() < 1e-12);
+        // Along a warped axis the grid's ends are its input's, not its warp's: ±0.25 here, where
+        // the warp's coordinate runs to ±0.5.
+        let warped = Grid::tabulate(vec![Axis::warped(-0.25, 0.25, 5, Warp::SquareRoot)], |p| p[0]);
+        assert!(warped.interpolate(&[-0.4], 0).1.abs() < 1e-12, "outside the grid: no slope");
+        assert!(warped.interpolate(&[0.4], 0).1.abs() < 1e-12, "outside the grid: no slope");
+        assert!((warped.interpolate(&[-0.1], 0).1 - 1.0).abs() < 1e-6, "inside: the function's slope");
     }
 }
