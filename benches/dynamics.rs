@@ -1,7 +1,8 @@
 //! Speed of the excavator linkage's dynamics: one inverse-dynamics evaluation (Newton–Euler),
 //! the mass matrix (from inverse dynamics and in closed form), everything `LinkageModel::dynamics`
-//! returns (M, V + G, G), and the cylinder map with the holding loads in one call (what the
-//! learned model asks for each step).
+//! returns (M, V + G, G), the holding loads V + G by the general pass at q̈ = 0 and by the pass
+//! written out for an arm in its plane (the same numbers; their ratio is printed), and the
+//! cylinder map with the holding loads in one call (what the learned model asks for each step).
 //!
 //! `cargo bench --bench dynamics`.
 
@@ -25,12 +26,49 @@ fn dynamics(c: &mut Criterion) {
         b.iter(|| excavator.arm.mass_matrix_closed_form(black_box(&q)));
     });
     group.bench_function("LinkageModel::dynamics (M, V + G, G)", |b| b.iter(|| excavator.dynamics(black_box(&q), &qd)));
+    let plane = excavator.arm.plane(&q);
+    group.bench_function("holding loads V + G, general pass at zero accelerations", |b| {
+        b.iter(|| excavator.arm.inverse_dynamics_at(black_box(&plane), &qd, &[0.0; 4], 1.0));
+    });
+    group.bench_function("holding loads V + G, written out for an arm in its plane", |b| {
+        b.iter(|| excavator.arm.holding_at(black_box(&plane), &qd));
+    });
     let state = hexopt::core::MachineState { t: 0.0, q: q.to_vec(), qd: qd.to_vec() };
     let (mut length, mut dlength, mut loads) = ([0.0; 4], [0.0; 4], [0.0; 4]);
     group.bench_function("cylinder map and holding loads, one call", |b| {
         b.iter(|| excavator.actuator_geometry_and_loads(black_box(&state), &mut length, &mut dlength, &mut loads));
     });
     group.finish();
+    holding_ratio(&excavator.arm, &plane, &qd);
+}
+
+/// The written-out holding pass's speed-up over the general one, timed in turns in this process
+/// (each one's least time over seven rounds of 200,000 passes).
+fn holding_ratio(
+    arm: &hexopt::plugins::linkages::excavator::Arm,
+    plane: &hexopt::plugins::linkages::excavator::Plane,
+    qd: &[f64; 4],
+) {
+    let mut least = [f64::INFINITY; 2];
+    for _ in 0..7 {
+        for (i, least) in least.iter_mut().enumerate() {
+            let clock = std::time::Instant::now();
+            for _ in 0..200_000 {
+                if i == 0 {
+                    black_box(arm.inverse_dynamics_at(black_box(plane), qd, &[0.0; 4], 1.0));
+                } else {
+                    black_box(arm.holding_at(black_box(plane), qd));
+                }
+            }
+            *least = least.min(clock.elapsed().as_secs_f64());
+        }
+    }
+    println!(
+        "holding loads: general pass {:.0} ns, written out {:.0} ns ({:.2}x faster)",
+        least[0] / 200_000.0 * 1e9,
+        least[1] / 200_000.0 * 1e9,
+        least[0] / least[1]
+    );
 }
 
 criterion_group!(benches, dynamics);

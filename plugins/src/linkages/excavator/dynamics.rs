@@ -4,6 +4,8 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 
+use super::sin_cos;
+
 /// Gravity, m/s², along −y.
 pub const GRAVITY: f64 = 9.81;
 
@@ -109,7 +111,7 @@ impl Turns {
         let mut angle = 0.0;
         for k in 1..4 {
             angle += q[k];
-            body[k] = angle.sin_cos();
+            body[k] = sin_cos(angle);
         }
         body
     }
@@ -164,7 +166,7 @@ impl Arm {
     /// frame turned about the swing bearing's vertical axis by the swing angle.
     pub fn pose(&self, q: &[f64]) -> Pose {
         let plane = self.plane(q);
-        let (s0, c0) = q[0].sin_cos();
+        let (s0, c0) = sin_cos(q[0]);
         let carriage = carriage(s0, c0);
         // Each arm body's R = Ry(q0)·Rz(a), written out.
         let rotation = plane.turn.map(|(sa, ca)| {
@@ -183,7 +185,7 @@ impl Arm {
     /// The tip at q in the world, m: [`Arm::pose`]'s, without the bodies.
     pub fn tip(&self, q: &[f64]) -> Vector3<f64> {
         let turn = Turns::bodies_at(q);
-        let (s0, c0) = q[0].sin_cos();
+        let (s0, c0) = sin_cos(q[0]);
         self.bearing + carriage(s0, c0) * self.tip_of(&turn, &self.chain(&turn))
     }
 

@@ -1,6 +1,8 @@
 //! The cylinder map x = C(θ) and ∂C/∂θ (proposal Eq. 5) of the boom, stick and bucket cylinders,
 //! from their pin positions, in the plane of the arm; the bucket through its four-bar linkage.
 
+use super::sin_cos;
+
 /// A 2-D vector in the arm's plane (forward, up).
 pub type V2 = [f64; 2];
 
@@ -44,7 +46,7 @@ pub struct JointCylinder {
 impl JointCylinder {
     /// Pin-to-pin length and its derivative with respect to θ.
     pub fn length(&self, theta: f64) -> (f64, f64) {
-        self.length_turned(theta.sin_cos())
+        self.length_turned(sin_cos(theta))
     }
 
     /// [`JointCylinder::length`] at the θ whose (sin, cos) is `turn`.
@@ -79,7 +81,7 @@ impl BucketLinkage {
     /// The middle pin P at bucket angle θ3 (the branch on the cylinder's side of the links),
     /// or `None` where the links cannot close.
     pub fn middle_pin(&self, theta: f64) -> Option<V2> {
-        self.middle_pin_at(add(self.pivot, rotate(self.bucket_pin, theta.sin_cos())))
+        self.middle_pin_at(add(self.pivot, rotate(self.bucket_pin, sin_cos(theta))))
     }
 
     /// The middle pin P with the bucket's link pin at `b` (stick coordinates).
@@ -103,7 +105,7 @@ impl BucketLinkage {
     /// Cylinder length and its derivative with respect to θ3, or `None` where the links
     /// cannot close or are at a dead point.
     pub fn length(&self, theta: f64) -> Option<(f64, f64)> {
-        self.length_turned(theta.sin_cos())
+        self.length_turned(sin_cos(theta))
     }
 
     /// [`BucketLinkage::length`] at the θ3 whose (sin, cos) is `turn`.

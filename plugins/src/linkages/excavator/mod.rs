@@ -14,7 +14,7 @@ use hexopt_core::{BuildError, Joint, MachineState};
 use nalgebra::{DMatrix, Point3};
 use serde::{Deserialize, Serialize};
 
-pub use dynamics::{Arm, Body, Turns};
+pub use dynamics::{Arm, Body, Plane, Turns};
 pub use geometry::{BucketLinkage, JointCylinder};
 pub use kinematics::TipOrientation;
 pub use parameters::{BOOM_STROKE, BUCKET_STROKE, STICK_STROKE};
@@ -151,7 +151,7 @@ impl Excavator {
     /// Cylinder lengths (m; the swing: motor angle, rad) and ∂C/∂θ at q. The bucket's is NaN
     /// where its four-bar cannot close (outside the joint range).
     pub fn actuators(&self, q: &[f64]) -> ([f64; 4], [f64; 4]) {
-        self.actuators_turned(q[0], [q[1].sin_cos(), q[2].sin_cos(), q[3].sin_cos()])
+        self.actuators_turned(q[0], [sin_cos(q[1]), sin_cos(q[2]), sin_cos(q[3])])
     }
 
     /// [`Excavator::actuators`] at swing angle `swing` with the planar joints turned by `own`
@@ -266,6 +266,13 @@ impl LinkageModel for Excavator {
         forces_from_torques(&tau, dlength, out);
         true
     }
+}
+
+/// The sine and the cosine of `angle`, by the `libm` crate's port of musl's `sincos`: within an
+/// ulp of the platform's, and a third faster than glibc's, which saves and restores the rounding
+/// mode on every call (the linkage takes seven a step of the learned model).
+fn sin_cos(angle: f64) -> (f64, f64) {
+    libm::sincos(angle)
 }
 
 /// Each actuator's force (the swing motor's torque) from its joint's torque, through
