@@ -12,6 +12,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use hexopt::core::traits::LinkageModel;
 use hexopt::plugins::linkages::excavator::ExcavatorConfig;
 
+mod support;
+
 fn dynamics(c: &mut Criterion) {
     hexopt::plugins::link();
     let excavator = ExcavatorConfig { payload_mass: 2000.0, ..Default::default() }.excavator().unwrap();
@@ -49,24 +51,20 @@ fn holding_ratio(
     plane: &hexopt::plugins::linkages::excavator::Plane,
     qd: &[f64; 4],
 ) {
-    let mut least = [f64::INFINITY; 2];
-    for _ in 0..7 {
-        for (i, least) in least.iter_mut().enumerate() {
-            let clock = std::time::Instant::now();
-            for _ in 0..200_000 {
-                if i == 0 {
-                    black_box(arm.inverse_dynamics_at(black_box(plane), qd, &[0.0; 4], 1.0));
-                } else {
-                    black_box(arm.holding_at(black_box(plane), qd));
-                }
+    let passes = 200_000;
+    let least = support::least_taking_turns(7, 2, |i| {
+        for _ in 0..passes {
+            if i == 0 {
+                black_box(arm.inverse_dynamics_at(black_box(plane), qd, &[0.0; 4], 1.0));
+            } else {
+                black_box(arm.holding_at(black_box(plane), qd));
             }
-            *least = least.min(clock.elapsed().as_secs_f64());
         }
-    }
+    });
     println!(
         "holding loads: general pass {:.0} ns, written out {:.0} ns ({:.2}x faster)",
-        least[0] / 200_000.0 * 1e9,
-        least[1] / 200_000.0 * 1e9,
+        least[0] / f64::from(passes) * 1e9,
+        least[1] / f64::from(passes) * 1e9,
         least[0] / least[1]
     );
 }

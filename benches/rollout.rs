@@ -5,12 +5,14 @@
 
 use std::hint::black_box;
 use std::path::Path;
-use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hexopt::core::optimize::History;
 use hexopt::core::run::{RunOptions, optimize};
 use hexopt::core::scenario::Override;
+use support::least_taking_turns;
+
+mod support;
 
 fn default_scenario() -> hexopt::core::Scenario {
     hexopt::load_scenario(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/two_joint_swing.toml")).unwrap()
@@ -65,21 +67,6 @@ fn obstacle_checks(c: &mut Criterion) {
 /// The least wall time of five runs of `work`, s: a shared machine only ever slows a timing down.
 fn least_of_five(mut work: impl FnMut()) -> f64 {
     least_taking_turns(5, 1, |_| work())[0]
-}
-
-/// The least wall time, s, of each of `items` pieces of work over `rounds` rounds in which they
-/// take turns (`work(i)` runs piece `i`): a load that comes and goes on a shared machine then
-/// slows all of them alike instead of one.
-fn least_taking_turns(rounds: usize, items: usize, mut work: impl FnMut(usize)) -> Vec<f64> {
-    let mut least = vec![f64::INFINITY; items];
-    for _ in 0..rounds {
-        for (i, least) in least.iter_mut().enumerate() {
-            let clock = Instant::now();
-            work(i);
-            *least = least.min(clock.elapsed().as_secs_f64());
-        }
-    }
-    least
 }
 
 /// The three actuator models of the complete machine on one task: the swing–stick coupling test's
