@@ -157,16 +157,19 @@ enum Command {
         #[arg(long, value_enum, default_value = "steady_state")]
         teacher: Teacher,
     },
-    /// Replay a recorded spool sequence through a model and through a reference model of the same
+    /// Replay recorded spool sequences through a model and through a reference model of the same
     /// machine, and write how far the model's tip strays (comparison.csv, joint_responses.svg,
-    /// joint_tip_errors.svg, tip_error.svg, and report.html: both replays side by side in 3-D).
+    /// joint_tip_errors.svg, tip_error.svg, and report.html: both replays side by side in 3-D; and
+    /// summary.csv, a row a sequence and model).
     Compare {
         /// The scenario (its machine).
         scenario: PathBuf,
         /// The spool sequence: a CSV with `t` (s) and `<joint>_spool` (mm) columns, and optionally
-        /// `loaded` (1 or 0: whether the bucket holds its payload).
-        #[arg(long, value_name = "FILE.csv")]
-        commands: PathBuf,
+        /// `loaded` (1 or 0: whether the bucket holds its payload). Give it again for more
+        /// sequences, or give a folder for every .csv in it: each sequence is written into its own
+        /// folder under --out, named for its file, and the figures over all of them are printed.
+        #[arg(long, value_name = "FILE.csv", required = true)]
+        commands: Vec<PathBuf>,
         /// The model's [machine.actuator] table as inline TOML [default: the scenario's]. Give it
         /// again for more models, each measured against one replay of the reference and written
         /// into its own folder under --out (model_1, model_2, ...).
@@ -178,8 +181,8 @@ enum Command {
         /// Output directory [default: results/<scenario name>/compare].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Threads: with two or more, the models' and the reference's replays run side by side
-        /// (the same result with any number).
+        /// Threads: with two or more, the replays (every sequence's reference and models) run side
+        /// by side (the same result with any number).
         #[arg(long, default_value_t = 1)]
         threads: usize,
     },
@@ -404,10 +407,14 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 threads,
             };
             let comparisons = commands::compare(&command).map_err(text)?;
-            // With several models, each line names its model (one comparison a model, in order).
-            let several = comparisons.len() > 1;
-            for (k, c) in comparisons.iter().enumerate() {
-                let label = if several { format!("{}: ", command.models[k]) } else { String::new() };
+            // Each line names its sequence where there are several, and its model where there are
+            // several (one comparison a sequence and model, the sequences' models in order).
+            let several_sequences = comparisons.iter().any(|c| c.summary.commands != comparisons[0].summary.commands);
+            let several_models = command.models.len() > 1;
+            for c in &comparisons {
+                let sequence = if several_sequences { format!("{}: ", c.summary.commands) } else { String::new() };
+                let model = if several_models { format!("{}: ", c.summary.model) } else { String::new() };
+                let label = sequence + &model;
                 say!(
                     "{label}tip error: mean {:.3} m ({:.1}% of the mean distance from the boom foot), worst {:.3} m (at worst {:.1}% of that sample's distance); in {}",
                     c.summary.mean_error,
@@ -419,6 +426,22 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 let shares: Vec<String> =
                     c.summary.joints.iter().map(|s| format!("{} {:.3} m", s.joint, s.mean)).collect();
                 say!("{label}each joint's mean share of it: {}", shares.join(", "));
+            }
+            if several_sequences {
+                for over in commands::over_sequences(&comparisons) {
+                    let label = if several_models { format!("{}: ", over.model) } else { String::new() };
+                    say!(
+                        "{label}over the {} sequences: the mean tip error {:.2}% of the mean distance from the boom foot on average, from {:.1}% ({}) to {:.1}% ({}); at worst {:.1}% of a sample's distance ({})",
+                        over.sequences,
+                        100.0 * over.mean_relative,
+                        100.0 * over.least.1,
+                        over.least.0,
+                        100.0 * over.greatest.1,
+                        over.greatest.0,
+                        100.0 * over.worst.1,
+                        over.worst.0
+                    );
+                }
             }
         }
         Command::Bound { scenario, resolution } => {

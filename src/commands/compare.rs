@@ -1,7 +1,7 @@
-//! `hexopt compare`: one recorded spool sequence replayed open loop through a model and through a
+//! `hexopt compare`: recorded spool sequences replayed open loop through a model and through a
 //! reference model of the same machine (by default the dynamic hydraulics, the stand-in for a
 //! testbed), and how far the model's tip strays from the reference's (the proposal's Test #3,
-//! Fig. 14–19).
+//! Fig. 14–19), sequence by sequence and over all of them.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -19,15 +19,18 @@ use crate::report::{ComparisonSummary, JointShare, write_comparison_report};
 pub struct CompareCommand {
     /// The scenario (its machine; the actuator is replaced by each model and the reference).
     pub scenario: PathBuf,
-    /// The spool sequence, as `hexopt simulate --commands` reads it.
-    pub commands: PathBuf,
+    /// The spool sequences, each as `hexopt simulate --commands` reads it: files, or folders whose
+    /// `.csv` files are taken in their names' order ([`sequences`]).
+    pub commands: Vec<PathBuf>,
     /// The models' `[machine.actuator]` tables, inline TOML; none: the scenario's own. Each is
     /// measured against one replay of the reference.
     pub models: Vec<String>,
     /// The reference's `[machine.actuator]` table, inline TOML.
     pub reference: String,
-    /// Output directory (default `results/<scenario name>/compare`); with several models, each
-    /// model's files go into its own folder in it, `model_1`, `model_2`, … in the models' order.
+    /// Output directory (default `results/<scenario name>/compare`); with several sequences, each
+    /// sequence's files go into a folder of its own in it, named for its file (`loading_cycles`
+    /// for `loading_cycles.csv`); with several models, each model's into its own folder in that,
+    /// `model_1`, `model_2`, … in the models' order.
     pub out: Option<PathBuf>,
     /// `--set` overrides of the scenario.
     pub overrides: Vec<Override>,
@@ -36,7 +39,7 @@ pub struct CompareCommand {
     pub threads: usize,
 }
 
-/// What `hexopt compare` measured for one model, and where it wrote it.
+/// What `hexopt compare` measured for one model over one sequence, and where it wrote it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
     /// The tip error against the tip's distance from the boom foot, and each joint's share, as
@@ -46,13 +49,91 @@ pub struct Comparison {
     pub dir: PathBuf,
 }
 
-/// Replays `command.commands` through the reference once and through each model, and writes for
-/// each model `comparison.csv`, `joint_responses.svg`, `joint_tip_errors.svg`, `tip_error.svg`
-/// and `report.html` (the two replays side by side in 3-D, the figures and the plots). Returns one
-/// comparison a model, in their order.
+/// The command files `paths` name: each file as given, each folder's `.csv` files in their names'
+/// order. Fails on a folder without one, and on two files of one name (their comparisons would
+/// share a folder).
+pub fn sequences(paths: &[PathBuf]) -> Result<Vec<PathBuf>, HexoptError> {
+    let mut files = Vec::new();
+    for path in paths {
+        if path.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(path)
+                .map_err(|e| HexoptError::io(path, e))?
+                .filter_map(|entry| entry.ok().map(|e| e.path()))
+                .filter(|p| p.is_file() && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")))
+                .collect();
+            if found.is_empty() {
+                return Err(HexoptError::Input(format!(
+                    "--commands {}: the folder holds no .csv command file",
+                    path.display()
+                )));
+            }
+            found.sort();
+            files.extend(found);
+        } else {
+            files.push(path.clone());
+        }
+    }
+    if files.is_empty() {
+        return Err(HexoptError::Input("--commands: no command file given".into()));
+    }
+    for (k, file) in files.iter().enumerate() {
+        if let Some(other) = files[..k].iter().find(|f| f.file_stem() == file.file_stem()) {
+            return Err(HexoptError::Input(format!(
+                "--commands: {} and {} have the same name, and each sequence's comparison is written into a \
+                 folder named for its file: rename one",
+                other.display(),
+                file.display()
+            )));
+        }
+    }
+    Ok(files)
+}
+
+/// Replays each of `command.commands`' sequences through the reference once and through each
+/// model, and writes for each model and sequence `comparison.csv`, `joint_responses.svg`,
+/// `joint_tip_errors.svg`, `tip_error.svg` and `report.html` (the two replays side by side in
+/// 3-D, the figures and the plots), and `summary.csv` in the output directory (a row a sequence
+/// and model). Returns one comparison a sequence and model, the sequences in their order and each
+/// sequence's models in theirs.
 pub fn compare(command: &CompareCommand) -> Result<Vec<Comparison>, HexoptError> {
+    let files = sequences(&command.commands)?;
+    // One sequence: its replays side by side. Several: the sequences side by side, each written
+    // as soon as its replays are done (so that only a few are held at once, and an interrupted
+    // comparison keeps the sequences it finished). Each replay is its own, so running them side
+    // by side changes nothing.
+    let several = files.len() > 1;
+    let per_sequence: Vec<Result<(PathBuf, Vec<Comparison>), HexoptError>> = if command.threads > 1 && several {
+        use rayon::prelude::*;
+        thread_pool(command.threads.min(files.len()))?
+            .install(|| files.par_iter().map(|f| compare_sequence(command, f, several, 1)).collect())
+    } else {
+        files.iter().map(|f| compare_sequence(command, f, several, command.threads)).collect()
+    };
+    let mut comparisons = Vec::new();
+    let mut root = None;
+    for sequence in per_sequence {
+        let (dir, of_sequence) = sequence?;
+        root.get_or_insert(dir);
+        comparisons.extend(of_sequence);
+    }
+    if let Some(root) = &root {
+        write_text(&root.join("summary.csv"), &summary_csv(&comparisons))?;
+    }
+    Ok(comparisons)
+}
+
+/// Replays the sequence `file` through the reference and each model of `command` (side by side on
+/// `threads`) and writes each model's comparison: into the output directory, or with `several`
+/// sequences into a folder in it named for the file. Returns the output directory and the
+/// comparisons, in the models' order.
+fn compare_sequence(
+    command: &CompareCommand,
+    file: &Path,
+    several: bool,
+    threads: usize,
+) -> Result<(PathBuf, Vec<Comparison>), HexoptError> {
     let replay = |actuator: Option<&str>| -> Result<(Scenario, Rollout), HexoptError> {
-        let mut overrides = super::replay_overrides(&command.commands, &command.overrides, 0.0)?;
+        let mut overrides = super::replay_overrides(file, &command.overrides, 0.0)?;
         let parse = |s: &str| Override::parse(s).map_err(|e| HexoptError::Input(e.to_string()));
         if let Some(table) = actuator {
             overrides.push(parse(&format!("machine.actuator={table}"))?);
@@ -61,22 +142,26 @@ pub fn compare(command: &CompareCommand) -> Result<Vec<Comparison>, HexoptError>
         let mut evaluator = scenario.evaluator()?;
         let rollout = evaluator
             .rollout(None)
-            .map_err(|e| HexoptError::Input(format!("{}: the replay failed: {e}", command.scenario.display())))?
+            .map_err(|e| {
+                HexoptError::Input(format!(
+                    "{}: the replay of {} failed: {e}",
+                    command.scenario.display(),
+                    file.display()
+                ))
+            })?
             .clone();
         Ok((scenario, rollout))
     };
-    // The reference first, then the models (the scenario's own when none is given): each replay
-    // is its own, so running them side by side changes nothing.
+    // The reference first, then the models (the scenario's own when none is given).
     let mut actuators: Vec<Option<&str>> = vec![Some(&command.reference)];
     if command.models.is_empty() {
         actuators.push(None);
     } else {
         actuators.extend(command.models.iter().map(|m| Some(m.as_str())));
     }
-    let replays: Vec<Result<(Scenario, Rollout), HexoptError>> = if command.threads > 1 {
+    let replays: Vec<Result<(Scenario, Rollout), HexoptError>> = if threads > 1 {
         use rayon::prelude::*;
-        thread_pool(command.threads.min(actuators.len()))?
-            .install(|| actuators.par_iter().map(|a| replay(*a)).collect())
+        thread_pool(threads.min(actuators.len()))?.install(|| actuators.par_iter().map(|a| replay(*a)).collect())
     } else {
         actuators.iter().map(|a| replay(*a)).collect()
     };
@@ -84,24 +169,103 @@ pub fn compare(command: &CompareCommand) -> Result<Vec<Comparison>, HexoptError>
     let (_, reference) = replays.next().expect("the reference's replay")?;
     let models: Vec<(Scenario, Rollout)> = replays.collect::<Result<_, _>>()?;
     // Every model's scenario is the same file, so they share its name and the default folder.
-    let base = command.out.clone().unwrap_or_else(|| Path::new("results").join(models[0].0.name()).join("compare"));
-    let several = models.len() > 1;
-    let commands = command
-        .commands
-        .file_name()
-        .map_or_else(|| command.commands.display().to_string(), |name| name.to_string_lossy().into_owned());
+    let root = command.out.clone().unwrap_or_else(|| Path::new("results").join(models[0].0.name()).join("compare"));
+    let sequence_dir = if several { root.join(file.file_stem().unwrap_or_default()) } else { root.clone() };
+    let name = file.file_name().map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned());
     let mut comparisons = Vec::with_capacity(models.len());
     for (k, (scenario, model)) in models.iter().enumerate() {
-        let dir = if several { base.join(format!("model_{}", k + 1)) } else { base.clone() };
+        let dir = if models.len() > 1 { sequence_dir.join(format!("model_{}", k + 1)) } else { sequence_dir.clone() };
         let dir = super::output_dir(Some(&dir), scenario)?;
         let labels = Labels {
-            commands: &commands,
+            commands: &name,
             reference: &command.reference,
             model: command.models.get(k).map_or("the scenario's own actuator", String::as_str),
         };
         comparisons.push(write_comparison(&dir, scenario, model, &reference, &labels)?);
     }
-    Ok(comparisons)
+    Ok((root, comparisons))
+}
+
+/// One model's figures over every sequence it replayed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverSequences {
+    /// The model, as its comparisons name it.
+    pub model: String,
+    /// The sequences replayed.
+    pub sequences: usize,
+    /// The mean over the sequences of each one's mean tip error over its mean distance from the
+    /// boom foot.
+    pub mean_relative: f64,
+    /// The sequence with the least of those, and that figure.
+    pub least: (String, f64),
+    /// The sequence with the greatest of those, and that figure.
+    pub greatest: (String, f64),
+    /// The sequence with the worst sample (tip error over that sample's distance), and that figure.
+    pub worst: (String, f64),
+}
+
+/// Each model's figures over the sequences of `comparisons` (as [`compare`] returns them), in the
+/// models' order.
+pub fn over_sequences(comparisons: &[Comparison]) -> Vec<OverSequences> {
+    let mut models: Vec<&str> = Vec::new();
+    for c in comparisons {
+        if !models.contains(&c.summary.model.as_str()) {
+            models.push(&c.summary.model);
+        }
+    }
+    models
+        .into_iter()
+        .map(|model| {
+            let of: Vec<&ComparisonSummary> =
+                comparisons.iter().map(|c| &c.summary).filter(|s| s.model == model).collect();
+            // The first sequence with the least (or the greatest) figure.
+            let pick = |figure: fn(&ComparisonSummary) -> f64, greatest: bool| {
+                let order = |a: &&ComparisonSummary, b: &&ComparisonSummary| figure(a).total_cmp(&figure(b));
+                let best =
+                    if greatest { of.iter().copied().rev().max_by(order) } else { of.iter().copied().min_by(order) };
+                let best = best.expect("a model has a comparison");
+                (best.commands.clone(), figure(best))
+            };
+            OverSequences {
+                model: model.to_string(),
+                sequences: of.len(),
+                mean_relative: of.iter().map(|s| s.mean_relative).sum::<f64>() / of.len() as f64,
+                least: pick(|s| s.mean_relative, false),
+                greatest: pick(|s| s.mean_relative, true),
+                worst: pick(|s| s.worst_relative, true),
+            }
+        })
+        .collect()
+}
+
+/// `summary.csv`: a row a sequence and model, with its figures and each joint's mean share.
+fn summary_csv(comparisons: &[Comparison]) -> String {
+    let mut csv = String::from("commands,model,mean_error_m,mean_relative,worst_error_m,worst_relative");
+    if let Some(first) = comparisons.first() {
+        for share in &first.summary.joints {
+            let _ = write!(csv, ",{}_mean_m", share.joint);
+        }
+    }
+    csv.push('\n');
+    let quoted = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
+    for c in comparisons {
+        let s = &c.summary;
+        let _ = write!(
+            csv,
+            "{},{},{:.6},{:.6},{:.6},{:.6}",
+            quoted(&s.commands),
+            quoted(&s.model),
+            s.mean_error,
+            s.mean_relative,
+            s.worst_error,
+            s.worst_relative
+        );
+        for share in &s.joints {
+            let _ = write!(csv, ",{:.6}", share.mean);
+        }
+        csv.push('\n');
+    }
+    csv
 }
 
 /// What a comparison's report names: the command file and the two actuators.

@@ -17,7 +17,7 @@ mod train;
 mod validate;
 
 pub use bound::bound;
-pub use compare::{CompareCommand, Comparison, compare};
+pub use compare::{CompareCommand, Comparison, OverSequences, compare, over_sequences, sequences};
 pub use cycles::{varied_loading_cycles, varied_loading_cycles_dumping};
 pub use design_share::share_motions;
 pub use design_study::{

@@ -9,6 +9,13 @@ fn hexopt() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hexopt"))
 }
 
+/// What `command` printed, having checked that it succeeded.
+fn stdout_of(command: &mut Command) -> String {
+    let out = command.output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 fn default_scenario() -> std::path::PathBuf {
     scenarios_dir().join("two_joint_swing.toml")
 }
@@ -700,18 +707,16 @@ fn compare_prints_each_models_tip_error_and_joint_shares_as_its_files_hold_them(
     // means of the joint's column in that model's comparison.csv.
     let dir = temp_dir("cli-compare");
     let models = [r#"{ type = "lwr", tables = "tables/excavator_25t" }"#, r#"{ type = "hydraulic" }"#];
-    let out = hexopt()
-        .arg("compare")
-        .arg(scenarios_dir().join("excavator_swing_dump.toml"))
-        .arg("--commands")
-        .arg(scenarios_dir().join("commands/loading_cycles.csv"))
-        .args(models.iter().flat_map(|m| ["--model", m]))
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stdout = stdout_of(
+        hexopt()
+            .arg("compare")
+            .arg(scenarios_dir().join("excavator_swing_dump.toml"))
+            .arg("--commands")
+            .arg(scenarios_dir().join("commands/loading_cycles.csv"))
+            .args(models.iter().flat_map(|m| ["--model", m]))
+            .arg("--out")
+            .arg(&dir),
+    );
     for (k, model) in models.iter().enumerate() {
         let csv = std::fs::read_to_string(dir.join(format!("model_{}", k + 1)).join("comparison.csv")).unwrap();
         let mean = |column: &str| {
@@ -727,6 +732,49 @@ fn compare_prints_each_models_tip_error_and_joint_shares_as_its_files_hold_them(
             assert!(shares.contains(&printed), "{shares} does not say {printed}");
         }
     }
+}
+
+#[test]
+fn compare_over_several_sequences_names_each_and_prints_the_figures_over_them() {
+    // Two sequences, `--commands` given twice: each line names its sequence, each sequence's
+    // files are in a folder named for it, and a last line gives the mean over the sequences and
+    // the least and the most of them, as the sequences' comparison.csv files hold them.
+    let dir = temp_dir("cli-compare-sequences");
+    let names = ["loading_cycles", "swing_stick"];
+    let stdout = stdout_of(
+        hexopt()
+            .arg("compare")
+            .arg(scenarios_dir().join("excavator_swing_dump.toml"))
+            .args(names.iter().flat_map(|n| ["--commands".into(), scenarios_dir().join(format!("commands/{n}.csv"))]))
+            .args(["--model", r#"{ type = "lwr", tables = "tables/excavator_25t" }"#])
+            .args(["--reference", r#"{ type = "hydraulic" }"#])
+            .arg("--out")
+            .arg(&dir),
+    );
+    let relative: Vec<f64> = names
+        .iter()
+        .map(|name| {
+            let csv = std::fs::read_to_string(dir.join(name).join("comparison.csv")).unwrap();
+            let sum = |column: &str| csv_column(&csv, column).iter().sum::<f64>();
+            sum("tip_error") / sum("reach")
+        })
+        .collect();
+    assert!(dir.join("summary.csv").is_file());
+    for (name, figure) in names.iter().zip(&relative) {
+        let tip = stdout.lines().find(|l| l.starts_with(&format!("{name}.csv: tip error: mean "))).expect("a tip line");
+        assert!(tip.contains(&format!("({:.1}% of the mean distance", 100.0 * figure)), "{tip}");
+        assert!(tip.ends_with(&dir.join(name).display().to_string()), "{tip}");
+        assert!(stdout.lines().any(|l| l.starts_with(&format!("{name}.csv: each joint's mean share"))));
+    }
+    let over = stdout.lines().find(|l| l.starts_with("over the 2 sequences: ")).expect("the line over the sequences");
+    let mean = 0.5 * (relative[0] + relative[1]);
+    assert!(
+        over.contains(&format!("{:.2}% of the mean distance from the boom foot on average", 100.0 * mean)),
+        "{over}"
+    );
+    let (least, most) = if relative[0] < relative[1] { (0, 1) } else { (1, 0) };
+    assert!(over.contains(&format!("from {:.1}% ({}.csv)", 100.0 * relative[least], names[least])), "{over}");
+    assert!(over.contains(&format!("to {:.1}% ({}.csv)", 100.0 * relative[most], names[most])), "{over}");
 }
 
 #[test]

@@ -242,7 +242,7 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
     let models = [r#"{ type = "hydraulic" }"#, r#"{ type = "hydraulic", take_up = "stalled_pressure" }"#];
     let replays = compare(&CompareCommand {
         scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-        commands: scenarios_dir().join("commands/loading_cycles.csv"),
+        commands: vec![scenarios_dir().join("commands/loading_cycles.csv")],
         models: models.map(String::from).to_vec(),
         reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
         out: Some(temp_dir("take-up")),
@@ -264,7 +264,7 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
     // `loaded` column): the lighter return swings keep the rising pressure nearer still.
     let dumping = compare(&CompareCommand {
         scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-        commands: scenarios_dir().join("commands/loading_cycles_dumping.csv"),
+        commands: vec![scenarios_dir().join("commands/loading_cycles_dumping.csv")],
         models: models.map(String::from).to_vec(),
         reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
         out: Some(temp_dir("take-up-dumping")),

@@ -206,7 +206,7 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
     let out = temp_dir("compare");
     let command = |model: &str| CompareCommand {
         scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-        commands: scenarios_dir().join("commands/loading_cycles.csv"),
+        commands: vec![scenarios_dir().join("commands/loading_cycles.csv")],
         models: vec![model.to_string()],
         reference: r#"{ type = "hydraulic" }"#.to_string(),
         out: Some(out.clone()),
@@ -293,6 +293,73 @@ fn compare_replays_the_loading_cycles_through_two_models_and_measures_the_tip_er
 }
 
 #[test]
+fn compare_measures_each_sequence_in_a_folder_of_its_own_and_gives_the_figures_over_all_of_them() {
+    // Several sequences, given one by one or as a folder: each is compared as it would be alone,
+    // into a folder named for its file, `summary.csv` lists them all, and the figures over the
+    // sequences are those of their comparisons; the same on any number of threads.
+    use hexopt::commands::{CompareCommand, compare, over_sequences};
+    let out = temp_dir("compare-sequences");
+    let files = ["loading_cycles", "swing_stick"].map(|name| scenarios_dir().join(format!("commands/{name}.csv")));
+    let command = |commands: Vec<std::path::PathBuf>, out: std::path::PathBuf, threads: usize| CompareCommand {
+        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+        commands,
+        models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
+        reference: r#"{ type = "hydraulic" }"#.to_string(),
+        out: Some(out),
+        overrides: Vec::new(),
+        threads,
+    };
+    let alone: Vec<_> =
+        files.iter().map(|f| compare(&command(vec![f.clone()], out.join("alone"), 1)).unwrap().remove(0)).collect();
+    let together = compare(&command(files.to_vec(), out.join("together"), 1)).unwrap();
+    assert_eq!(together.len(), 2);
+    for ((one, with_others), name) in alone.iter().zip(&together).zip(["loading_cycles", "swing_stick"]) {
+        assert_eq!(with_others.summary, one.summary, "{name}");
+        assert_eq!(with_others.dir, out.join("together").join(name));
+        assert!(with_others.dir.join("comparison.csv").is_file() && with_others.dir.join("report.html").is_file());
+    }
+    assert!(alone[0].summary.mean_relative != alone[1].summary.mean_relative, "two sequences alike");
+    // A folder: its .csv files in their names' order, anything else left alone.
+    let folder = out.join("sequences");
+    std::fs::create_dir_all(&folder).unwrap();
+    for f in &files {
+        std::fs::copy(f, folder.join(f.file_name().unwrap())).unwrap();
+    }
+    std::fs::write(folder.join("notes.txt"), "not a sequence").unwrap();
+    let from_folder = compare(&command(vec![folder.clone()], out.join("folder"), 3)).unwrap();
+    let summaries = |c: &[hexopt::commands::Comparison]| c.iter().map(|c| c.summary.clone()).collect::<Vec<_>>();
+    assert_eq!(summaries(&from_folder), summaries(&together));
+    // summary.csv: a row a sequence with its figures.
+    let summary = std::fs::read_to_string(out.join("together").join("summary.csv")).unwrap();
+    let rows: Vec<&str> = summary.lines().collect();
+    assert!(rows[0].starts_with("commands,model,mean_error_m,mean_relative,worst_error_m,worst_relative,swing_mean_m"));
+    assert_eq!(rows.len(), 3);
+    for (row, c) in rows[1..].iter().zip(&together) {
+        assert!(row.starts_with(&format!("\"{}\",", c.summary.commands)), "{row}");
+        assert!(row.contains(&format!(",{:.6},{:.6},", c.summary.mean_error, c.summary.mean_relative)), "{row}");
+    }
+    assert_eq!(std::fs::read_to_string(out.join("folder").join("summary.csv")).unwrap(), summary);
+    // Over the sequences: the mean of their figures, and which sequence gave the least and most.
+    let over = over_sequences(&together);
+    assert_eq!(over.len(), 1);
+    let (a, b) = (alone[0].summary.mean_relative, alone[1].summary.mean_relative);
+    assert_eq!(over[0].sequences, 2);
+    assert!((over[0].mean_relative - 0.5 * (a + b)).abs() < 1e-15);
+    let (least, most) = if a < b { (0, 1) } else { (1, 0) };
+    assert_eq!(over[0].least, (together[least].summary.commands.clone(), a.min(b)));
+    assert_eq!(over[0].greatest, (together[most].summary.commands.clone(), a.max(b)));
+    // Two files of one name would share a folder, and an empty folder holds no sequence: refused,
+    // naming them.
+    let twice = compare(&command(vec![files[0].clone(), folder.join("loading_cycles.csv")], out.join("twice"), 1));
+    let message = twice.unwrap_err().to_string();
+    assert!(message.contains("loading_cycles.csv") && message.contains("same name"), "{message}");
+    let empty = out.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let message = compare(&command(vec![empty.clone()], out.join("none"), 1)).unwrap_err().to_string();
+    assert!(message.contains(&empty.display().to_string()) && message.contains("no .csv"), "{message}");
+}
+
+#[test]
 fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nearer_the_dynamic_mode() {
     // The cylinders' oil columns carry what the lag cannot: a full bucket curled in from the dump
     // pulls on the stick's oil, whose give holds the bucket back as the dynamic mode's does. With
@@ -304,7 +371,7 @@ fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nea
             .map(|take_up| format!(r#"{{ type = "lwr", tables = "tables/excavator_25t", take_up = "{take_up}" }}"#));
         let replays = compare(&CompareCommand {
             scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: scenarios_dir().join(format!("commands/{cycles}.csv")),
+            commands: vec![scenarios_dir().join(format!("commands/{cycles}.csv"))],
             models: models.to_vec(),
             reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
             out: Some(temp_dir(&format!("replay-oil-column-{cycles}"))),
@@ -379,7 +446,7 @@ fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
     for cycles in ["loading_cycles", "loading_cycles_dumping"] {
         let replay = compare(&CompareCommand {
             scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: scenarios_dir().join(format!("commands/{cycles}.csv")),
+            commands: vec![scenarios_dir().join(format!("commands/{cycles}.csv"))],
             models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
             reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
             out: Some(temp_dir(&format!("replay-dynamic-{cycles}"))),
@@ -711,31 +778,37 @@ fn over_other_loading_cycles_the_learned_machine_strays_little_more_than_its_tea
     // their pumps' pressure rising is nearer the dynamic mode than the default on every one.
     use hexopt::commands::{CompareCommand, compare, varied_loading_cycles};
     let dir = temp_dir("varied-cycles");
-    let (mut learned, mut teacher) = (Vec::new(), Vec::new());
+    let cycles = dir.join("cycles");
+    std::fs::create_dir_all(&cycles).unwrap();
     for seed in 101..121 {
-        let commands = dir.join(format!("cycles_{seed}.csv"));
-        std::fs::write(&commands, varied_loading_cycles(seed)).unwrap();
-        let both = compare(&CompareCommand {
-            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands,
-            models: vec![
-                r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string(),
-                r#"{ type = "hydraulic" }"#.to_string(),
-                r#"{ type = "hydraulic", take_up = "stalled_pressure" }"#.to_string(),
-            ],
-            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-            out: Some(dir.join("compare")),
-            overrides: Vec::new(),
-            threads: 2,
-        })
-        .unwrap();
-        learned.push(both[0].summary.mean_relative);
-        teacher.push(both[1].summary.mean_relative);
+        std::fs::write(cycles.join(format!("cycles_{seed}.csv")), varied_loading_cycles(seed)).unwrap();
+    }
+    // The folder's twenty sequences in one comparison: each sequence's three models in order.
+    let all = compare(&CompareCommand {
+        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+        commands: vec![cycles],
+        models: vec![
+            r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string(),
+            r#"{ type = "hydraulic" }"#.to_string(),
+            r#"{ type = "hydraulic", take_up = "stalled_pressure" }"#.to_string(),
+        ],
+        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+        out: Some(dir.join("compare")),
+        overrides: Vec::new(),
+        threads: 2,
+    })
+    .unwrap();
+    assert_eq!(all.len(), 60);
+    let (mut learned, mut teacher) = (Vec::new(), Vec::new());
+    for (seed, models) in (101..121).zip(all.chunks(3)) {
+        assert_eq!(models[0].summary.commands, format!("cycles_{seed}.csv"));
+        learned.push(models[0].summary.mean_relative);
+        teacher.push(models[1].summary.mean_relative);
         assert!(
-            both[2].summary.mean_relative < both[1].summary.mean_relative,
+            models[2].summary.mean_relative < models[1].summary.mean_relative,
             "cycles {seed}: rising pressure {:.2} %, steady pressure {:.2} % of the reach",
-            100.0 * both[2].summary.mean_relative,
-            100.0 * both[1].summary.mean_relative
+            100.0 * models[2].summary.mean_relative,
+            100.0 * models[1].summary.mean_relative
         );
     }
     let median = |v: &mut Vec<f64>| {
@@ -772,7 +845,7 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
         let out = temp_dir(&format!("elementary-{name}"));
         compare(&CompareCommand {
             scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: scenarios_dir().join(format!("commands/elementary/{name}.csv")),
+            commands: vec![scenarios_dir().join(format!("commands/elementary/{name}.csv"))],
             models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
             reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
             out: Some(out.clone()),
