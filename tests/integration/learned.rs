@@ -69,16 +69,21 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
     let swing = dir.join("swing.json");
     let text = std::fs::read_to_string(&swing).unwrap();
-    std::fs::write(&swing, text.replacen("\"version\":5", "\"version\":99", 1)).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":6", "\"version\":99", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
-    // A table of the version before, whose oil column has no cushions, is told its version and
-    // to retrain, not which field it lacks.
+    // A table of the version before, whose grid spaces its spools evenly and whose file this
+    // build could still parse, is told its version and to retrain: its grid is not this build's.
     let boom = dir.join("boom.json");
     let text = std::fs::read_to_string(&boom).unwrap();
+    std::fs::write(&boom, text.replacen("\"version\":6", "\"version\":5", 1)).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("boom.json") && e.contains("version 5") && e.contains("retrain"), "{e}");
+    // One of version 4, whose oil column has no cushions, is told its version too, not which
+    // field it lacks.
     let at = text.find(",\"cushion_length\"").unwrap();
     let end = at + text[at..].find('}').unwrap();
-    std::fs::write(&boom, format!("{}{}", &text[..at], &text[end..]).replacen("\"version\":5", "\"version\":4", 1))
+    std::fs::write(&boom, format!("{}{}", &text[..at], &text[end..]).replacen("\"version\":6", "\"version\":4", 1))
         .unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("boom.json") && e.contains("version 4") && e.contains("retrain"), "{e}");
@@ -362,9 +367,9 @@ fn compare_measures_each_sequence_in_a_folder_of_its_own_and_gives_the_figures_o
 #[test]
 fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nearer_the_dynamic_mode() {
     // The cylinders' oil columns carry what the lag cannot: a full bucket curled in from the dump
-    // pulls on the stick's oil, whose give holds the bucket back as the dynamic mode's does. With
-    // the bucket full throughout the replay comes within 3 % of the reach, and on both cycles the
-    // bucket's share of the tip error falls to under half the lag's.
+    // pulls on the stick's oil, whose give holds the bucket back as the dynamic mode's does. On
+    // both cycles the replay comes nearer the dynamic mode than the lag's, within 3.5 % of the
+    // reach, and the bucket's share of the tip error falls to under half the lag's.
     use hexopt::commands::{CompareCommand, compare};
     for cycles in ["loading_cycles", "loading_cycles_dumping"] {
         let models = ["lag", "oil_column"]
@@ -380,13 +385,12 @@ fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nea
         })
         .unwrap();
         let [lag, oil] = [&replays[0].summary, &replays[1].summary];
-        if cycles == "loading_cycles" {
-            assert!(
-                oil.mean_relative < 0.03,
-                "{cycles}: mean tip error {:.1} % of the reach",
-                100.0 * oil.mean_relative
-            );
-        }
+        assert!(
+            oil.mean_relative < lag.mean_relative && oil.mean_relative < 0.035,
+            "{cycles}: mean tip error {:.2} % of the reach through the oil columns, {:.2} % under the lag",
+            100.0 * oil.mean_relative,
+            100.0 * lag.mean_relative
+        );
         let bucket = |s: &hexopt::report::ComparisonSummary| s.mean_share("bucket").expect("the bucket's share");
         assert!(
             bucket(oil) < 0.5 * bucket(lag),

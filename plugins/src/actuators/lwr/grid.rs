@@ -28,7 +28,7 @@ pub struct Axis {
 }
 
 /// How an input maps to the coordinate its axis spaces evenly.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Warp {
     /// `u = x`: even spacing.
@@ -38,6 +38,18 @@ pub enum Warp {
     /// swing's torque changes sign with its speed when the motor brakes), with a node at 0 when
     /// the axis is symmetric about it with an odd number of nodes.
     SquareRoot,
+    /// For a spool of stroke `S` each way whose valve opens past a dead band `d`: `u = x` within
+    /// the dead band, and beyond it `u = sign(x)·(d + (S − d)·(1 − √(1 − (|x| − d)/(S − d))))`:
+    /// a node at the dead band's edge, and the nodes past it crowding towards the stroke's ends,
+    /// where an open-centre valve's bypass closes and the pump's pressure and a function's speed
+    /// rise steeply with the spool (a swing at 10 mm turns half as fast as at 11 mm, at 9 mm a
+    /// seventh).
+    StrokeEnds {
+        /// The stroke each way, in the input's units.
+        stroke: f64,
+        /// The dead band each way, in the input's units (less than the stroke).
+        dead_band: f64,
+    },
 }
 
 impl Warp {
@@ -45,6 +57,14 @@ impl Warp {
         match self {
             Warp::Linear => x,
             Warp::SquareRoot => x.signum() * x.abs().sqrt(),
+            Warp::StrokeEnds { stroke, dead_band } => {
+                let (a, span) = (x.abs(), stroke - dead_band);
+                if a <= dead_band {
+                    x
+                } else {
+                    x.signum() * (dead_band + span * (1.0 - (1.0 - ((a - dead_band) / span).min(1.0)).sqrt()))
+                }
+            }
         }
     }
 
@@ -52,6 +72,15 @@ impl Warp {
         match self {
             Warp::Linear => u,
             Warp::SquareRoot => u.signum() * u * u,
+            Warp::StrokeEnds { stroke, dead_band } => {
+                let (a, span) = (u.abs(), stroke - dead_band);
+                if a <= dead_band {
+                    u
+                } else {
+                    let r = 1.0 - ((a - dead_band) / span).min(1.0);
+                    u.signum() * (dead_band + span * (1.0 - r * r))
+                }
+            }
         }
     }
 }
@@ -258,6 +287,29 @@ mod tests {
                 let (value, _) = grid.interpolate(&[axis.node(i)], 0);
                 prop_assert!((value - f64::from(grid.values[i])).abs() < 1e-5);
             }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn a_stroke_ends_axis_has_nodes_at_neutral_and_the_dead_band_and_crowds_them_towards_the_ends(
+            stroke in 0.001f64..0.1, band in 0.0f64..0.4, cells in 4usize..16, x in -1.0f64..1.0
+        ) {
+            // The stroke in `cells` millimetre-like steps each way, the dead band on the first.
+            let dead_band = stroke / cells as f64 * (band * cells as f64).floor().min(1.0);
+            let warp = Warp::StrokeEnds { stroke, dead_band };
+            let axis = Axis::warped(-stroke, stroke, 2 * cells + 1, warp);
+            prop_assert!(axis.node(cells).abs() < 1e-12 * stroke, "a node at neutral");
+            prop_assert!((axis.node(0) + stroke).abs() < 1e-12 * stroke && (axis.node(2 * cells) - stroke).abs() < 1e-12 * stroke);
+            if dead_band > 0.0 {
+                prop_assert!((axis.node(cells + 1) - dead_band).abs() < 1e-9 * stroke, "a node at the dead band's edge");
+            }
+            let widths: Vec<f64> = (cells..2 * cells).map(|i| axis.node(i + 1) - axis.node(i)).collect();
+            prop_assert!(widths.windows(2).skip(1).all(|w| w[1] < w[0]), "finer towards the end: {widths:?}");
+            // The warp and its inverse undo each other over the stroke, and keep its sign.
+            let x = x * stroke;
+            prop_assert!((warp.inverse(warp.forward(x)) - x).abs() < 1e-9 * stroke);
+            prop_assert!(warp.forward(x) * x >= 0.0);
         }
     }
 

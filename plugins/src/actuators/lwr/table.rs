@@ -37,8 +37,9 @@ pub const FORMAT: &str = "hexopt-lwr-table";
 /// velocity instead of its inertia, and the swing table maps the motor's torque; 3: the tables
 /// map the circuits at the pumps' demanded flow, with the two pump pressure tables and the
 /// teacher's power control beside them; 4: each cylinder's table holds the force its line reliefs
-/// allow; 5: each cylinder's oil column holds its end cushions).
-pub const VERSION: u32 = 5;
+/// allow; 5: each cylinder's oil column holds its end cushions; 6: the grids' nodes along the
+/// spools crowd towards the stroke's ends).
+pub const VERSION: u32 = 6;
 
 /// What a table predicts from, per time sample: spools and forces in joint order (swing, boom,
 /// stick, bucket).
@@ -186,14 +187,22 @@ impl TableKind {
         self.is_swing_stick() && input == 3
     }
 
-    /// How the grid spaces input `input`: the swing velocity's nodes crowd towards 0, where a
-    /// braking motor's torque changes sign.
-    pub fn grid_warp(self, input: usize) -> Warp {
-        if self.is_swing_velocity(input) { Warp::SquareRoot } else { Warp::Linear }
+    /// How the grid spaces input `input`, whose training values reach `half_span` either side of
+    /// 0: the spools' nodes past the valve's `dead_band` crowd towards the stroke's ends, where
+    /// the bypass closes; the swing velocity's towards 0, where a braking motor's torque changes
+    /// sign.
+    pub fn grid_warp(self, input: usize, half_span: f64, dead_band: f64) -> Warp {
+        if input < 2 {
+            Warp::StrokeEnds { stroke: half_span, dead_band: dead_band.clamp(0.0, 0.5 * half_span) }
+        } else if self.is_swing_velocity(input) {
+            Warp::SquareRoot
+        } else {
+            Warp::Linear
+        }
     }
 
-    /// Grid nodes along each input: spools every millimetre, 25 along the swing's velocity, 17
-    /// along the smooth loads.
+    /// Grid nodes along each input: as many along a spool as it has millimetres of stroke (one
+    /// every millimetre on average), 25 along the swing's velocity, 17 along the smooth loads.
     pub fn grid_nodes(self, range: [f64; 2], input: usize) -> usize {
         match input {
             0 | 1 => (((range[1] - range[0]) * 1000.0).round() as usize + 1).clamp(2, 40),

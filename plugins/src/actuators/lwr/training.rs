@@ -344,13 +344,13 @@ pub fn fit_table(
         .map(|d| {
             let r = if d < 2 { range(d) } else { percentiles(&inputs, d, [0.01, 0.99]) };
             let hi = if r[1] > r[0] { r[1] } else { r[0] + 1.0 };
-            match kind.grid_warp(d) {
-                // Symmetric about 0 with an odd node count, so that 0 is a node.
-                Warp::SquareRoot => {
-                    let half = r[0].abs().max(hi.abs());
-                    Axis::warped(-half, half, kind.grid_nodes(r, d) | 1, Warp::SquareRoot)
-                }
+            let half = r[0].abs().max(hi.abs());
+            // The teacher's valve's dead band; logs, which do not say, none.
+            let dead_band = trained_from.pump_control.as_ref().map_or(0.0, |c| c.dead_band);
+            match kind.grid_warp(d, half, dead_band) {
                 Warp::Linear => Axis::spanning(r[0], hi, kind.grid_nodes(r, d)),
+                // Symmetric about 0 with an odd node count, so that 0 is a node.
+                warp => Axis::warped(-half, half, kind.grid_nodes(r, d) | 1, warp),
             }
         })
         .collect();
