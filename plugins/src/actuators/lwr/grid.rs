@@ -57,12 +57,16 @@ impl Warp {
         match self {
             Warp::Linear => x,
             Warp::SquareRoot => x.signum() * x.abs().sqrt(),
+            // d + (S − d)·(1 − √(1 − (a − d)/(S − d))) = S − √((S − d)·(S − a)): one product and a
+            // root, and neither where the spool is within the dead band or at a stroke end.
             Warp::StrokeEnds { stroke, dead_band } => {
-                let (a, span) = (x.abs(), stroke - dead_band);
+                let a = x.abs();
                 if a <= dead_band {
                     x
+                } else if a >= stroke {
+                    x.signum() * stroke
                 } else {
-                    x.signum() * (dead_band + span * (1.0 - (1.0 - ((a - dead_band) / span).min(1.0)).sqrt()))
+                    x.signum() * (stroke - ((stroke - dead_band) * (stroke - a)).sqrt())
                 }
             }
         }
@@ -73,12 +77,12 @@ impl Warp {
             Warp::Linear => u,
             Warp::SquareRoot => u.signum() * u * u,
             Warp::StrokeEnds { stroke, dead_band } => {
-                let (a, span) = (u.abs(), stroke - dead_band);
+                let a = u.abs();
                 if a <= dead_band {
                     u
                 } else {
-                    let r = 1.0 - ((a - dead_band) / span).min(1.0);
-                    u.signum() * (dead_band + span * (1.0 - r * r))
+                    let left = (stroke - a).max(0.0);
+                    u.signum() * (stroke - left * left / (stroke - dead_band))
                 }
             }
         }
