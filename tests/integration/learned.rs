@@ -91,6 +91,17 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     std::fs::copy(shipped.join("boom.json"), &swing).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("holds table `boom`") && e.contains("expected `swing`"), "{e}");
+    // A grid whose spool warp has a stroke shorter than its dead band cannot map its spools.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let text = std::fs::read_to_string(&swing).unwrap();
+    assert!(text.contains("{\"stroke_ends\":{\"stroke\":0.0109"), "the swing grid's spool warp");
+    std::fs::write(
+        &swing,
+        text.replacen("{\"stroke_ends\":{\"stroke\":0.0109", "{\"stroke_ends\":{\"stroke\":0.0000", 1),
+    )
+    .unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("swing.json") && e.contains("grid is malformed"), "{e}");
     // A cylinder's force limits must hold it both ways.
     std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
     let text = std::fs::read_to_string(&boom).unwrap();

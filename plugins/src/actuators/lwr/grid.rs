@@ -53,6 +53,17 @@ pub enum Warp {
 }
 
 impl Warp {
+    /// Whether the warp's own terms are ones it can map with: a stroke-ends warp's stroke
+    /// positive and finite, its dead band from 0 to under the stroke.
+    pub fn is_valid(self) -> bool {
+        match self {
+            Warp::Linear | Warp::SquareRoot => true,
+            Warp::StrokeEnds { stroke, dead_band } => {
+                stroke.is_finite() && stroke > 0.0 && (0.0..stroke).contains(&dead_band)
+            }
+        }
+    }
+
     fn forward(self, x: f64) -> f64 {
         match self {
             Warp::Linear => x,

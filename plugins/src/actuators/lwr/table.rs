@@ -426,7 +426,11 @@ impl Table {
             ))
         } else if table.grid.axes.len() != expected.len()
             || table.grid.values.len() != table.grid.axes.iter().map(|a| a.nodes).product::<usize>()
-            || table.grid.axes.iter().any(|a| a.nodes < 2 || !(a.step.is_finite() && a.step > 0.0))
+            || table
+                .grid
+                .axes
+                .iter()
+                .any(|a| a.nodes < 2 || !(a.step.is_finite() && a.step > 0.0) || !a.warp.is_valid())
             || table.grid.values.iter().any(|v| !v.is_finite())
             || table.trained_from.pump_control.is_some_and(|c| !c.is_valid())
             || !(table.joint_speed_limit.is_finite() && table.joint_speed_limit > 0.0)
