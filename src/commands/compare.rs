@@ -204,20 +204,15 @@ pub struct OverSequences {
     pub worst: (String, f64),
 }
 
-/// Each model's figures over the sequences of `comparisons` (as [`compare`] returns them), in the
-/// models' order.
+/// Each model's figures over the sequences of `comparisons` (as [`compare`] returns them: each
+/// sequence's models in their order), in the models' order. A model is known by its place among
+/// a sequence's comparisons, so that one given twice is counted as two.
 pub fn over_sequences(comparisons: &[Comparison]) -> Vec<OverSequences> {
-    let mut models: Vec<&str> = Vec::new();
-    for c in comparisons {
-        if !models.contains(&c.summary.model.as_str()) {
-            models.push(&c.summary.model);
-        }
-    }
-    models
-        .into_iter()
-        .map(|model| {
+    let per_sequence = comparisons.iter().take_while(|c| c.summary.commands == comparisons[0].summary.commands).count();
+    (0..per_sequence)
+        .map(|k| {
             let of: Vec<&ComparisonSummary> =
-                comparisons.iter().map(|c| &c.summary).filter(|s| s.model == model).collect();
+                comparisons.iter().skip(k).step_by(per_sequence).map(|c| &c.summary).collect();
             // The first sequence with the least (or the greatest) figure.
             let pick = |figure: fn(&ComparisonSummary) -> f64, greatest: bool| {
                 let order = |a: &&ComparisonSummary, b: &&ComparisonSummary| figure(a).total_cmp(&figure(b));
@@ -227,7 +222,7 @@ pub fn over_sequences(comparisons: &[Comparison]) -> Vec<OverSequences> {
                 (best.commands.clone(), figure(best))
             };
             OverSequences {
-                model: model.to_string(),
+                model: of[0].model.clone(),
                 sequences: of.len(),
                 mean_relative: of.iter().map(|s| s.mean_relative).sum::<f64>() / of.len() as f64,
                 least: pick(|s| s.mean_relative, false),

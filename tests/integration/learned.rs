@@ -364,6 +364,15 @@ fn compare_measures_each_sequence_in_a_folder_of_its_own_and_gives_the_figures_o
     let (least, most) = if a < b { (0, 1) } else { (1, 0) };
     assert_eq!(over[0].least, (together[least].summary.commands.clone(), a.min(b)));
     assert_eq!(over[0].greatest, (together[most].summary.commands.clone(), a.max(b)));
+    // A model given twice is two models over the sequences, each with its own figures.
+    let twice_over = compare(&CompareCommand {
+        models: vec![command(Vec::new(), out.clone(), 1).models[0].clone(); 2],
+        ..command(files.to_vec(), out.join("model-twice"), 2)
+    })
+    .unwrap();
+    let over_twice = over_sequences(&twice_over);
+    assert_eq!(over_twice.len(), 2);
+    assert!(over_twice.iter().all(|o| o.sequences == 2 && o.mean_relative == over[0].mean_relative), "{over_twice:?}");
     // Two files of one name would share a folder, and an empty folder holds no sequence: refused,
     // naming them.
     let twice = compare(&command(vec![files[0].clone(), folder.join("loading_cycles.csv")], out.join("twice"), 1));

@@ -340,13 +340,13 @@ pub fn fit_table(
         |d: usize| inputs.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], x| [lo.min(x[d]), hi.max(x[d])]);
     // The grid spans the spools' whole stroke and the middle 98 % of the other inputs: a few
     // extreme loads would otherwise stretch its cells over ground the machine rarely covers.
+    // The teacher's valve's dead band; logs, which do not say, none.
+    let dead_band = trained_from.pump_control.as_ref().map_or(0.0, |c| c.dead_band);
     let axes: Vec<Axis> = (0..dims)
         .map(|d| {
             let r = if d < 2 { range(d) } else { percentiles(&inputs, d, [0.01, 0.99]) };
             let hi = if r[1] > r[0] { r[1] } else { r[0] + 1.0 };
             let half = r[0].abs().max(hi.abs());
-            // The teacher's valve's dead band; logs, which do not say, none.
-            let dead_band = trained_from.pump_control.as_ref().map_or(0.0, |c| c.dead_band);
             match kind.grid_warp(d, half, dead_band) {
                 Warp::Linear => Axis::spanning(r[0], hi, kind.grid_nodes(r, d)),
                 // Symmetric about 0 with an odd node count, so that 0 is a node.
