@@ -101,7 +101,21 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     )
     .unwrap();
     let e = with_tables(&dir).unwrap();
-    assert!(e.contains("swing.json") && e.contains("grid is malformed"), "{e}");
+    assert!(e.contains("swing.json") && e.contains("`grid` is malformed"), "{e}");
+    // The table's other run-time terms are each refused by name, with what they may be.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let text = std::fs::read_to_string(&boom).unwrap();
+    for (key, from, to, told) in [
+        ("response_time", "\"response_time\":0.1,", "\"response_time\":-1.0,", "from 0 to 10 s"),
+        ("joint_speed_limit", "\"joint_speed_limit\":0.3", "\"joint_speed_limit\":-0.3", "above 0"),
+        ("trained_from.pump_control", "\"dead_band\":0.001}", "\"dead_band\":0.02}", "under the stroke"),
+    ] {
+        assert!(text.contains(from), "the boom table holds {from}");
+        std::fs::write(&boom, text.replacen(from, to, 1)).unwrap();
+        let e = with_tables(&dir).unwrap();
+        assert!(e.contains("boom.json") && e.contains(&format!("`{key}`")) && e.contains(told), "{e}");
+    }
+    std::fs::copy(shipped.join("boom.json"), &boom).unwrap();
     // A cylinder's force limits must hold it both ways.
     std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
     let text = std::fs::read_to_string(&boom).unwrap();

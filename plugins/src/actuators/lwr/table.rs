@@ -432,11 +432,22 @@ impl Table {
                 .iter()
                 .any(|a| a.nodes < 2 || !(a.step.is_finite() && a.step > 0.0) || !a.warp.is_valid())
             || table.grid.values.iter().any(|v| !v.is_finite())
-            || table.trained_from.pump_control.is_some_and(|c| !c.is_valid())
-            || !(table.joint_speed_limit.is_finite() && table.joint_speed_limit > 0.0)
-            || !(table.response_time.is_finite() && (0.0..=10.0).contains(&table.response_time))
         {
-            Some("its grid is malformed".to_string())
+            Some(format!(
+                "its `grid` is malformed: it needs one axis for each of the {} inputs, each of at least 2 nodes a \
+                 finite step apart above 0 with a warp it can map, and a finite value at every node",
+                expected.len()
+            ))
+        } else if let Some(control) = table.trained_from.pump_control.filter(|c| !c.is_valid()) {
+            Some(format!(
+                "`trained_from.pump_control` {control:?} is not a pump control: its hydraulic power, largest flow and \
+                 stroke must be finite and above 0, its idle fraction from 0 to 1 and its dead band from 0 to under \
+                 the stroke"
+            ))
+        } else if !(table.joint_speed_limit.is_finite() && table.joint_speed_limit > 0.0) {
+            Some(format!("`joint_speed_limit` {} is not a finite speed above 0", table.joint_speed_limit))
+        } else if !(table.response_time.is_finite() && (0.0..=10.0).contains(&table.response_time)) {
+            Some(format!("`response_time` {} s is not a time from 0 to 10 s", table.response_time))
         } else if let Some(limits) = table
             .force_limits
             .filter(|[least, greatest]| !(least.is_finite() && *least < 0.0 && *greatest > 0.0 && greatest.is_finite()))
