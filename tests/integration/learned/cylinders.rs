@@ -1,0 +1,181 @@
+//! The learned cylinders step by step: a closed spool holds, the oil columns hold no more than
+//! the dynamic mode's oil and refuse tables without them, and the end cushions slow a piston.
+
+use hexopt::core::scenario::Override;
+
+use super::*;
+use crate::support::scenarios_dir;
+
+#[test]
+fn the_oil_columns_refuse_tables_without_them_and_a_lag_setting_naming_the_keys() {
+    let (dir, _) = copy_of_the_shipped_tables("oil-column-refusals");
+    // The boom's table as an older hexopt wrote it, without its oil column.
+    let boom = dir.join("boom.json");
+    let mut table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&boom).unwrap()).unwrap();
+    table["oil_column"] = serde_json::Value::Null;
+    std::fs::write(&boom, table.to_string()).unwrap();
+    let build = |actuator: String| {
+        let path = scenarios_dir().join("excavator_swing_dump.toml");
+        let set = Override::parse(&format!("machine.actuator={actuator}")).unwrap();
+        hexopt::load_scenario_with(&path, &[set]).map(|_| ()).unwrap_err().to_string()
+    };
+    let e = build(format!(r#"{{ type = "lwr", tables = {:?}, take_up = "oil_column" }}"#, dir.display().to_string()));
+    assert!(e.contains("take_up") && e.contains("boom.json") && e.contains("oil column"), "{e}");
+    // An oil column that no cylinder has is refused on reading, under either take-up.
+    table["oil_column"] = serde_json::json!({
+        "cap_area": 0.0286, "annulus_area": 0.0247, "dead_volume": 0.002, "bulk_modulus": -1.0e9, "friction": 5000.0,
+        "cushion_length": 0.03, "cushion_speed": 0.05
+    });
+    std::fs::write(&boom, table.to_string()).unwrap();
+    let e = build(format!(r#"{{ type = "lwr", tables = {:?} }}"#, dir.display().to_string()));
+    assert!(e.contains("boom.json") && e.contains("`oil_column`") && e.contains("above 0"), "{e}");
+    // So is a cushion whose groove passes nothing.
+    table["oil_column"]["bulk_modulus"] = serde_json::json!(1.0e9);
+    table["oil_column"]["cushion_speed"] = serde_json::json!(0.0);
+    std::fs::write(&boom, table.to_string()).unwrap();
+    let e = build(format!(r#"{{ type = "lwr", tables = {:?} }}"#, dir.display().to_string()));
+    assert!(e.contains("boom.json") && e.contains("cushion speed finite and above 0"), "{e}");
+    let e = build(
+        r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column", stick_take_up_for_swing = 0.06 }"#
+            .to_string(),
+    );
+    assert!(e.contains("stick_take_up_for_swing") && e.contains("\"lag\" only"), "{e}");
+}
+
+#[test]
+fn a_learned_cylinder_whose_spool_is_closed_holds_whatever_its_pump_partner_does() {
+    // The closed spool blocks the cylinder's ports: its table's fit, smoothed across the dead
+    // band, must not creep it. The boom held while the bucket moves at full lever either way, the
+    // bucket while the boom does, the stick while the swing does; empty and full. Under the lag
+    // the trapped oil is stiff, and the cylinder does not move at all.
+    for payload in [0.0, 2000.0] {
+        let mut machine = learned_machine(payload);
+        for pose in working_poses() {
+            for (commands, held) in held_while_partner_moves() {
+                let states = learned_steps(&mut machine, &pose, commands, 40);
+                let drift = (states.last().unwrap().q[held] - pose[held]).abs();
+                assert!(
+                    drift == 0.0,
+                    "pose {pose:?}, {payload} kg, spools {commands:?}: joint {held} moved {drift} rad"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn through_its_oil_column_a_closed_cylinder_gives_no_more_than_the_dynamic_modes_oil() {
+    // The same motions through the oil columns: the cylinder whose spool is closed rides on the
+    // oil it traps, and gives under its partner's pull (up to 4 degrees of a full bucket when the
+    // lowering boom lands on its stop) about as far as the dynamic mode's oil gives: within twice
+    // as far and half a degree (the learned boom lands on its stop at once, the dynamic mode's on
+    // its cushion), never creeping on as a leaking column would.
+    let oil = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column" }"#;
+    let dynamic = r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#;
+    let margin = 0.5f64.to_radians();
+    for payload in [0.0, 2000.0] {
+        let (mut learned, mut reference) = (machine_with(oil, payload), machine_with(dynamic, payload));
+        for pose in working_poses().into_iter().step_by(2) {
+            for (commands, held) in held_while_partner_moves() {
+                let drift = |states: Vec<hexopt::core::MachineState>| {
+                    states.iter().map(|s| (s.q[held] - pose[held]).abs()).fold(0.0, f64::max)
+                };
+                let (given, gives) = (
+                    drift(learned_steps(&mut learned, &pose, commands, 40)),
+                    drift(steps_from_rest(&mut reference, &pose, commands, 40)),
+                );
+                assert!(
+                    given <= 2.0 * gives + margin,
+                    "pose {pose:?}, {payload} kg, spools {commands:?}: joint {held} gave {:.2} deg, the dynamic mode's {:.2}",
+                    given.to_degrees(),
+                    gives.to_degrees()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_learned_cylinder_driven_to_its_stroke_end_is_slowed_by_its_cushion_and_still_gets_there() {
+    // Each cylinder at full lever towards either stroke end, under both take-ups, from poses over
+    // the working range: over the last of its travel the piston never runs faster than its
+    // cushion's groove lets the oil out at the line relief's pressure, and the cushion still lets
+    // it through to its end where the dynamic mode's piston gets there.
+    use hexopt::core::traits::OilColumn;
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let folder = scenarios_dir().join("tables/excavator_25t");
+    let dynamic = r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#;
+    for payload in [0.0, 2000.0] {
+        let mut reference = machine_with(dynamic, payload);
+        let linkage = reference.linkage.clone();
+        let travel = linkage.actuator_travel();
+        for take_up in ["lag", "oil_column"] {
+            let set = format!(
+                r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", take_up = "{take_up}" }}"#
+            );
+            let mut learned = machine_with(&set, payload);
+            for kind in TableKind::CYLINDERS {
+                let j = kind.joint();
+                let oil: OilColumn = Table::read(&kind.path_in(&folder), kind).unwrap().oil_column.unwrap();
+                let [closed, stroke] = travel[j].unwrap();
+                for pose in working_poses().into_iter().step_by(5) {
+                    for lever in [0.011, -0.011] {
+                        let mut commands = [0.0; 4];
+                        commands[j] = lever;
+                        let (mut length, mut dlength) = (vec![0.0; 4], vec![0.0; 4]);
+                        let mut cushioned = 0;
+                        // Each step's velocity against the cushion's bound where the step began.
+                        let mut at_end = |states: &[hexopt::core::MachineState], check: bool| {
+                            let mut before = pose.clone();
+                            states
+                                .iter()
+                                .position(|s| {
+                                    assert!(linkage.actuator_geometry(&before, &mut length, &mut dlength));
+                                    let [least, greatest] = oil.cushioned_rates(length[j] - closed, stroke);
+                                    assert!(linkage.actuator_geometry(&s.q, &mut length, &mut dlength));
+                                    let rate = dlength[j] * s.qd[j];
+                                    if check && (least.is_finite() || greatest.is_finite()) {
+                                        cushioned += 1;
+                                        assert!(
+                                            rate >= least - 1e-3 * least.abs().min(1.0)
+                                                && rate <= greatest + 1e-3 * greatest.min(1.0),
+                                            "{take_up}, {payload} kg, {} at {:.1} deg, lever {lever}: the piston ran at \
+                                             {rate:.3} m/s, its cushion lets [{least:.3}, {greatest:.3}] through",
+                                            kind.name(),
+                                            s.q[j].to_degrees()
+                                        );
+                                    }
+                                    before.clone_from(&s.q);
+                                    let extension = length[j] - closed;
+                                    extension.min(stroke - extension) < 0.002
+                                })
+                                .unwrap_or(states.len())
+                        };
+                        let learned_end = at_end(&learned_steps(&mut learned, &pose, commands, 150), true);
+                        let reference_end = at_end(&steps_from_rest(&mut reference, &pose, commands, 150), false);
+                        assert!(
+                            reference_end >= 100 || learned_end < 150,
+                            "{take_up}, {payload} kg, {} from {pose:?}, lever {lever}: the dynamic mode's piston came \
+                             within 2 mm of its end after {reference_end} steps, the learned one not in 150",
+                            kind.name()
+                        );
+                        assert!(cushioned > 0 || learned_end == 150, "{}: never in a cushion", kind.name());
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Spool commands with one cylinder's spool closed (inside the valve's 1 mm dead band) while the
+/// joint sharing its pump moves at full lever either way, and that cylinder's joint: the boom
+/// held while the bucket moves, the bucket while the boom does, the stick while the swing does.
+fn held_while_partner_moves() -> Vec<([f64; 4], usize)> {
+    let closed = 0.0004;
+    [-0.011, 0.011]
+        .into_iter()
+        .flat_map(|lever| {
+            [([0.0, closed, 0.0, lever], 1), ([0.0, lever, 0.0, -closed], 3), ([lever, 0.0, closed, 0.0], 2)]
+        })
+        .collect()
+}

@@ -1,0 +1,108 @@
+//! The learned swing: it gets more of its pump while the stick takes up its flow, sees the
+//! stick's spool come up as the scenario says, and responds the same turning either way.
+
+use hexopt::core::scenario::Override;
+
+use super::*;
+use crate::hydraulics::LEARNED;
+use crate::support::scenarios_dir;
+
+#[test]
+fn the_learned_swing_gets_more_of_its_pump_while_the_stick_takes_up_its_flow() {
+    // Both levers opened at once from rest: while the stick is still coming up to its speed it
+    // draws less of pump 2's flow, the pump stays at a higher pressure and the swing accelerates
+    // faster than once the stick runs at its steady velocity (the dynamic mode's behaviour at the
+    // start of every return swing). Seen over the stick's own response time, the boost lasts
+    // past the first steps.
+    let mut machine = machine_with(&stick_take_up_for_swing(&format!("{:?}", stick_response_time())), 2000.0);
+    for pose in working_poses().into_iter().step_by(5) {
+        let states = learned_steps(&mut machine, &pose, [-0.011, 0.0, -0.009, 0.0], 40);
+        let acceleration = |k: usize| (states[k + 1].qd[0] - states[k].qd[0]) / 0.02;
+        let early = acceleration(1).abs();
+        let late = acceleration(30).abs();
+        assert!(early > late, "pose {pose:?}: swing acceleration {early} rad/s² at first, {late} later");
+    }
+}
+
+#[test]
+fn the_learned_swing_responds_the_same_turning_either_way() {
+    // The swing circuit is the same both ways, so the swing table is odd in the swing's spool and
+    // speed and the stick table even: mirrored motions are trained alongside the recorded ones.
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let folder = scenarios_dir().join("tables/excavator_25t");
+    for (kind, sign) in [(TableKind::Swing, -1.0), (TableKind::Stick, 1.0)] {
+        let table = Table::read(&kind.path_in(&folder), kind).unwrap();
+        let axes = &table.grid.axes;
+        let n: Vec<usize> = axes.iter().map(|a| a.nodes).collect();
+        for d in [0, 3] {
+            assert!(
+                (axes[d].node(0) + axes[d].node(n[d] - 1)).abs() < 1e-9,
+                "{}: axis {d} is not symmetric",
+                kind.name()
+            );
+        }
+        let index = |i: [usize; 4]| ((i[0] * n[1] + i[1]) * n[2] + i[2]) * n[3] + i[3];
+        let mut worst = 0.0f64;
+        for i0 in 0..n[0] {
+            for i1 in 0..n[1] {
+                for i2 in 0..n[2] {
+                    for i3 in 0..n[3] {
+                        let here = f64::from(table.grid.values[index([i0, i1, i2, i3])]);
+                        let mirror = f64::from(table.grid.values[index([n[0] - 1 - i0, i1, i2, n[3] - 1 - i3])]);
+                        worst = worst.max((here - sign * mirror).abs());
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-3 * table.output_rms, "{}: mirrored nodes differ by up to {worst}", kind.name());
+    }
+}
+
+#[test]
+fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
+    // `stick_take_up_for_swing` is the time with which the swing table sees the stick's spool
+    // come up. Unset, it is the default's: given as that time, the rollout is the same to the
+    // bit, and given as the stick table's own response time, it is another rollout.
+    use hexopt::plugins::actuators::lwr::DEFAULT_STICK_TAKE_UP_FOR_SWING;
+    let stick = stick_response_time();
+    let rollout = |actuator: &str| {
+        let path = scenarios_dir().join("excavator_swing_dump.toml");
+        let scenario = hexopt::load_scenario_with(&path, &[Override::parse(actuator).unwrap()]).unwrap();
+        scenario.evaluator().unwrap().rollout(None).unwrap().clone()
+    };
+    let default = rollout(LEARNED);
+    let same = rollout(&stick_take_up_for_swing(&format!("{DEFAULT_STICK_TAKE_UP_FOR_SWING:?}")));
+    assert!(default.q == same.q && default.force == same.force, "the default's own time changed the rollout");
+    let own = rollout(&stick_take_up_for_swing(&format!("{stick:?}")));
+    assert!(default.q != own.q, "the stick's own time {stick} s gave the default's rollout");
+    // Seen as commanded, the stick opened with the swing from rest draws its steady share of
+    // pump 2 at once, and the swing, left less of the pump, accelerates less than while the stick
+    // takes it up over its own response time: the swing's speed after 0.1 s falls at most poses (the table's torque need not
+    // fall with the stick's spool everywhere: with the stick drawn in to −125° and the bucket at
+    // 0° the taken-up spool's is the lower). The stick's own first step is the same either way:
+    // the setting is only what the swing table sees.
+    let mut commanded = machine_with(&stick_take_up_for_swing("0.0"), 2000.0);
+    let mut taken_up = machine_with(&stick_take_up_for_swing(&format!("{stick:?}")), 2000.0);
+    let poses: Vec<Vec<f64>> = working_poses().into_iter().step_by(5).collect();
+    let mut slower = 0;
+    for pose in &poses {
+        let a = learned_steps(&mut commanded, pose, [-0.011, 0.0, -0.009, 0.0], 5);
+        let b = learned_steps(&mut taken_up, pose, [-0.011, 0.0, -0.009, 0.0], 5);
+        slower += usize::from(a[4].qd[0].abs() < b[4].qd[0].abs());
+        assert!(a[0].qd[2] == b[0].qd[2], "pose {pose:?}: the stick's first step moved with the setting");
+    }
+    assert!(4 * slower >= 3 * poses.len(), "the swing slower as commanded at {slower} of {} poses", poses.len());
+}
+
+#[test]
+fn a_stick_take_up_for_swing_outside_0_to_10_s_is_refused_naming_the_key() {
+    let path = scenarios_dir().join("excavator_swing_dump.toml");
+    for bad in ["-0.1", "10.5", "nan", "inf"] {
+        let set = stick_take_up_for_swing(bad);
+        let error =
+            hexopt::load_scenario_with(&path, &[Override::parse(&set).unwrap()]).err().expect("refused").to_string();
+        for part in ["excavator_swing_dump.toml", "`machine.actuator.stick_take_up_for_swing`", "must lie in [0, 10]"] {
+            assert!(error.contains(part), "{bad}: `{part}` missing from: {error}");
+        }
+    }
+}

@@ -1,0 +1,166 @@
+//! Table files and `hexopt train`: the shipped tables are the bytes training writes, a file of
+//! another version, table or malformed field is refused by name, and logs train a model that runs.
+
+use hexopt::commands::{TrainCommand, train};
+use hexopt::core::scenario::Override;
+
+use super::*;
+use crate::support::{scenarios_dir, temp_dir};
+
+fn command(out: &std::path::Path) -> TrainCommand {
+    TrainCommand {
+        scenario: scenarios_dir().join("coupling_swing_stick.toml"),
+        out: out.to_path_buf(),
+        logs: Vec::new(),
+        payloads: vec![0.0, 1000.0, 2000.0],
+        seed: None,
+        overrides: Vec::new(),
+        // Two threads: the tables are the shipped ones, which one thread wrote.
+        threads: 2,
+        teacher: hexopt::commands::TeacherMode::SteadyState,
+    }
+}
+
+#[test]
+fn the_shipped_tables_are_the_bytes_training_writes_for_their_scenario_and_seed() {
+    let out = temp_dir("train");
+    let tables = train(&command(&out)).unwrap();
+    let shipped = scenarios_dir().join("tables/excavator_25t");
+    for t in &tables {
+        let file = format!("{}.json", t.table);
+        let fresh = std::fs::read(out.join(&file)).unwrap();
+        let kept = std::fs::read(shipped.join(&file)).unwrap();
+        assert!(
+            fresh == kept,
+            "scenarios/tables/excavator_25t/{file} is stale: run `hexopt train scenarios/coupling_swing_stick.toml --out scenarios/tables/excavator_25t`"
+        );
+        // The proposal's tables held 5,500 to 6,400 points; leave-one-out errors well below the
+        // outputs' own spread.
+        assert!(t.samples.outputs.len() >= 5500, "{}: {} samples", t.table, t.samples.outputs.len());
+        assert!(
+            t.leave_one_out_rms < 0.2 * t.output_rms,
+            "{}: LOO {} vs {}",
+            t.table,
+            t.leave_one_out_rms,
+            t.output_rms
+        );
+    }
+}
+
+#[test]
+fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
+    let (dir, shipped) = copy_of_the_shipped_tables("bad-tables");
+    let scenario = scenarios_dir().join("coupling_swing_stick.toml");
+    let with_tables = |folder: &std::path::Path| {
+        let set = format!("machine.actuator={{ type = \"lwr\", tables = {:?} }}", folder.display().to_string());
+        hexopt::load_scenario_with(&scenario, &[Override::parse(&set).unwrap()]).err().map(|e| e.to_string())
+    };
+    assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
+    let swing = dir.join("swing.json");
+    let text = std::fs::read_to_string(&swing).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":6", "\"version\":99", 1)).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
+    // A table of the version before, whose grid spaces its spools evenly and whose file this
+    // build could still parse, is told its version and to retrain: its grid is not this build's.
+    let boom = dir.join("boom.json");
+    let text = std::fs::read_to_string(&boom).unwrap();
+    std::fs::write(&boom, text.replacen("\"version\":6", "\"version\":5", 1)).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("boom.json") && e.contains("version 5") && e.contains("retrain"), "{e}");
+    // One of version 4, whose oil column has no cushions, is told its version too, not which
+    // field it lacks.
+    let at = text.find(",\"cushion_length\"").unwrap();
+    let end = at + text[at..].find('}').unwrap();
+    std::fs::write(&boom, format!("{}{}", &text[..at], &text[end..]).replacen("\"version\":6", "\"version\":4", 1))
+        .unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("boom.json") && e.contains("version 4") && e.contains("retrain"), "{e}");
+    std::fs::copy(shipped.join("boom.json"), &boom).unwrap();
+    std::fs::copy(shipped.join("boom.json"), &swing).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("holds table `boom`") && e.contains("expected `swing`"), "{e}");
+    // A grid whose spool warp has a stroke shorter than its dead band cannot map its spools.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let text = std::fs::read_to_string(&swing).unwrap();
+    assert!(text.contains("{\"stroke_ends\":{\"stroke\":0.0109"), "the swing grid's spool warp");
+    std::fs::write(
+        &swing,
+        text.replacen("{\"stroke_ends\":{\"stroke\":0.0109", "{\"stroke_ends\":{\"stroke\":0.0000", 1),
+    )
+    .unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("swing.json") && e.contains("`grid` is malformed"), "{e}");
+    // The table's other run-time terms are each refused by name, with what they may be.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let text = std::fs::read_to_string(&boom).unwrap();
+    for (key, from, to, told) in [
+        ("response_time", "\"response_time\":0.1,", "\"response_time\":-1.0,", "from 0 to 10 s"),
+        ("joint_speed_limit", "\"joint_speed_limit\":0.3", "\"joint_speed_limit\":-0.3", "above 0"),
+        ("trained_from.pump_control", "\"dead_band\":0.001}", "\"dead_band\":0.02}", "under the stroke"),
+    ] {
+        assert!(text.contains(from), "the boom table holds {from}");
+        std::fs::write(&boom, text.replacen(from, to, 1)).unwrap();
+        let e = with_tables(&dir).unwrap();
+        assert!(e.contains("boom.json") && e.contains(&format!("`{key}`")) && e.contains(told), "{e}");
+    }
+    std::fs::copy(shipped.join("boom.json"), &boom).unwrap();
+    // A cylinder's force limits must hold it both ways.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let text = std::fs::read_to_string(&boom).unwrap();
+    let at = text.find("\"force_limits\":[").unwrap();
+    let end = at + text[at..].find(']').unwrap() + 1;
+    std::fs::write(&boom, format!("{}\"force_limits\":[1.0,2.0]{}", &text[..at], &text[end..])).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("boom.json") && e.contains("`force_limits` [1.0, 2.0]"), "{e}");
+    std::fs::copy(shipped.join("boom.json"), &boom).unwrap();
+    let e = with_tables(&dir.join("missing")).unwrap();
+    assert!(e.contains("machine.actuator.tables") && e.contains("boom.json"), "{e}");
+    // The pumps' pressure tables belong with the others: one trained from other motions (here
+    // another seed's, by its provenance) is refused, and so is a folder without them.
+    std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
+    let pump2 = dir.join("pump2.json");
+    let text = std::fs::read_to_string(&pump2).unwrap();
+    std::fs::write(&pump2, text.replacen("\"seed\":1", "\"seed\":2", 1)).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("pump2.json") && e.contains("trained from other motions"), "{e}");
+    std::fs::remove_file(&pump2).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("machine.actuator.tables") && e.contains("pump2.json"), "{e}");
+}
+
+#[test]
+fn logs_in_the_trajectory_columns_train_a_model_that_runs() {
+    // A log of the analytic machine: the coupling test's direct command through the hydraulics.
+    let logged = temp_dir("log-run");
+    let scenario = hexopt::load_scenario(&scenarios_dir().join("coupling_swing_stick.toml")).unwrap();
+    let simulate = hexopt::commands::SimulateCommand { direct: true, out: Some(logged.clone()), ..Default::default() };
+    hexopt::commands::simulate(&scenario, &simulate).unwrap();
+    let out = temp_dir("from-log");
+    // Into a folder that holds a training from the analytic model: its pump tables, which belong
+    // to those tables, go with them.
+    for name in ["boom", "pump1", "pump2"] {
+        let from = scenarios_dir().join(format!("tables/excavator_25t/{name}.json"));
+        std::fs::copy(from, out.join(format!("{name}.json"))).unwrap();
+    }
+    let tables = train(&TrainCommand { logs: vec![logged.join("trajectory.csv")], ..command(&out) }).unwrap();
+    assert!(tables.iter().all(|t| t.trained_from.source == "logs" && t.trained_from.logs == ["trajectory.csv"]));
+    assert_eq!(tables.len(), 4, "four tables from logs");
+    assert!(
+        !out.join("pump1.json").exists() && !out.join("pump2.json").exists(),
+        "stale pump tables left in the folder"
+    );
+    let set = format!("machine.actuator={{ type = \"lwr\", tables = {:?} }}", out.display().to_string());
+    let learned = hexopt::load_scenario_with(
+        &scenarios_dir().join("coupling_swing_stick.toml"),
+        &[Override::parse(&set).unwrap()],
+    )
+    .unwrap();
+    let e = learned.evaluator().unwrap().evaluate_direct();
+    assert!(e.failure.is_none(), "{e:?}");
+    // A log without a needed column is refused with the file and the column.
+    let bad = logged.join("bad.csv");
+    std::fs::write(&bad, "t,swing\n0,0\n").unwrap();
+    let e = train(&TrainCommand { logs: vec![bad], ..command(&out) }).unwrap_err().to_string();
+    assert!(e.contains("bad.csv") && e.contains("no `swing_vel` column"), "{e}");
+}
