@@ -431,9 +431,10 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 for over in commands::over_sequences(&comparisons) {
                     let label = if several_models { format!("{}: ", over.model) } else { String::new() };
                     say!(
-                        "{label}over the {} sequences: the mean tip error {:.2}% of the mean distance from the boom foot on average, from {:.1}% ({}) to {:.1}% ({}); at worst {:.1}% of a sample's distance ({})",
+                        "{label}over the {} sequences: the mean tip error {:.2}% of the mean distance from the boom foot on average (median {:.2}%), from {:.1}% ({}) to {:.1}% ({}); at worst {:.1}% of a sample's distance ({})",
                         over.sequences,
                         100.0 * over.mean_relative,
+                        100.0 * over.median_relative,
                         100.0 * over.least.1,
                         over.least.0,
                         100.0 * over.greatest.1,

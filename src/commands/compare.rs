@@ -196,6 +196,9 @@ pub struct OverSequences {
     /// The mean over the sequences of each one's mean tip error over its mean distance from the
     /// boom foot.
     pub mean_relative: f64,
+    /// The median of those figures (the mean of the middle two for an even count): a few
+    /// sequences whose open-loop replays part early move the mean, not the median.
+    pub median_relative: f64,
     /// The sequence with the least of those, and that figure.
     pub least: (String, f64),
     /// The sequence with the greatest of those, and that figure.
@@ -225,12 +228,20 @@ pub fn over_sequences(comparisons: &[Comparison]) -> Vec<OverSequences> {
                 model: of[0].model.clone(),
                 sequences: of.len(),
                 mean_relative: of.iter().map(|s| s.mean_relative).sum::<f64>() / of.len() as f64,
+                median_relative: median(of.iter().map(|s| s.mean_relative).collect()),
                 least: pick(|s| s.mean_relative, false),
                 greatest: pick(|s| s.mean_relative, true),
                 worst: pick(|s| s.worst_relative, true),
             }
         })
         .collect()
+}
+
+/// The median of `values` (not empty): the middle value, or the mean of the middle two.
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 { values[n / 2] } else { 0.5 * (values[n / 2 - 1] + values[n / 2]) }
 }
 
 /// `summary.csv`: a row a sequence and model, with its figures and each joint's mean share.
@@ -331,4 +342,38 @@ fn write_comparison(
     };
     write_comparison_report(dir, scenario, reference, model, &summary)?;
     Ok(Comparison { summary, dir: dir.to_path_buf() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::median;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn the_median_has_as_many_values_above_it_as_below_and_ignores_their_order(
+            values in proptest::collection::vec(-1.0e3f64..1.0e3, 1..40),
+            rotation in 0usize..40,
+        ) {
+            let m = median(values.clone());
+            let below = values.iter().filter(|v| **v < m).count();
+            let above = values.iter().filter(|v| **v > m).count();
+            prop_assert!(below <= values.len() / 2 && above <= values.len() / 2, "{m} of {values:?}");
+            let mut turned = values.clone();
+            turned.rotate_left(rotation % values.len());
+            prop_assert_eq!(median(turned).to_bits(), m.to_bits());
+            if values.len() % 2 == 1 {
+                prop_assert!(values.contains(&m), "an odd count's median is one of them");
+            }
+        }
+    }
+
+    #[test]
+    fn an_outlier_moves_the_mean_and_not_the_median() {
+        for (values, expected) in
+            [(vec![3.0, 1.0, 2.0], 2.0), (vec![4.0, 1.0, 3.0, 2.0], 2.5), (vec![1.0, 2.0, 3.0, 100.0, 2.5], 2.5)]
+        {
+            assert!((median(values.clone()) - expected).abs() < 1e-12, "{values:?}");
+        }
+    }
 }

@@ -769,7 +769,11 @@ fn compare_over_several_sequences_names_each_and_prints_the_figures_over_them() 
     let over = stdout.lines().find(|l| l.starts_with("over the 2 sequences: ")).expect("the line over the sequences");
     let mean = 0.5 * (relative[0] + relative[1]);
     assert!(
-        over.contains(&format!("{:.2}% of the mean distance from the boom foot on average", 100.0 * mean)),
+        over.contains(&format!(
+            "{:.2}% of the mean distance from the boom foot on average (median {:.2}%)",
+            100.0 * mean,
+            100.0 * mean
+        )),
         "{over}"
     );
     let (least, most) = if relative[0] < relative[1] { (0, 1) } else { (1, 0) };

@@ -206,6 +206,8 @@ fn compare_measures_each_sequence_in_a_folder_of_its_own_and_gives_the_figures_o
     let (a, b) = (alone[0].summary.mean_relative, alone[1].summary.mean_relative);
     assert_eq!(over[0].sequences, 2);
     assert!((over[0].mean_relative - 0.5 * (a + b)).abs() < 1e-15);
+    // Of two sequences the median is their mean too.
+    assert!((over[0].median_relative - 0.5 * (a + b)).abs() < 1e-15, "{over:?}");
     let (least, most) = if a < b { (0, 1) } else { (1, 0) };
     assert_eq!(over[0].least, (together[least].summary.commands.clone(), a.min(b)));
     assert_eq!(over[0].greatest, (together[most].summary.commands.clone(), a.max(b)));
