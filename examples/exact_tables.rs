@@ -15,11 +15,9 @@
 
 use std::path::{Path, PathBuf};
 
-use hexopt::plugins::actuators::hydraulic::{FunctionInput, excavator_circuits};
+use hexopt::commands::UNBOUNDED_ENGINE;
+use hexopt::plugins::actuators::hydraulic::{FunctionInput, HydraulicConfig};
 use hexopt::plugins::actuators::lwr::{Grid, Table, TableKind};
-
-/// The engine power of the teacher's training runs, W: beyond anything the pumps can take.
-const UNBOUNDED_ENGINE: f64 = 1e7;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -88,7 +86,7 @@ impl Teacher {
         if !machine.linkage.actuator_geometry(&q, &mut length, &mut dlength) {
             return Err("the excavator has no actuator map at the scenario's start".into());
         }
-        let mut circuits = excavator_circuits();
+        let mut circuits = HydraulicConfig::default().circuits(dlength[0]);
         circuits.power.engine_power = UNBOUNDED_ENGINE;
         Ok(Teacher { circuits, sign: dlength.map(f64::signum), gear: dlength[0] })
     }

@@ -33,7 +33,7 @@ pub use simulate::{SimulateCommand, simulate};
 pub use study::{
     KNOT_STUDY, KnotStudy, PowerLaw, STUDY_CHECKPOINT, StudyRow, knot_study, merge_studies, write_knot_outputs,
 };
-pub use train::{TeacherMode, TrainCommand, read_log, train};
+pub use train::{TeacherMode, TrainCommand, UNBOUNDED_ENGINE, read_log, train};
 pub use validate::validate;
 
 use std::path::{Path, PathBuf};

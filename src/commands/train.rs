@@ -136,7 +136,7 @@ fn parse(text: &str) -> Result<Override, HexoptError> {
 
 /// The engine power the teacher runs with, W: the most the hydraulic model allows, so that no
 /// motion of the training reaches it.
-const UNBOUNDED_ENGINE: f64 = 1e7;
+pub const UNBOUNDED_ENGINE: f64 = 1e7;
 
 /// The teacher's `[machine.actuator]` table: the scenario's own hydraulic model in `mode`, or the
 /// default hydraulic model when the scenario has another; with its engine's power unbounded, so

@@ -72,6 +72,24 @@ pub struct HydraulicConfig {
     pub oil: Oil,
 }
 
+impl HydraulicConfig {
+    /// The machine's circuits (`excavator_circuits`) with this configuration's engine and pumps,
+    /// valve sections and oil, the swing motor sized for the CAT 320's 74 kN·m at the 29.4 MPa
+    /// swing relief through the linkage's `gear_ratio` (the swing's ∂C/∂θ).
+    pub fn circuits(&self, gear_ratio: f64) -> Circuits {
+        let mut circuits = excavator_circuits();
+        circuits.power = self.power;
+        circuits.oil = self.oil;
+        for f in circuits.pumps.iter_mut().flatten() {
+            f.valve = self.valve;
+        }
+        if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
+            *displacement = 74.0e3 / gear_ratio / 29.4e6;
+        }
+        circuits
+    }
+}
+
 impl Default for HydraulicConfig {
     fn default() -> Self {
         HydraulicConfig {
@@ -154,15 +172,7 @@ transition = 10000.0       # Pa: the orifice law turns linear below this drop
             };
             // Circuit order: boom, bucket, stick.
             let cylinders = [cylinder(1)?, cylinder(3)?, cylinder(2)?];
-            let mut circuits = excavator_circuits();
-            circuits.power = self.power;
-            circuits.oil = self.oil;
-            for f in circuits.pumps.iter_mut().flatten() {
-                f.valve = self.valve;
-            }
-            if let Some(Function { drive: Drive::Motor { displacement, .. }, .. }) = circuits.pumps[1].get_mut(1) {
-                *displacement = 74.0e3 / gear_ratio / 29.4e6;
-            }
+            let circuits = self.circuits(gear_ratio);
             if self.mode == HydraulicMode::Dynamic && self.take_up.is_some() {
                 return Err(BuildError::new(
                     "take_up",
