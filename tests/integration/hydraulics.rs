@@ -12,6 +12,9 @@ const FULL_LEVER: &str = r#"machine.controller={ type = "spool_p", gain = [6.0, 
 /// The shipped learned tables, as a scenario's actuator table.
 pub const LEARNED: &str = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t" }"#;
 
+/// The joint servos releasing their integrals within half a degree of the goal.
+pub const HOLD_AT_THE_GOAL: &str = "machine.controller.hold_band=[0.5, 0.5, 0.5, 0.5]";
+
 /// The steady-state hydraulics with its cylinders pushed up to speed by their pumps' rising
 /// pressure.
 const STALLED_PRESSURE: &str = r#"machine.actuator={ type = "hydraulic", take_up = "stalled_pressure" }"#;
@@ -193,6 +196,33 @@ fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_wit
             assert!(overshoot <= task.goal_tolerance[0], "{name} {mode}: the swing overshoots by {overshoot} rad");
         }
     }
+}
+
+#[test]
+fn released_at_the_goal_the_dynamic_modes_cylinders_come_to_rest_on_their_closed_spools() {
+    // On the approach the servos' integrals carry the spools to the valves' metering edges;
+    // released within the hold band, they close, and the trapped oil holds each cylinder. Left at
+    // an edge (the default), the spool stays where the flow rises steeply with it, and a servo
+    // can make the arm ring on its oil there.
+    let final_spools = |name: &str, servo: Option<&str>| {
+        let path = scenarios_dir().join(format!("{name}.toml"));
+        let overrides = std::iter::once(actuator("dynamic"))
+            .chain(servo.map(str::to_string))
+            .map(|s| Override::parse(&s).unwrap())
+            .collect::<Vec<_>>();
+        let mut evaluator = hexopt::load_scenario_with(&path, &overrides).unwrap().evaluator().unwrap();
+        let r = evaluator.rollout(None).unwrap().clone();
+        assert!(r.reached, "{name}, servo {servo:?}: not reached");
+        let last = r.len() - 1;
+        (1..4).map(|j| r.command[last * r.joints + j].abs() * 1e3).collect::<Vec<f64>>()
+    };
+    let mut widest_unreleased: f64 = 0.0;
+    for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump", "excavator_truck_loading"] {
+        let released = final_spools(name, Some(HOLD_AT_THE_GOAL));
+        assert!(released.iter().all(|&mm| mm < 5.0), "{name}: the cylinders' spools at rest {released:?} mm");
+        widest_unreleased = final_spools(name, None).into_iter().fold(widest_unreleased, f64::max);
+    }
+    assert!(widest_unreleased > 8.0, "unreleased, no spool is left at its metering edge: {widest_unreleased} mm");
 }
 
 /// How often joint `j`'s velocity reverses by more than `step` (SI) in consecutive samples: a

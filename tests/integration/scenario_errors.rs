@@ -157,6 +157,13 @@ fn physically_meaningless_values_are_refused_naming_the_key() {
             "costs[1].margin",
         ),
         ("coupling_swing_stick", "machine.actuator.power.engine_power=1e30", "machine.actuator.power.engine_power"),
+        // A servo that releases its integral outside the goal tolerance could stop short of it.
+        (
+            "excavator_swing_dump",
+            "machine.controller.hold_band=[0.5, 2.0, 0.5, 0.5]",
+            "machine.controller.hold_band[1]",
+        ),
+        ("excavator_swing_dump", "machine.controller.hold_release=-0.1", "machine.controller.hold_release"),
     ];
     for (name, set, key) in cases {
         let overrides = [hexopt::core::scenario::Override::parse(set).unwrap()];

@@ -2,11 +2,14 @@
 //! each joint's spool from its position error and velocity. Each joint is steered to a desired
 //! velocity that the error allows: v* = sign(e)·min(k·|e|, √(2·a·|e|)), proportional near the
 //! target and, farther out, the speed from which the joint can still stop at the target at the
-//! deceleration a. The spool is g·(v* − q̇), inside the spool's stroke. So the swing is braked early
-//! enough that it stops at the target: its deceleration is that of the relief-limited braking
-//! torque over the largest swing inertia of the task's start and goal poses (with the payload),
-//! taken with a safety margin; a swing faster than v* gets the spool reversed, and the motor,
-//! driven against it, brakes at its relief.
+//! deceleration a. The spool is g·(v* − q̇) plus an integral of that term, inside the spool's
+//! stroke. So the swing is braked early enough that it stops at the target: its deceleration is
+//! that of the relief-limited braking torque over the largest swing inertia of the task's start
+//! and goal poses (with the payload), taken with a safety margin; a swing faster than v* gets the
+//! spool reversed, and the motor, driven against it, brakes at its relief. On the approach the
+//! integral carries a cylinder's spool to the open-centre valve's metering edge; within a band of
+//! the goal (`hold_band`, off by default) it can be released, so that the spool closes and holds
+//! the joint.
 
 use hexopt_core::MachineState;
 use hexopt_core::error::BuildError;
@@ -38,6 +41,14 @@ pub struct JointServoConfig {
     /// a pilot-operated spool does (without it the servos limit-cycle at the sample rate near a
     /// stop); 0 moves it within the step.
     pub spool_lag: f64,
+    /// Within this distance of the task's goal (display units, per joint, below the goal
+    /// tolerance; 0: never) a joint's integral is released: its spool leaves the valve's metering
+    /// edge, where the integral held it on the approach, and closes, and the closed spool holds
+    /// the joint on its trapped oil. Held at the edge, where the flow rises steeply with the
+    /// spool, the servo can make the arm ring on its oil.
+    pub hold_band: Vec<f64>,
+    /// The time constant of that release, s (0: at once).
+    pub hold_release: f64,
 }
 
 impl Default for JointServoConfig {
@@ -51,6 +62,8 @@ impl Default for JointServoConfig {
             brake_margin: 0.7,
             stroke: 11.0,
             spool_lag: 0.05,
+            hold_band: vec![0.0; 4],
+            hold_release: 0.1,
         }
     }
 }
@@ -67,6 +80,8 @@ swing_brake_torque = 74000.0               # N m: the swing's relief-limited bra
 brake_margin = 0.7                         # share of that deceleration the profile plans for
 stroke = 11.0                              # mm, full spool stroke
 spool_lag = 0.05                           # s: the spools' time constant, a pilot-operated spool's (0: within the step; the servos then chatter near a stop)
+hold_band = [0.0, 0.0, 0.0, 0.0]           # deg: within this of the goal a joint's integral is released, so its spool closes and holds it (0: never)
+hold_release = 0.1                         # s: the time constant of that release (0: at once)
 "#,
     impl ControllerConfig for JointServoConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Controller>, BuildError> {
@@ -76,6 +91,7 @@ spool_lag = 0.05                           # s: the spools' time constant, a pil
                 ("velocity_gain", &self.velocity_gain),
                 ("integral_gain", &self.integral_gain),
                 ("deceleration", &self.deceleration),
+                ("hold_band", &self.hold_band),
             ] {
                 if values.len() != joints.len() {
                     return Err(BuildError::new(
@@ -84,16 +100,29 @@ spool_lag = 0.05                           # s: the spools' time constant, a pil
                     ));
                 }
             }
-            for i in 0..joints.len() {
+            for (i, joint) in joints.iter().enumerate() {
                 BuildError::check_range(&format!("position_gain[{i}]"), self.position_gain[i], 1e-3, 100.0)?;
                 BuildError::check_range(&format!("velocity_gain[{i}]"), self.velocity_gain[i], 1e-3, 1e3)?;
                 BuildError::check_range(&format!("integral_gain[{i}]"), self.integral_gain[i], 0.0, 100.0)?;
                 BuildError::check_range(&format!("deceleration[{i}]"), self.deceleration[i], 0.0, 1e5)?;
+                BuildError::check_range(&format!("hold_band[{i}]"), self.hold_band[i], 0.0, 1e3)?;
+                let tolerance = ctx.task.goal_tolerance[i];
+                if joint.from_display(self.hold_band[i]) >= tolerance {
+                    return Err(BuildError::new(
+                        format!("hold_band[{i}]"),
+                        format!(
+                            "{} is not below the task's goal tolerance {}: a joint released within it may come to rest there, short of the goal",
+                            self.hold_band[i],
+                            joint.to_display(tolerance)
+                        ),
+                    ));
+                }
             }
             BuildError::check_range("swing_brake_torque", self.swing_brake_torque, 1.0, 1e8)?;
             BuildError::check_range("brake_margin", self.brake_margin, 0.05, 1.0)?;
             BuildError::check_range("stroke", self.stroke, 0.1, 100.0)?;
             BuildError::check_range("spool_lag", self.spool_lag, 0.0, 10.0)?;
+            BuildError::check_range("hold_release", self.hold_release, 0.0, 10.0)?;
             let mut deceleration = Vec::with_capacity(joints.len());
             for (i, joint) in joints.iter().enumerate() {
                 let a = if self.deceleration[i] > 0.0 {
@@ -128,9 +157,12 @@ spool_lag = 0.05                           # s: the spools' time constant, a pil
                 integral: vec![0.0; joints.len()],
                 spool: vec![0.0; joints.len()],
                 spool_lag: self.spool_lag,
-                lag_share: None,
                 deceleration,
                 stroke: self.stroke * 1e-3,
+                goal: ctx.task.goal.clone(),
+                hold_band: self.hold_band.iter().zip(joints).map(|(b, j)| j.from_display(*b)).collect(),
+                hold_release: self.hold_release,
+                shares: None,
             }))
         }
     }
@@ -147,11 +179,26 @@ pub struct JointServo {
     spool: Vec<f64>,
     /// The spools' time constant, s (0: none).
     spool_lag: f64,
-    /// The step the share below is for, and the share of the way to its command a lagging spool
-    /// covers in it (the step is the scenario's, so the exponential is taken once).
-    lag_share: Option<(f64, f64)>,
     deceleration: Vec<f64>,
     stroke: f64,
+    /// The task's goal, SI: a joint whose target it is releases its integral near it.
+    goal: Vec<f64>,
+    /// The band about the goal within which the integral is released, SI.
+    hold_band: Vec<f64>,
+    /// The release's time constant, s.
+    hold_release: f64,
+    /// The step the shares are for (the scenario's, so the exponentials are taken once).
+    shares: Option<StepShares>,
+}
+
+/// What a step of length `dt` does to the lagging spools and to a released integral.
+#[derive(Clone, Copy)]
+struct StepShares {
+    dt: f64,
+    /// The share of the way to its command a lagging spool covers in the step.
+    lag: f64,
+    /// The share of a released integral that is left after the step.
+    kept: f64,
 }
 
 impl JointServo {
@@ -173,25 +220,29 @@ impl Controller for JointServo {
     }
 
     fn command(&mut self, target: &[f64], state: &MachineState, dt: f64, out: &mut [f64]) {
-        // The share of the way to its command a lagging spool covers in a step held over `dt`
-        // (exact for a first-order lag).
-        let share = match self.lag_share {
-            Some((at, share)) if at.to_bits() == dt.to_bits() => share,
+        // Both exact for first-order lags held over `dt`.
+        let shares = match self.shares {
+            Some(shares) if shares.dt.to_bits() == dt.to_bits() => shares,
             _ => {
-                let share = if self.spool_lag > 0.0 { 1.0 - (-dt / self.spool_lag).exp() } else { 1.0 };
-                self.lag_share = Some((dt, share));
-                share
+                let decay = |tau: f64| if tau > 0.0 { (-dt / tau).exp() } else { 0.0 };
+                let shares = StepShares { dt, lag: 1.0 - decay(self.spool_lag), kept: decay(self.hold_release) };
+                self.shares = Some(shares);
+                shares
             }
         };
         for (j, o) in out.iter_mut().enumerate() {
-            let wanted = self.desired_velocity(j, target[j] - state.q[j]);
+            let error = target[j] - state.q[j];
+            let wanted = self.desired_velocity(j, error);
             let proportional = self.velocity_gain[j] * (wanted - state.qd[j]);
+            if target[j].to_bits() == self.goal[j].to_bits() && error.abs() < self.hold_band[j] {
+                self.integral[j] *= shares.kept;
+            }
             // The integral stops where the spool saturates (no wind-up).
             self.integral[j] =
                 (self.integral[j] + self.integral_gain[j] * proportional * dt).clamp(-self.stroke, self.stroke);
             let commanded = (proportional + self.integral[j]).clamp(-self.stroke, self.stroke);
             *o = if self.spool_lag > 0.0 {
-                self.spool[j] += share * (commanded - self.spool[j]);
+                self.spool[j] += shares.lag * (commanded - self.spool[j]);
                 self.spool[j]
             } else {
                 commanded
@@ -213,9 +264,12 @@ mod tests {
             integral: vec![0.0],
             spool: vec![0.0],
             spool_lag: 0.0,
-            lag_share: None,
             deceleration: vec![0.25],
             stroke: 0.011,
+            goal: vec![0.0],
+            hold_band: vec![0.0],
+            hold_release: 0.1,
+            shares: None,
         }
     }
 
@@ -243,6 +297,28 @@ mod tests {
             let share = 1.0 - (-dt / lag).exp();
             prop_assert!((got[0] - share * wanted[0]).abs() <= 1e-15);
             prop_assert!(got[0].abs() <= 0.011 && got[0] * wanted[0] >= 0.0);
+        }
+
+        #[test]
+        fn within_its_hold_band_of_the_goal_a_joint_releases_its_integral_and_nowhere_else(
+            integral in -0.011f64..0.011, error in -0.02f64..0.02, dt in 0.001f64..0.1, release in 0.0f64..1.0,
+            off_goal in proptest::bool::ANY,
+        ) {
+            // No proportional or integrating term, so the spool is the integral alone.
+            let mut s = JointServo {
+                velocity_gain: vec![0.0],
+                integral: vec![integral],
+                hold_band: vec![0.01],
+                hold_release: release,
+                ..servo()
+            };
+            let target = if off_goal { 0.5 } else { 0.0 };
+            let state = MachineState { t: 0.0, q: vec![target - error], qd: vec![0.0] };
+            let mut spool = [0.0];
+            s.command(&[target], &state, dt, &mut spool);
+            let kept = if release > 0.0 { (-dt / release).exp() } else { 0.0 };
+            let expected = if !off_goal && error.abs() < 0.01 { integral * kept } else { integral };
+            prop_assert!((spool[0] - expected).abs() <= 1e-15, "{} against {}", spool[0], expected);
         }
 
         #[test]
