@@ -3,7 +3,7 @@
 
 use hexopt::core::scenario::Override;
 
-use super::support::{scenarios_dir, temp_dir};
+use super::support::{scenarios_dir, shipped_with, temp_dir};
 
 /// The proposal's tests command the joints at full lever: proportional spools that saturate until
 /// 2° from the target.
@@ -175,13 +175,8 @@ fn an_overrunning_bucket_speeds_up_as_its_inertia_allows_in_both_modes_alike() {
 fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_without_swing_overshoot() {
     for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump", "excavator_truck_loading"] {
         for mode in ["steady_state", "stalled_pressure", "dynamic"] {
-            let path = scenarios_dir().join(format!("{name}.toml"));
-            let overrides: Vec<Override> =
-                [actuator(mode), r#"machine.controller={ type = "joint_servo" }"#.to_string()]
-                    .iter()
-                    .map(|s| Override::parse(s).unwrap())
-                    .collect();
-            let scenario = hexopt::load_scenario_with(&path, &overrides).unwrap();
+            let scenario =
+                shipped_with(name, &[actuator(mode), r#"machine.controller={ type = "joint_servo" }"#.to_string()]);
             let task = scenario.task.clone();
             let mut evaluator = scenario.evaluator().unwrap();
             let r = evaluator.rollout(None).unwrap().clone();
@@ -205,12 +200,8 @@ fn released_at_the_goal_the_dynamic_modes_cylinders_come_to_rest_on_their_closed
     // an edge (the default), the spool stays where the flow rises steeply with it, and a servo
     // can make the arm ring on its oil there.
     let final_spools = |name: &str, servo: Option<&str>| {
-        let path = scenarios_dir().join(format!("{name}.toml"));
-        let overrides = std::iter::once(actuator("dynamic"))
-            .chain(servo.map(str::to_string))
-            .map(|s| Override::parse(&s).unwrap())
-            .collect::<Vec<_>>();
-        let mut evaluator = hexopt::load_scenario_with(&path, &overrides).unwrap().evaluator().unwrap();
+        let overrides: Vec<String> = std::iter::once(actuator("dynamic")).chain(servo.map(str::to_string)).collect();
+        let mut evaluator = shipped_with(name, &overrides).evaluator().unwrap();
         let r = evaluator.rollout(None).unwrap().clone();
         assert!(r.reached, "{name}, servo {servo:?}: not reached");
         let last = r.len() - 1;

@@ -36,6 +36,16 @@ pub fn shipped(name: &str) -> Scenario {
     hexopt::load_scenario(&scenarios_dir().join(format!("{name}.toml"))).expect("shipped scenario loads")
 }
 
+/// Loads a shipped scenario by file stem with `overrides` (`--set` values) applied.
+pub fn shipped_with<S: AsRef<str>>(name: &str, overrides: &[S]) -> Scenario {
+    let overrides: Vec<hexopt::core::scenario::Override> = overrides
+        .iter()
+        .map(|s| hexopt::core::scenario::Override::parse(s.as_ref()).expect("a valid override"))
+        .collect();
+    hexopt::load_scenario_with(&scenarios_dir().join(format!("{name}.toml")), &overrides)
+        .expect("shipped scenario loads")
+}
+
 /// A fresh, empty temporary directory for one test.
 pub fn temp_dir(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hexopt-test-{}-{test}", std::process::id()));

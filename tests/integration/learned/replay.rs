@@ -5,7 +5,7 @@
 use hexopt::core::scenario::Override;
 
 use crate::hydraulics::{HOLD_AT_THE_GOAL, LEARNED};
-use crate::support::{csv_column, report_in, scenarios_dir, temp_dir};
+use crate::support::{csv_column, report_in, scenarios_dir, shipped_with, temp_dir};
 
 #[test]
 fn the_learned_machine_brings_every_excavator_task_to_rest_near_the_analytic_time() {
@@ -34,11 +34,9 @@ fn the_learned_machine_brings_every_excavator_task_to_rest_near_the_analytic_tim
 fn optimized_and_replayed_in_the_dynamic_mode(servo: Option<&str>) -> (Vec<f64>, f64, f64) {
     use hexopt::core::optimize::History;
     use hexopt::core::run::{RunOptions, optimize};
-    let path = scenarios_dir().join("excavator_swing_dump.toml");
     let with_servo = |model: &str| {
-        let overrides: Vec<Override> =
-            std::iter::once(model).chain(servo).map(|s| Override::parse(s).unwrap()).collect();
-        hexopt::load_scenario_with(&path, &overrides).unwrap()
+        let overrides: Vec<&str> = std::iter::once(model).chain(servo).collect();
+        shipped_with("excavator_swing_dump", &overrides)
     };
     let learned = with_servo(LEARNED);
     let reference = with_servo(r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#);
