@@ -156,6 +156,11 @@ enum Command {
         /// proposal's) or `dynamic` (pressures as states, transients and all; slower).
         #[arg(long, value_enum, default_value = "steady_state")]
         teacher: Teacher,
+        /// The teacher's motions for every spool pair and payload, each from its own pose: more
+        /// bring the tables nearer their teacher and narrow their scatter over training seeds,
+        /// and take longer (12: about a minute on two threads; 48: about three).
+        #[arg(long, default_value_t = hexopt::plugins::actuators::lwr::DEFAULT_MOTIONS, conflicts_with = "from_log")]
+        motions: usize,
     },
     /// Replay recorded spool sequences through a model and through a reference model of the same
     /// machine, and write how far the model's tip strays (comparison.csv, joint_responses.svg,
@@ -367,7 +372,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             };
             say!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
-        Command::Train { scenario, out, from_log, payloads, seed, threads, teacher } => {
+        Command::Train { scenario, out, from_log, payloads, seed, threads, teacher, motions } => {
             let command = commands::TrainCommand {
                 scenario,
                 out: out.clone(),
@@ -380,6 +385,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                     Teacher::SteadyState => commands::TeacherMode::SteadyState,
                     Teacher::Dynamic => commands::TeacherMode::Dynamic,
                 },
+                motions,
             };
             let clock = std::time::Instant::now();
             let tables = commands::train(&command).map_err(text)?;

@@ -31,6 +31,8 @@ pub struct TrainCommand {
     pub threads: usize,
     /// The hydraulic model's mode the teacher runs in.
     pub teacher: TeacherMode,
+    /// The teacher's motions per spool pair and payload (at least 1).
+    pub motions: usize,
 }
 
 /// The mode of the analytic model that teaches the tables.
@@ -68,6 +70,10 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
         let mut samples = [Vec::new(), Vec::new()];
         let mut force_limits = None;
         let mut oil_columns = None;
+        if command.motions == 0 {
+            return Err(HexoptError::Input("--motions: 0 motions a spool pair; it needs at least 1".into()));
+        }
+        let plan = MotionPlan { motions: command.motions, ..MotionPlan::default() };
         let mut generator = rng::seeded(seed);
         for &payload in &command.payloads {
             if !(payload.is_finite() && payload >= 0.0) {
@@ -83,7 +89,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             let found = lwr::teacher_samples(
                 machine.actuator.as_mut(),
                 machine.linkage.as_ref(),
-                &MotionPlan::default(),
+                &plan,
                 &mut generator,
             )
             .map_err(|e| HexoptError::Input(format!("{scenario_name}: the teacher failed: {e}")))?;
@@ -98,6 +104,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             logs: Vec::new(),
             payloads: command.payloads.clone(),
             seed,
+            motions: Some(command.motions),
             pump_control: Some(pump_control),
         };
         (samples, provenance, force_limits, oil_columns)
@@ -119,6 +126,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
                 .collect(),
             payloads: Vec::new(),
             seed,
+            motions: None,
             pump_control: None,
         };
         // The logs' machine is the scenario's: its cylinders' oil columns, where its actuator

@@ -18,7 +18,25 @@ fn command(out: &std::path::Path) -> TrainCommand {
         // Two threads: the tables are the shipped ones, which one thread wrote.
         threads: 2,
         teacher: hexopt::commands::TeacherMode::SteadyState,
+        motions: hexopt::plugins::actuators::lwr::DEFAULT_MOTIONS,
     }
+}
+
+#[test]
+fn the_teachers_motions_a_spool_pair_are_the_users_choice_recorded_in_the_tables_and_at_least_one() {
+    // One motion for every spool pair of the 1 mm lattice (23 by 23) at one payload: a sample
+    // each for the boom and bucket tables, two (with its mirror image) for the stick and swing
+    // tables, but for motions a line relief ended before they settled.
+    let out = temp_dir("train-motions");
+    let tables = train(&TrainCommand { motions: 1, payloads: vec![1000.0], ..command(&out) }).unwrap();
+    for t in &tables {
+        assert_eq!(t.trained_from.motions, Some(1), "{}", t.table);
+        let most = if t.table == "boom" || t.table == "bucket" || t.table == "pump1" { 529 } else { 1058 };
+        let n = t.samples.outputs.len();
+        assert!(n <= most && n >= most * 9 / 10, "{}: {n} samples from one motion a pair", t.table);
+    }
+    let e = train(&TrainCommand { motions: 0, ..command(&out) }).unwrap_err().to_string();
+    assert!(e.contains("--motions") && e.contains("at least 1"), "{e}");
 }
 
 #[test]

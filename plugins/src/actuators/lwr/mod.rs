@@ -31,7 +31,7 @@ use lookup::TableLookup;
 use pump_cut::PumpCut;
 pub use regression::{Parameters, Regression};
 pub use table::{Channel, FORMAT, Features, Provenance, PumpControl, Samples, Table, TableKind, VERSION};
-pub use training::{MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples};
+pub use training::{DEFAULT_MOTIONS, MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples};
 
 /// How a table is read at run time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

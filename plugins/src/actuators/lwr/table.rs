@@ -240,6 +240,10 @@ pub struct Provenance {
     pub payloads: Vec<f64>,
     /// The seed of the training motions' poses.
     pub seed: u64,
+    /// The teacher's motions per spool pair and payload (`None` for logs, and for tables written
+    /// before hexopt recorded it, which had 12).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motions: Option<usize>,
     /// The teacher's total-horsepower control, which the learned model applies to the tables
     /// (trained at the pumps' demanded flow); `None` for tables from logs, which learned the
     /// machine with its pumps' cut as the logs ran.

@@ -147,11 +147,14 @@ pub struct MotionPlan {
     pub other_pump: f64,
 }
 
+/// The teacher's motions per spool pair and payload unless `hexopt train --motions` says.
+pub const DEFAULT_MOTIONS: usize = 12;
+
 impl Default for MotionPlan {
     fn default() -> Self {
         MotionPlan {
             stroke: 0.011,
-            motions: 12,
+            motions: DEFAULT_MOTIONS,
             steps: 60,
             dt: 0.02,
             swing_window: [10, 59],
@@ -330,10 +333,12 @@ pub fn fit_table(
         outputs.push(f64::from(s.output(kind) as f32));
     }
     let neighbours = 40;
-    // The search scores every third point (of a large set; a small one, every point): on every
-    // ninth, the choices moved with the training poses and one seed's tables strayed twice as far
-    // in the replayed loading cycles.
-    let stride = if samples.len() >= 3_000 { 3 } else { 1 };
+    // The search scores every third point of the default training (of a large set; a small one,
+    // every point): on every ninth, the choices moved with the training poses and one seed's
+    // tables strayed twice as far in the replayed loading cycles. A training of more motions is
+    // scored on as many points, so that its search takes the same time.
+    let per_default = trained_from.motions.map_or(1, |m| m.div_ceil(DEFAULT_MOTIONS).max(1));
+    let stride = if samples.len() >= 3_000 { 3 * per_default } else { 1 };
     let (parameters, leave_one_out_rms) = choose_parameters(&inputs, &outputs, neighbours, stride);
     let regression = Regression::new(&inputs, &outputs, parameters.clone());
     let range =
