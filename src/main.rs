@@ -158,7 +158,7 @@ enum Command {
         teacher: Teacher,
         /// The teacher's motions for every spool pair and payload, each from its own pose: more
         /// bring the tables nearer their teacher and narrow their scatter over training seeds,
-        /// and take longer (12: about a minute on two threads; 48: about three).
+        /// and take longer (12: about a minute on two threads; 48: three to four).
         #[arg(long, default_value_t = hexopt::plugins::actuators::lwr::DEFAULT_MOTIONS, conflicts_with = "from_log")]
         motions: usize,
     },

@@ -86,13 +86,9 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             let mut machine = scenario.machine()?;
             force_limits = machine.actuator.force_limits();
             oil_columns = machine.actuator.oil_columns();
-            let found = lwr::teacher_samples(
-                machine.actuator.as_mut(),
-                machine.linkage.as_ref(),
-                &plan,
-                &mut generator,
-            )
-            .map_err(|e| HexoptError::Input(format!("{scenario_name}: the teacher failed: {e}")))?;
+            let found =
+                lwr::teacher_samples(machine.actuator.as_mut(), machine.linkage.as_ref(), &plan, &mut generator)
+                    .map_err(|e| HexoptError::Input(format!("{scenario_name}: the teacher failed: {e}")))?;
             for (all, new) in samples.iter_mut().zip(found) {
                 all.extend(new);
             }

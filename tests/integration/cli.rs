@@ -493,6 +493,9 @@ fn messages_blame_the_right_place_in_a_user_s_words() {
     let path = scenario.to_str().unwrap();
     let e = stderr(&["bound", path, "--resolution", "0"]);
     assert!(e.contains("--resolution") && !e.contains("machine.actuator"), "{e}");
+    // The teacher's motions are the analytic model's: logs have none to set.
+    let e = stderr(&["train", path, "--out", "unused", "--from-log", "a.csv", "--motions", "4"]);
+    assert!(e.contains("--motions") && e.contains("--from-log"), "{e}");
     // An override's error shows no snippet of a file the user never wrote.
     let e = stderr(&["validate", path, "--set", "nosuch.key=1"]);
     assert!(e.contains("at `nosuch`") && !e.contains(" | "), "{e}");
