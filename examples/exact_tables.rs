@@ -39,11 +39,14 @@ fn write_exact(from: &Path, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     for kind in TableKind::ALL.iter().chain(&TableKind::PUMPS).copied() {
         let mut table = Table::read(&kind.path_in(from), kind)?;
-        let residuals: Vec<f64> = table
+        let samples = table
             .samples
+            .as_ref()
+            .ok_or_else(|| format!("{}: keeps no samples (trained with --grid-only)", kind.path_in(from).display()))?;
+        let residuals: Vec<f64> = samples
             .inputs
             .iter()
-            .zip(&table.samples.outputs)
+            .zip(&samples.outputs)
             .filter(|(x, _)| !(kind == TableKind::Swing && x[3].abs() < 0.02))
             .map(|(x, y)| {
                 let x: Vec<f64> = x.iter().map(|v| f64::from(*v)).collect();

@@ -161,6 +161,10 @@ enum Command {
         /// and take longer (12: about a minute on two threads; 48: three to four).
         #[arg(long, default_value_t = hexopt::plugins::actuators::lwr::DEFAULT_MOTIONS, conflicts_with = "from_log")]
         motions: usize,
+        /// Write each table without its samples, its grid alone (read with `lookup = "grid"`,
+        /// the default): a fraction of the file, for large trainings.
+        #[arg(long = "grid-only")]
+        grid_only: bool,
     },
     /// Replay recorded spool sequences through a model and through a reference model of the same
     /// machine, and write how far the model's tip strays (comparison.csv, joint_responses.svg,
@@ -372,7 +376,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             };
             say!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
-        Command::Train { scenario, out, from_log, payloads, seed, threads, teacher, motions } => {
+        Command::Train { scenario, out, from_log, payloads, seed, threads, teacher, motions, grid_only } => {
             let command = commands::TrainCommand {
                 scenario,
                 out: out.clone(),
@@ -386,6 +390,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                     Teacher::Dynamic => commands::TeacherMode::Dynamic,
                 },
                 motions,
+                grid_only,
             };
             let clock = std::time::Instant::now();
             let tables = commands::train(&command).map_err(text)?;
@@ -393,7 +398,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                 say!(
                     "{:<7} {:>5} samples  leave-one-out RMS {:.4} {} (output RMS {:.4}); grid vs regression {:.4}",
                     t.table,
-                    t.samples.outputs.len(),
+                    t.sample_count(),
                     t.leave_one_out_rms,
                     t.output.unit,
                     t.output_rms,

@@ -33,6 +33,9 @@ pub struct TrainCommand {
     pub teacher: TeacherMode,
     /// The teacher's motions per spool pair and payload (at least 1).
     pub motions: usize,
+    /// Write each table without its samples: its grid alone, which the learned model reads with
+    /// `lookup = "grid"` (the default), in a fraction of the file.
+    pub grid_only: bool,
 }
 
 /// The mode of the analytic model that teaches the tables.
@@ -131,7 +134,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
         (samples, provenance, None, oil_columns)
     };
     let limits = Limits { force: force_limits.as_deref(), oil_columns: oil_columns.as_deref() };
-    fit_and_write(&samples, &provenance, limits, &command.out, command.threads)
+    fit_and_write(&samples, &provenance, limits, &command.out, command.threads, command.grid_only)
 }
 
 fn parse(text: &str) -> Result<Override, HexoptError> {
@@ -182,13 +185,15 @@ struct Limits<'a> {
 
 /// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
 /// swing's), with the source's force limits and oil columns `limits` where it has them, on up to
-/// `threads` threads, one table each, and writes them in order.
+/// `threads` threads, one table each, and writes them in order (without their samples if
+/// `grid_only`). Returns the tables as fitted, samples and all.
 fn fit_and_write(
     samples: &[Vec<Sample>; 2],
     provenance: &Provenance,
     limits: Limits<'_>,
     out: &Path,
     threads: usize,
+    grid_only: bool,
 ) -> Result<Vec<Table>, HexoptError> {
     use rayon::prelude::*;
     std::fs::create_dir_all(out).map_err(|e| HexoptError::io(out, e))?;
@@ -213,8 +218,10 @@ fn fit_and_write(
     });
     let mut tables = Vec::new();
     for (kind, table) in kinds.into_iter().zip(fitted) {
-        let table = table.map_err(HexoptError::Input)?;
+        let mut table = table.map_err(HexoptError::Input)?;
+        let kept = if grid_only { table.samples.take() } else { None };
         let text = table.to_json().map_err(|message| HexoptError::Output { what: kind.name().into(), message })?;
+        table.samples = table.samples.or(kept);
         write_text(&kind.path_in(out), &text)?;
         tables.push(table);
     }

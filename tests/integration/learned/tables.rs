@@ -3,6 +3,7 @@
 
 use hexopt::commands::{TrainCommand, train};
 use hexopt::core::scenario::Override;
+use hexopt::plugins::actuators::lwr::TableKind;
 
 use super::*;
 use crate::support::{scenarios_dir, temp_dir};
@@ -19,6 +20,7 @@ fn command(out: &std::path::Path) -> TrainCommand {
         threads: 2,
         teacher: hexopt::commands::TeacherMode::SteadyState,
         motions: hexopt::plugins::actuators::lwr::DEFAULT_MOTIONS,
+        grid_only: false,
     }
 }
 
@@ -32,11 +34,55 @@ fn the_teachers_motions_a_spool_pair_are_the_users_choice_recorded_in_the_tables
     for t in &tables {
         assert_eq!(t.trained_from.motions, Some(1), "{}", t.table);
         let most = if t.table == "boom" || t.table == "bucket" || t.table == "pump1" { 529 } else { 1058 };
-        let n = t.samples.outputs.len();
+        let n = t.sample_count();
         assert!(n <= most && n >= most * 9 / 10, "{}: {n} samples from one motion a pair", t.table);
     }
     let e = train(&TrainCommand { motions: 0, ..command(&out) }).unwrap_err().to_string();
     assert!(e.contains("--motions") && e.contains("at least 1"), "{e}");
+    // `--grid-only` writes the same tables without their samples.
+    let grid_only = temp_dir("train-grid-only");
+    train(&TrainCommand { motions: 1, payloads: vec![1000.0], grid_only: true, ..command(&grid_only) }).unwrap();
+    for t in &tables {
+        let kind = TableKind::ALL.iter().chain(&TableKind::PUMPS).copied().find(|k| k.name() == t.table).unwrap();
+        let written = hexopt::plugins::actuators::lwr::Table::read(&kind.path_in(&grid_only), kind).unwrap();
+        assert_eq!(written.sample_count(), 0, "{}", t.table);
+        assert_eq!(written.grid, t.grid, "{}", t.table);
+        assert_eq!(written.closed_band, t.closed_band, "{}", t.table);
+    }
+}
+
+#[test]
+fn tables_without_their_samples_move_the_learned_machine_as_their_grids_do_and_refuse_the_regression() {
+    // The shipped tables written again without their samples, as `hexopt train --grid-only`
+    // writes them: about half the folder (at 192 motions a fifteenth), and the same machine bit
+    // for bit.
+    let (dir, shipped) = copy_of_the_shipped_tables("grid-only-tables");
+    for kind in TableKind::ALL.iter().chain(&TableKind::PUMPS).copied() {
+        let mut table = hexopt::plugins::actuators::lwr::Table::read(&kind.path_in(&dir), kind).unwrap();
+        assert!(table.closed_band.is_some(), "{}: the shipped table stores its closed band", kind.name());
+        table.samples = None;
+        std::fs::write(kind.path_in(&dir), table.to_json().unwrap()).unwrap();
+    }
+    let size = |folder: &std::path::Path| -> u64 {
+        std::fs::read_dir(folder).unwrap().map(|e| e.unwrap().metadata().unwrap().len()).sum()
+    };
+    assert!(size(&dir) < size(&shipped) * 6 / 10, "{} bytes against {}", size(&dir), size(&shipped));
+    let scenario = scenarios_dir().join("excavator_swing_dump.toml");
+    let with = |tables: &std::path::Path, lookup: &str| {
+        let set = format!(
+            "machine.actuator={{ type = \"lwr\", tables = {:?}, lookup = \"{lookup}\", take_up = \"oil_column\" }}",
+            tables.display().to_string()
+        );
+        hexopt::load_scenario_with(&scenario, &[Override::parse(&set).unwrap()])
+    };
+    let rollout = |tables: &std::path::Path| {
+        let mut evaluator = with(tables, "grid").unwrap().evaluator().unwrap();
+        let r = evaluator.rollout(None).unwrap().clone();
+        (r.t, r.q, r.qd, r.command)
+    };
+    assert_eq!(rollout(&dir), rollout(&shipped), "the direct command without the samples");
+    let e = with(&dir, "regression").err().unwrap().to_string();
+    assert!(e.contains("machine.actuator.lookup") && e.contains("boom.json") && e.contains("--grid-only"), "{e}");
 }
 
 #[test]
@@ -54,7 +100,7 @@ fn the_shipped_tables_are_the_bytes_training_writes_for_their_scenario_and_seed(
         );
         // The proposal's tables held 5,500 to 6,400 points; leave-one-out errors well below the
         // outputs' own spread.
-        assert!(t.samples.outputs.len() >= 5500, "{}: {} samples", t.table, t.samples.outputs.len());
+        assert!(t.sample_count() >= 5500, "{}: {} samples", t.table, t.sample_count());
         assert!(
             t.leave_one_out_rms < 0.2 * t.output_rms,
             "{}: LOO {} vs {}",

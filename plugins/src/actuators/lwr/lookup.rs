@@ -1,6 +1,10 @@
 //! A table as the learned model reads it at run time: the grid's interpolation, or the
 //! regression itself.
 
+use std::path::Path;
+
+use hexopt_core::error::BuildError;
+
 use super::{CornerPlan, Grid, Lookup, Regression, Table};
 
 /// A table as the model reads it.
@@ -12,15 +16,28 @@ pub(super) enum TableLookup {
 }
 
 impl TableLookup {
-    /// `table` read as `lookup` says, its slope taken along input `slope_axis`.
-    pub(super) fn new(table: Table, lookup: Lookup, slope_axis: usize) -> TableLookup {
-        match lookup {
+    /// `table` (read from `path`) read as `lookup` says, its slope taken along input
+    /// `slope_axis`; the regression needs the table's samples.
+    pub(super) fn new(table: Table, path: &Path, lookup: Lookup, slope_axis: usize) -> Result<TableLookup, BuildError> {
+        Ok(match lookup {
             Lookup::Grid => {
                 let plan = Box::new(table.grid.plan(slope_axis));
                 TableLookup::Grid(table.grid, plan)
             }
-            Lookup::Regression => TableLookup::Regression(Box::new(table.regression()), slope_axis),
-        }
+            Lookup::Regression => {
+                let regression = table.regression().ok_or_else(|| {
+                    BuildError::new(
+                        "lookup",
+                        format!(
+                            "\"regression\" fits the table's samples, and {} keeps none (trained with `--grid-only`): \
+                             use lookup = \"grid\", or train the folder again without `--grid-only`",
+                            path.display()
+                        ),
+                    )
+                })?;
+                TableLookup::Regression(Box::new(regression), slope_axis)
+            }
+        })
     }
 
     /// The table's value at `x`.

@@ -156,7 +156,7 @@ stick_take_up_for_swing = 0.06    # s, under the lag: how fast the swing table s
                 // The swing's step needs its table's slope along the swing's speed, the oil columns'
                 // a cylinder's along its own load.
                 let slope_axis = if kind == TableKind::Swing { 3 } else { kind.own_force() };
-                lookups.push((kind.joint(), TableLookup::new(table, self.lookup, slope_axis)));
+                lookups.push((kind.joint(), TableLookup::new(table, &kind.path_in(&folder), self.lookup, slope_axis)?));
             }
             // In the order of the joints the tables move, so that a joint indexes its table.
             lookups.sort_by_key(|(joint, _)| *joint);

@@ -37,7 +37,7 @@ impl PumpCut {
                     ),
                 ));
             }
-            Ok(TableLookup::new(table, lookup, 0))
+            TableLookup::new(table, &kind.path_in(folder), lookup, 0)
         };
         Ok(PumpCut { pressure: [read(TableKind::Pump1)?, read(TableKind::Pump2)?], control })
     }

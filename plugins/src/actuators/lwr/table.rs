@@ -353,42 +353,63 @@ pub struct Table {
     /// the pumps, and where the source states none (the learned cylinder then has no cushions).
     #[serde(default)]
     pub oil_column: Option<OilColumn>,
+    /// A cylinder's table: the spool band about neutral within which the learned model holds
+    /// the cylinder, m ([`Table::closed_band_of_samples`]); 0 for the swing and the pumps. Tables
+    /// written before hexopt stored it have none and are given it from their samples.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub closed_band: Option<f64>,
     /// What it was trained from.
     pub trained_from: Provenance,
-    /// The training samples.
-    pub samples: Samples,
+    /// The training samples; `None` in a table trained with `--grid-only`, which the learned
+    /// model reads on its grid alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<Samples>,
     /// The regression tabulated on a grid over the inputs' ranges.
     pub grid: Grid,
 }
 
 impl Table {
-    /// The regression of the stored samples with the stored parameters.
-    pub fn regression(&self) -> Regression {
+    /// The regression of the stored samples with the stored parameters; `None` for a table
+    /// without its samples.
+    pub fn regression(&self) -> Option<Regression> {
+        let samples = self.samples.as_ref()?;
         let inputs: Vec<Vec<f64>> =
-            self.samples.inputs.iter().map(|row| row.iter().map(|v| f64::from(*v)).collect()).collect();
-        let outputs: Vec<f64> = self.samples.outputs.iter().map(|v| f64::from(*v)).collect();
-        Regression::new(&inputs, &outputs, self.parameters.clone())
+            samples.inputs.iter().map(|row| row.iter().map(|v| f64::from(*v)).collect()).collect();
+        let outputs: Vec<f64> = samples.outputs.iter().map(|v| f64::from(*v)).collect();
+        Some(Regression::new(&inputs, &outputs, self.parameters.clone()))
+    }
+
+    /// The table's closed band (see [`Table::closed_band_of_samples`]): the stored one, or for a
+    /// table written before it was stored, the one its samples give.
+    pub fn closed_band(&self, kind: TableKind) -> f64 {
+        self.closed_band.unwrap_or_else(|| self.closed_band_of_samples(kind))
     }
 
     /// The spool band about neutral within which every training sample of a cylinder's table was
     /// still (its output within 1 % of the output's RMS), m: the valve's dead band as the data
     /// show it, where the closed spool holds the cylinder. A local linear fit smooths the step at
     /// the band's edge into it, so the learned model holds the cylinder there itself. 0 for the
-    /// swing, whose motor brakes on its reliefs with the spool closed, and for the pumps.
-    pub fn closed_band(&self, kind: TableKind) -> f64 {
-        if !kind.is_cylinder() {
+    /// swing, whose motor brakes on its reliefs with the spool closed, for the pumps, and for a
+    /// table without its samples.
+    pub fn closed_band_of_samples(&self, kind: TableKind) -> f64 {
+        let Some(samples) = self.samples.as_ref().filter(|_| kind.is_cylinder()) else {
             return 0.0;
-        }
+        };
         let still = 0.01 * self.output_rms;
         let own = kind.own_spool();
-        self.samples
+        samples
             .inputs
             .iter()
-            .zip(&self.samples.outputs)
+            .zip(&samples.outputs)
             .filter(|(_, v)| f64::from(v.abs()) > still)
             .map(|(x, _)| f64::from(x[own].abs()))
             .fold(f64::INFINITY, f64::min)
             .min(self.inputs[own].max.abs().max(self.inputs[own].min.abs()))
+    }
+
+    /// The number of training samples the file keeps (0 without them).
+    pub fn sample_count(&self) -> usize {
+        self.samples.as_ref().map_or(0, |s| s.outputs.len())
     }
 
     /// Reads and checks the table of `kind` from `path`.
@@ -468,10 +489,14 @@ impl Table {
                 "`oil_column` {oil:?} is not a cylinder: its areas, dead volume and bulk modulus must be finite and above \
                  0, its friction and cushion length finite and at least 0, its cushion speed finite and above 0"
             ))
-        } else if table.samples.inputs.len() != table.samples.outputs.len()
-            || table.samples.inputs.iter().any(|r| r.len() != expected.len())
-        {
+        } else if table.samples.as_ref().is_some_and(|samples| {
+            samples.inputs.len() != samples.outputs.len() || samples.inputs.iter().any(|r| r.len() != expected.len())
+        }) {
             Some("its samples are malformed".to_string())
+        } else if let Some(band) = table.closed_band.filter(|b| !(b.is_finite() && *b >= 0.0)) {
+            Some(format!("`closed_band` {band} m is not a finite spool band of at least 0 m"))
+        } else if table.samples.is_none() && table.closed_band.is_none() && kind.is_cylinder() {
+            Some("it keeps neither its samples nor its `closed_band`: retrain with `hexopt train`".to_string())
         } else {
             None
         };

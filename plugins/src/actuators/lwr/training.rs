@@ -370,7 +370,7 @@ pub fn fit_table(
     let mut speeds: Vec<f64> = samples.iter().map(|s| s.joint_velocity[kind.joint()].abs()).collect();
     speeds.sort_by(f64::total_cmp);
     let joint_speed_limit = speeds[((speeds.len() - 1) as f64 * 0.99).round() as usize].max(1e-3);
-    Ok(Table {
+    let mut table = Table {
         format: super::table::FORMAT.into(),
         version: VERSION,
         table: kind.name().into(),
@@ -384,11 +384,14 @@ pub fn fit_table(
         response_time,
         force_limits: force_limits.filter(|_| kind.is_cylinder()),
         oil_column: None,
+        closed_band: None,
         trained_from,
-        samples: Samples {
+        samples: Some(Samples {
             inputs: inputs.iter().map(|x| x.iter().map(|v| *v as f32).collect()).collect(),
             outputs: outputs.iter().map(|v| *v as f32).collect(),
-        },
+        }),
         grid,
-    })
+    };
+    table.closed_band = Some(table.closed_band_of_samples(kind));
+    Ok(table)
 }
