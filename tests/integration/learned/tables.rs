@@ -162,12 +162,19 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
         ("response_time", "\"response_time\":0.1,", "\"response_time\":-1.0,", "from 0 to 10 s"),
         ("joint_speed_limit", "\"joint_speed_limit\":0.3", "\"joint_speed_limit\":-0.3", "above 0"),
         ("trained_from.pump_control", "\"dead_band\":0.001}", "\"dead_band\":0.02}", "under the stroke"),
+        ("closed_band", "\"closed_band\":0.0010311222868040204,", "\"closed_band\":-1.0,", "at least 0 m"),
     ] {
         assert!(text.contains(from), "the boom table holds {from}");
         std::fs::write(&boom, text.replacen(from, to, 1)).unwrap();
         let e = with_tables(&dir).unwrap();
         assert!(e.contains("boom.json") && e.contains(&format!("`{key}`")) && e.contains(told), "{e}");
     }
+    // A cylinder's table without its samples needs its closed band.
+    let mut table = hexopt::plugins::actuators::lwr::Table::read(&shipped.join("boom.json"), TableKind::Boom).unwrap();
+    (table.samples, table.closed_band) = (None, None);
+    std::fs::write(&boom, table.to_json().unwrap()).unwrap();
+    let e = with_tables(&dir).unwrap();
+    assert!(e.contains("boom.json") && e.contains("closed_band") && e.contains("retrain"), "{e}");
     std::fs::copy(shipped.join("boom.json"), &boom).unwrap();
     // A cylinder's force limits must hold it both ways.
     std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
