@@ -73,7 +73,9 @@ fn least_of_five(mut work: impl FnMut()) -> f64 {
 /// direct command under the joint servos, through the learned tables, the analytic hydraulics in
 /// steady state and in dynamic mode (and the steady state with its cylinders taken up by their
 /// pumps' rising pressure, and the learned model with its cylinders stepped through their oil
-/// columns). Each model's speed against real time (its least time over
+/// columns). Each is timed as a search evaluates a motion, the rollout and its cost terms (the tip
+/// path, which only outputs and some cost terms ask for, is left out). Each model's speed against
+/// real time (its least time over
 /// fifteen interleaved rounds), and the learned model's speed-up over the other two, measured in
 /// this one run.
 fn machine_models(c: &mut Criterion) {
@@ -96,7 +98,7 @@ fn machine_models(c: &mut Criterion) {
         let simulated = evaluator.rollout(None).unwrap().t.last().copied().unwrap_or(0.0);
         let mut group = c.benchmark_group("machine model rollout, swing and stick together");
         group.sample_size(10);
-        group.bench_function(name, |b| b.iter(|| black_box(evaluator.rollout(None).unwrap().len())));
+        group.bench_function(name, |b| b.iter(|| black_box(evaluator.evaluate_direct())));
         group.finish();
         timed.push((name, runs, simulated, scenario.file.machine.time_step, evaluator));
     }
@@ -104,7 +106,7 @@ fn machine_models(c: &mut Criterion) {
     let walls = least_taking_turns(15, timed.len(), |i| {
         let (_, runs, _, _, evaluator) = &mut timed[i];
         for _ in 0..*runs {
-            black_box(evaluator.rollout(None).unwrap().len());
+            black_box(evaluator.evaluate_direct());
         }
     });
     let mut real_time = Vec::new();

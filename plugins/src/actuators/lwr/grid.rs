@@ -64,6 +64,7 @@ impl Warp {
         }
     }
 
+    #[inline(always)]
     fn forward(self, x: f64) -> f64 {
         match self {
             Warp::Linear => x,
@@ -120,6 +121,7 @@ impl Axis {
 
     /// The cell holding `x` (clamped into the grid) and the fraction of the way through it,
     /// in `u`, with the axis's terms from `plan`.
+    #[inline(always)]
     fn locate(&self, x: f64, plan: &AxisPlan) -> (usize, f64) {
         let u = ((self.warp.forward(x) - self.start) * plan.inverse_step).clamp(0.0, plan.last_node);
         // u ≥ 0 (or NaN, which casts to 0 either way): truncation is the floor, without a call;
@@ -228,11 +230,10 @@ impl Grid {
         }
         let cell = &self.values[base..];
         let mut corners: [f64; C] = std::array::from_fn(|c| f64::from(cell[plan.offsets[c]]));
-        let mut len = C;
-        for &d in &plan.order[..D - 1] {
-            len /= 2;
-            let f = fraction[d];
-            for k in 0..len {
+        // Level by level, each level's corner count a constant, so that every loop unrolls.
+        for level in 0..D - 1 {
+            let f = fraction[plan.order[level]];
+            for k in 0..C >> (level + 1) {
                 corners[k] = corners[2 * k] + f * (corners[2 * k + 1] - corners[2 * k]);
             }
         }
