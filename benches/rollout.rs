@@ -72,8 +72,8 @@ fn least_of_five(mut work: impl FnMut()) -> f64 {
 /// The three actuator models of the complete machine on one task: the swing–stick coupling test's
 /// direct command under the joint servos, through the learned tables, the analytic hydraulics in
 /// steady state and in dynamic mode (and the steady state with its cylinders taken up by their
-/// pumps' rising pressure, and the learned model with its cylinders stepped through their oil
-/// columns). Each is timed as a search evaluates a motion, the rollout and its cost terms (the tip
+/// pumps' rising pressure, and the learned model with its cylinders following their tables with
+/// the proposal's lag instead of stepped through their oil columns). Each is timed as a search evaluates a motion, the rollout and its cost terms (the tip
 /// path, which only outputs and some cost terms ask for, is left out). Each model's speed against
 /// real time (its least time over
 /// fifteen interleaved rounds), and the learned model's speed-up over the other two, measured in
@@ -86,8 +86,8 @@ fn machine_models(c: &mut Criterion) {
         ("dynamic", r#"machine.actuator.mode="dynamic""#, 3),
         ("steady_state, stalled_pressure take-up", r#"machine.actuator.take_up="stalled_pressure""#, 50),
         (
-            "lwr, oil_column take-up",
-            r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column" }"#,
+            "lwr, lag take-up",
+            r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", take_up = "lag" }"#,
             500,
         ),
     ];
@@ -129,7 +129,7 @@ fn machine_models(c: &mut Criterion) {
         real_time[1] / real_time[3]
     );
     println!(
-        "machine model lwr with the oil_column take-up: {:.1}x faster than steady_state, {:.0}x faster than dynamic ({:.2}x the lag's time)",
+        "machine model lwr with the lag take-up: {:.1}x faster than steady_state, {:.0}x faster than dynamic ({:.2}x the oil columns' time)",
         real_time[4] / real_time[1],
         real_time[4] / real_time[2],
         real_time[0] / real_time[4]

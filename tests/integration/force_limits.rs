@@ -10,7 +10,7 @@ use hexopt::core::simulate::Machine;
 use hexopt::core::traits::{ActuatorOutput, ActuatorStep};
 use proptest::prelude::*;
 
-use super::hydraulics::LEARNED;
+use super::hydraulics::{LEARNED, LEARNED_LAG};
 use super::support::{scenarios_dir, shipped_scenarios};
 
 const STEADY: &str = r#"machine.actuator={ type = "hydraulic" }"#;
@@ -145,7 +145,9 @@ proptest! {
         // model that stop loads its neighbours with the impulse of its link's momentum.
         let payload = Override::parse(&format!("machine.linkage.payload_mass={}", if full { 2000.0 } else { 0.0 })).unwrap();
         let limits = machine_limits();
-        for model in [STEADY, LEARNED] {
+        // The learned model under the lag, whose trapped oil is stiff; through the oil columns a
+        // held cylinder gives as its oil does (the learned model's tests), within its reliefs.
+        for model in [STEADY, LEARNED_LAG, LEARNED] {
             let path = scenarios_dir().join("excavator_swing_dump.toml");
             let s = hexopt::load_scenario_with(&path, &[Override::parse(model).unwrap(), payload.clone()]).unwrap();
             let mut machine = s.machine().unwrap();
@@ -166,7 +168,7 @@ proptest! {
                     );
                     let closed = commands[j] == 0.0;
                     let relieved = force[j] <= least * (1.0 - 1e-9) || force[j] >= greatest * (1.0 - 1e-9);
-                    if closed && !relieved {
+                    if closed && !relieved && model != LEARNED {
                         prop_assert!(state.q[j] == before[j], "{model}, step {k}: held joint {j} moved");
                     }
                 }

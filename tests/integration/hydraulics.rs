@@ -9,11 +9,19 @@ use super::support::{scenarios_dir, shipped_with, temp_dir};
 /// 2° from the target.
 const FULL_LEVER: &str = r#"machine.controller={ type = "spool_p", gain = [6.0, 6.0, 6.0, 6.0] }"#;
 
-/// The shipped learned tables, as a scenario's actuator table.
+/// The shipped learned tables, as a scenario's actuator table (the cylinders through their oil
+/// columns, by default).
 pub const LEARNED: &str = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t" }"#;
+
+/// The shipped learned tables with the proposal's first-order lag.
+pub const LEARNED_LAG: &str = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", take_up = "lag" }"#;
 
 /// The joint servos releasing their integrals within half a degree of the goal.
 pub const HOLD_AT_THE_GOAL: &str = "machine.controller.hold_band=[0.5, 0.5, 0.5, 0.5]";
+
+/// The servos holding their integrals at the goal, as they do by default (`excavator_swing_dump`
+/// releases them).
+pub const NO_RELEASE: &str = "machine.controller.hold_band=[0.0, 0.0, 0.0, 0.0]";
 
 /// The steady-state hydraulics with its cylinders pushed up to speed by their pumps' rising
 /// pressure.
@@ -197,7 +205,7 @@ fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_wit
 fn released_at_the_goal_the_dynamic_modes_cylinders_come_to_rest_on_their_closed_spools() {
     // On the approach the servos' integrals carry the spools to the valves' metering edges;
     // released within the hold band, they close, and the trapped oil holds each cylinder. Left at
-    // an edge (the default), the spool stays where the flow rises steeply with it, and a servo
+    // an edge (the servos' default), the spool stays where the flow rises steeply with it, and a servo
     // can make the arm ring on its oil there.
     let final_spools = |name: &str, servo: Option<&str>| {
         let overrides: Vec<String> = std::iter::once(actuator("dynamic")).chain(servo.map(str::to_string)).collect();
@@ -211,7 +219,7 @@ fn released_at_the_goal_the_dynamic_modes_cylinders_come_to_rest_on_their_closed
     for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump", "excavator_truck_loading"] {
         let released = final_spools(name, Some(HOLD_AT_THE_GOAL));
         assert!(released.iter().all(|&mm| mm < 5.0), "{name}: the cylinders' spools at rest {released:?} mm");
-        widest_unreleased = final_spools(name, None).into_iter().fold(widest_unreleased, f64::max);
+        widest_unreleased = final_spools(name, Some(NO_RELEASE)).into_iter().fold(widest_unreleased, f64::max);
     }
     assert!(widest_unreleased > 8.0, "unreleased, no spool is left at its metering edge: {widest_unreleased} mm");
 }

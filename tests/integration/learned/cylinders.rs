@@ -47,9 +47,10 @@ fn a_learned_cylinder_whose_spool_is_closed_holds_whatever_its_pump_partner_does
     // The closed spool blocks the cylinder's ports: its table's fit, smoothed across the dead
     // band, must not creep it. The boom held while the bucket moves at full lever either way, the
     // bucket while the boom does, the stick while the swing does; empty and full. Under the lag
-    // the trapped oil is stiff, and the cylinder does not move at all.
+    // the trapped oil is stiff, and the cylinder does not move at all (through the oil columns,
+    // the next test).
     for payload in [0.0, 2000.0] {
-        let mut machine = learned_machine(payload);
+        let mut machine = machine_with(LEARNED_LAG, payload);
         for pose in working_poses() {
             for (commands, held) in held_while_partner_moves() {
                 let states = learned_steps(&mut machine, &pose, commands, 40);

@@ -10,7 +10,7 @@ mod tables;
 
 use hexopt::core::scenario::Override;
 
-use crate::hydraulics::LEARNED;
+use crate::hydraulics::LEARNED_LAG;
 use crate::support::{scenarios_dir, temp_dir};
 
 /// A fresh folder `name` holding a copy of the shipped tables, and the shipped tables' folder.
@@ -21,11 +21,6 @@ fn copy_of_the_shipped_tables(name: &str) -> (std::path::PathBuf, std::path::Pat
         std::fs::copy(shipped.join(format!("{name}.json")), dir.join(format!("{name}.json"))).unwrap();
     }
     (dir, shipped)
-}
-
-/// The learned machine of `excavator_swing_dump` with a bucket payload of `payload` kg.
-fn learned_machine(payload: f64) -> hexopt::core::simulate::Machine {
-    machine_with(LEARNED, payload)
 }
 
 /// The machine of `excavator_swing_dump` with the actuator override `actuator` and a bucket
@@ -46,7 +41,9 @@ fn stick_response_time() -> f64 {
 
 /// The learned actuator override with `stick_take_up_for_swing = time` (TOML).
 fn stick_take_up_for_swing(time: &str) -> String {
-    format!(r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", stick_take_up_for_swing = {time} }}"#)
+    format!(
+        r#"machine.actuator={{ type = "lwr", tables = "tables/excavator_25t", take_up = "lag", stick_take_up_for_swing = {time} }}"#
+    )
 }
 
 /// Steps `machine`'s learned actuators from rest at `pose` (rad) with joint-frame spools

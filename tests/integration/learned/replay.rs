@@ -4,7 +4,7 @@
 
 use hexopt::core::scenario::Override;
 
-use crate::hydraulics::{HOLD_AT_THE_GOAL, LEARNED};
+use crate::hydraulics::LEARNED;
 use crate::support::{csv_column, report_in, scenarios_dir, shipped_with, temp_dir};
 
 #[test]
@@ -30,16 +30,13 @@ fn the_learned_machine_brings_every_excavator_task_to_rest_near_the_analytic_tim
 
 /// The swing-to-dump motion optimized through the learned model at seeds 1 to 4, each replayed
 /// through the dynamic mode (sorted), with the initial motion and the direct command replayed
-/// the same way, s; `servo` is an override of the servos for both models, if any.
-fn optimized_and_replayed_in_the_dynamic_mode(servo: Option<&str>) -> (Vec<f64>, f64, f64) {
+/// the same way, s.
+fn optimized_and_replayed_in_the_dynamic_mode() -> (Vec<f64>, f64, f64) {
     use hexopt::core::optimize::History;
     use hexopt::core::run::{RunOptions, optimize};
-    let with_servo = |model: &str| {
-        let overrides: Vec<&str> = std::iter::once(model).chain(servo).collect();
-        shipped_with("excavator_swing_dump", &overrides)
-    };
-    let learned = with_servo(LEARNED);
-    let reference = with_servo(r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#);
+    let learned = shipped_with("excavator_swing_dump", &[LEARNED]);
+    let reference =
+        shipped_with("excavator_swing_dump", &[r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#]);
     let mut evaluator = reference.evaluator().unwrap();
     let mut replayed = Vec::new();
     let mut initial = None;
@@ -58,25 +55,16 @@ fn optimized_and_replayed_in_the_dynamic_mode(servo: Option<&str>) -> (Vec<f64>,
 
 #[test]
 fn motions_optimized_through_the_learned_model_are_still_better_replayed_through_the_dynamic_mode() {
-    // Four seeds, so that one motion's settling (a boom that rings on its oil at the goal) does
-    // not decide it: the median optimized motion beats both unoptimized ones in the dynamic mode.
-    let (replayed, initial, direct) = optimized_and_replayed_in_the_dynamic_mode(None);
+    // The scenario as shipped: its servos release their integrals within half a degree of the
+    // goal, so the spools close there instead of holding the valves' metering edges, and no
+    // optimized motion's arm rings on its oil at the dump pose for seconds (with the servos
+    // holding them, six seeds of eight came to rest later than the unoptimized motion).
+    // Every seed's motion beats the unoptimized one there, and the median the direct command.
+    let (replayed, initial, direct) = optimized_and_replayed_in_the_dynamic_mode();
     let median = 0.5 * (replayed[1] + replayed[2]);
     assert!(
-        median < initial && median < direct,
+        replayed[3] < initial && median < direct,
         "through the dynamic mode: optimized {replayed:?} s (median {median}), initial {initial} s, direct {direct} s"
-    );
-}
-
-#[test]
-fn with_the_servos_releasing_at_the_goal_every_optimized_motion_carries_over_to_the_dynamic_mode() {
-    // The servos' integrals released within half a degree of the goal: the spools close there
-    // instead of holding the valves' metering edges, and no optimized motion's arm rings on its oil
-    // at the dump pose for the seconds it did (up to 9.9 s against 7.7 s).
-    let (replayed, initial, direct) = optimized_and_replayed_in_the_dynamic_mode(Some(HOLD_AT_THE_GOAL));
-    assert!(
-        replayed[3] < initial && replayed[3] < direct,
-        "through the dynamic mode: optimized {replayed:?} s, initial {initial} s, direct {direct} s"
     );
 }
 

@@ -4,7 +4,7 @@
 use hexopt::core::scenario::Override;
 
 use super::*;
-use crate::hydraulics::LEARNED;
+use crate::hydraulics::LEARNED_LAG;
 use crate::support::scenarios_dir;
 
 #[test]
@@ -61,8 +61,8 @@ fn the_learned_swing_responds_the_same_turning_either_way() {
 #[test]
 fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
     // `stick_take_up_for_swing` is the time with which the swing table sees the stick's spool
-    // come up. Unset, it is the default's: given as that time, the rollout is the same to the
-    // bit, and given as the stick table's own response time, it is another rollout.
+    // come up under the lag. Unset, it is the default's: given as that time, the rollout is the
+    // same to the bit, and given as the stick table's own response time, it is another rollout.
     use hexopt::plugins::actuators::lwr::DEFAULT_STICK_TAKE_UP_FOR_SWING;
     let stick = stick_response_time();
     let rollout = |actuator: &str| {
@@ -70,7 +70,7 @@ fn the_swing_sees_the_sticks_spool_come_up_as_fast_as_the_scenario_says() {
         let scenario = hexopt::load_scenario_with(&path, &[Override::parse(actuator).unwrap()]).unwrap();
         scenario.evaluator().unwrap().rollout(None).unwrap().clone()
     };
-    let default = rollout(LEARNED);
+    let default = rollout(LEARNED_LAG);
     let same = rollout(&stick_take_up_for_swing(&format!("{DEFAULT_STICK_TAKE_UP_FOR_SWING:?}")));
     assert!(default.q == same.q && default.force == same.force, "the default's own time changed the rollout");
     let own = rollout(&stick_take_up_for_swing(&format!("{stick:?}")));

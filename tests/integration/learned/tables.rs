@@ -14,13 +14,16 @@ fn command(out: &std::path::Path) -> TrainCommand {
         out: out.to_path_buf(),
         logs: Vec::new(),
         payloads: vec![0.0, 1000.0, 2000.0],
-        seed: None,
+        // The shipped tables' training: seed 3, 192 motions a spool pair, written without their
+        // samples (`hexopt train scenarios/coupling_swing_stick.toml --out
+        // scenarios/tables/excavator_25t --seed 3 --motions 192 --grid-only`).
+        seed: Some(3),
         overrides: Vec::new(),
-        // Two threads: the tables are the shipped ones, which one thread wrote.
+        // Two threads: the tables are the same bytes with any number.
         threads: 2,
         teacher: hexopt::commands::TeacherMode::SteadyState,
-        motions: hexopt::plugins::actuators::lwr::DEFAULT_MOTIONS,
-        grid_only: false,
+        motions: 192,
+        grid_only: true,
     }
 }
 
@@ -30,7 +33,7 @@ fn the_teachers_motions_a_spool_pair_are_the_users_choice_recorded_in_the_tables
     // each for the boom and bucket tables, two (with its mirror image) for the stick and swing
     // tables, but for motions a line relief ended before they settled.
     let out = temp_dir("train-motions");
-    let tables = train(&TrainCommand { motions: 1, payloads: vec![1000.0], ..command(&out) }).unwrap();
+    let tables = train(&one_motion_a_pair(&out, false)).unwrap();
     for t in &tables {
         assert_eq!(t.trained_from.motions, Some(1), "{}", t.table);
         let most = if t.table == "boom" || t.table == "bucket" || t.table == "pump1" { 529 } else { 1058 };
@@ -39,34 +42,37 @@ fn the_teachers_motions_a_spool_pair_are_the_users_choice_recorded_in_the_tables
     }
     let e = train(&TrainCommand { motions: 0, ..command(&out) }).unwrap_err().to_string();
     assert!(e.contains("--motions") && e.contains("at least 1"), "{e}");
-    // `--grid-only` writes the same tables without their samples.
-    let grid_only = temp_dir("train-grid-only");
-    train(&TrainCommand { motions: 1, payloads: vec![1000.0], grid_only: true, ..command(&grid_only) }).unwrap();
+}
+
+/// One motion a spool pair at one payload, into `out`, with or without the samples.
+fn one_motion_a_pair(out: &std::path::Path, grid_only: bool) -> TrainCommand {
+    TrainCommand { motions: 1, payloads: vec![1000.0], grid_only, ..command(out) }
+}
+
+#[test]
+fn tables_without_their_samples_move_the_learned_machine_as_their_grids_do_and_refuse_the_regression() {
+    // The same training written with its samples and without them (`--grid-only`): the same
+    // grids and closed bands without the samples' bytes, and the same machine bit for bit.
+    let (full, grid_only) = (temp_dir("train-with-samples"), temp_dir("train-grid-only"));
+    let tables = train(&one_motion_a_pair(&full, false)).unwrap();
+    train(&one_motion_a_pair(&grid_only, true)).unwrap();
     for t in &tables {
         let kind = TableKind::ALL.iter().chain(&TableKind::PUMPS).copied().find(|k| k.name() == t.table).unwrap();
         let written = hexopt::plugins::actuators::lwr::Table::read(&kind.path_in(&grid_only), kind).unwrap();
         assert_eq!(written.sample_count(), 0, "{}", t.table);
         assert_eq!(written.grid, t.grid, "{}", t.table);
         assert_eq!(written.closed_band, t.closed_band, "{}", t.table);
-    }
-}
-
-#[test]
-fn tables_without_their_samples_move_the_learned_machine_as_their_grids_do_and_refuse_the_regression() {
-    // The shipped tables written again without their samples, as `hexopt train --grid-only`
-    // writes them: about half the folder (at 192 motions a fifteenth), and the same machine bit
-    // for bit.
-    let (dir, shipped) = copy_of_the_shipped_tables("grid-only-tables");
-    for kind in TableKind::ALL.iter().chain(&TableKind::PUMPS).copied() {
-        let mut table = hexopt::plugins::actuators::lwr::Table::read(&kind.path_in(&dir), kind).unwrap();
-        assert!(table.closed_band.is_some(), "{}: the shipped table stores its closed band", kind.name());
-        table.samples = None;
-        std::fs::write(kind.path_in(&dir), table.to_json().unwrap()).unwrap();
+        if kind.is_cylinder() {
+            assert!(written.closed_band.is_some(), "{}: a cylinder table stores its closed band", t.table);
+        }
     }
     let size = |folder: &std::path::Path| -> u64 {
         std::fs::read_dir(folder).unwrap().map(|e| e.unwrap().metadata().unwrap().len()).sum()
     };
-    assert!(size(&dir) < size(&shipped) * 6 / 10, "{} bytes against {}", size(&dir), size(&shipped));
+    // What is left out is the samples: at least 40 bytes each (a row of inputs and an output).
+    let samples: usize = tables.iter().map(|t| t.sample_count()).sum();
+    let saved = size(&full).saturating_sub(size(&grid_only));
+    assert!(saved >= 40 * samples as u64, "{saved} bytes fewer for {samples} samples");
     let scenario = scenarios_dir().join("excavator_swing_dump.toml");
     let with = |tables: &std::path::Path, lookup: &str| {
         let set = format!(
@@ -80,9 +86,10 @@ fn tables_without_their_samples_move_the_learned_machine_as_their_grids_do_and_r
         let r = evaluator.rollout(None).unwrap().clone();
         (r.t, r.q, r.qd, r.command)
     };
-    assert_eq!(rollout(&dir), rollout(&shipped), "the direct command without the samples");
-    let e = with(&dir, "regression").err().unwrap().to_string();
+    assert_eq!(rollout(&grid_only), rollout(&full), "the direct command without the samples");
+    let e = with(&grid_only, "regression").err().unwrap().to_string();
     assert!(e.contains("machine.actuator.lookup") && e.contains("boom.json") && e.contains("--grid-only"), "{e}");
+    assert!(with(&full, "regression").is_ok(), "the regression of tables with their samples");
 }
 
 #[test]
@@ -96,10 +103,11 @@ fn the_shipped_tables_are_the_bytes_training_writes_for_their_scenario_and_seed(
         let kept = std::fs::read(shipped.join(&file)).unwrap();
         assert!(
             fresh == kept,
-            "scenarios/tables/excavator_25t/{file} is stale: run `hexopt train scenarios/coupling_swing_stick.toml --out scenarios/tables/excavator_25t`"
+            "scenarios/tables/excavator_25t/{file} is stale: run `hexopt train scenarios/coupling_swing_stick.toml --out \
+             scenarios/tables/excavator_25t --seed 3 --motions 192 --grid-only`"
         );
-        // The proposal's tables held 5,500 to 6,400 points; leave-one-out errors well below the
-        // outputs' own spread.
+        // The proposal's tables held 5,500 to 6,400 points (these, from 192 motions a spool pair,
+        // 300,000 to 610,000); leave-one-out errors well below the outputs' own spread.
         assert!(t.sample_count() >= 5500, "{}: {} samples", t.table, t.sample_count());
         assert!(
             t.leave_one_out_rms < 0.2 * t.output_rms,
@@ -162,7 +170,7 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
         ("response_time", "\"response_time\":0.1,", "\"response_time\":-1.0,", "from 0 to 10 s"),
         ("joint_speed_limit", "\"joint_speed_limit\":0.3", "\"joint_speed_limit\":-0.3", "above 0"),
         ("trained_from.pump_control", "\"dead_band\":0.001}", "\"dead_band\":0.02}", "under the stroke"),
-        ("closed_band", "\"closed_band\":0.0010311222868040204,", "\"closed_band\":-1.0,", "at least 0 m"),
+        ("closed_band", "\"closed_band\":0.0010264819720759988,", "\"closed_band\":-1.0,", "at least 0 m"),
     ] {
         assert!(text.contains(from), "the boom table holds {from}");
         std::fs::write(&boom, text.replacen(from, to, 1)).unwrap();
@@ -192,7 +200,7 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
     let pump2 = dir.join("pump2.json");
     let text = std::fs::read_to_string(&pump2).unwrap();
-    std::fs::write(&pump2, text.replacen("\"seed\":1", "\"seed\":2", 1)).unwrap();
+    std::fs::write(&pump2, text.replacen("\"seed\":3", "\"seed\":2", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("pump2.json") && e.contains("trained from other motions"), "{e}");
     std::fs::remove_file(&pump2).unwrap();

@@ -64,7 +64,7 @@ impl Warp {
         }
     }
 
-    #[inline(always)]
+    #[inline]
     fn forward(self, x: f64) -> f64 {
         match self {
             Warp::Linear => x,
@@ -121,7 +121,7 @@ impl Axis {
 
     /// The cell holding `x` (clamped into the grid) and the fraction of the way through it,
     /// in `u`, with the axis's terms from `plan`.
-    #[inline(always)]
+    #[inline]
     fn locate(&self, x: f64, plan: &AxisPlan) -> (usize, f64) {
         let u = ((self.warp.forward(x) - self.start) * plan.inverse_step).clamp(0.0, plan.last_node);
         // u ≥ 0 (or NaN, which casts to 0 either way): truncation is the floor, without a call;

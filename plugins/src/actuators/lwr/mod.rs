@@ -50,11 +50,11 @@ pub enum Lookup {
 pub enum TakeUp {
     /// Each follows its table's steady velocity with a first-order lag of the table's
     /// `response_time`, its teacher's: the proposal's scheme.
-    #[default]
     Lag,
     /// Each cylinder's oil is a spring between the flow its table passes and its piston, and
     /// the arm's links move under those springs through the full mass matrix (the tables'
-    /// `oil_column`s, from their teacher).
+    /// `oil_column`s, from their teacher): the default, nearer the dynamic mode.
+    #[default]
     OilColumn,
 }
 
@@ -69,7 +69,7 @@ pub struct LwrConfig {
     /// Grid interpolation or the regression itself.
     #[serde(default = "default_lookup")]
     pub lookup: Lookup,
-    /// How the cylinders come up to speed (`lag` unless given).
+    /// How the cylinders come up to speed (`oil_column` unless given).
     #[serde(default)]
     pub take_up: Option<TakeUp>,
     /// Under the lag: the time with which the swing table sees the stick's spool come up as the
@@ -96,8 +96,7 @@ hexopt_core::plugin! {
     example: r#"type = "lwr"
 tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json, pump1.json, pump2.json (from `hexopt train`), relative to the scenario
 lookup = "grid"                   # "grid" (interpolated, fast) or "regression" (the local fit at every step)
-take_up = "lag"                   # "lag" (each cylinder follows its table with its teacher's response time) or "oil_column" (through its oil's compliance)
-stick_take_up_for_swing = 0.06    # s, under the lag: how fast the swing table sees the stick's spool come up (0: as commanded)
+take_up = "oil_column"            # "oil_column" (each cylinder through its oil's compliance) or "lag" (each follows its table with its teacher's response time; then stick_take_up_for_swing = 0.06 s: how fast the swing table sees the stick's spool come up)
 "#,
     impl ActuatorConfig for LwrConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
@@ -109,8 +108,9 @@ stick_take_up_for_swing = 0.06    # s, under the lag: how fast the swing table s
                 (TakeUp::OilColumn, Some(_)) => {
                     return Err(BuildError::new(
                         "stick_take_up_for_swing",
-                        "applies to take_up = \"lag\" only: the oil columns take their flow at once, and every table \
-                         sees its partner's spool as commanded",
+                        "applies to take_up = \"lag\" only, and the take-up is \"oil_column\" (the default unless \
+                         take_up = \"lag\" is given): the oil columns take their flow at once, and every table sees \
+                         its partner's spool as commanded",
                     ));
                 }
                 (TakeUp::OilColumn, None) => 0.0,
