@@ -70,7 +70,7 @@ fn tables_without_their_samples_move_the_learned_machine_as_their_grids_do_and_r
         std::fs::read_dir(folder).unwrap().map(|e| e.unwrap().metadata().unwrap().len()).sum()
     };
     // What is left out is the samples: at least 40 bytes each (a row of inputs and an output).
-    let samples: usize = tables.iter().map(|t| t.sample_count()).sum();
+    let samples: usize = tables.iter().map(hexopt::plugins::actuators::lwr::Table::sample_count).sum();
     let saved = size(&full).saturating_sub(size(&grid_only));
     assert!(saved >= 40 * samples as u64, "{saved} bytes fewer for {samples} samples");
     let scenario = scenarios_dir().join("excavator_swing_dump.toml");
