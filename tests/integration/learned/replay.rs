@@ -273,15 +273,18 @@ fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
 }
 
 #[test]
-fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nearer_the_dynamic_mode() {
-    // The cylinders' oil columns carry what the lag cannot: a full bucket curled in from the dump
-    // pulls on the stick's oil, whose give holds the bucket back as the dynamic mode's does. On
-    // both cycles the replay comes nearer the dynamic mode than the lag's, within 3.5 % of the
-    // reach, and the bucket's share of the tip error falls to under half the lag's.
+fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_within_3_percent() {
+    // The cylinders' oil columns, the default take-up, carry what the lag cannot: a full bucket
+    // curled in from the dump pulls on the stick's oil, whose give holds the bucket back as the
+    // dynamic mode's does. On both cycles the shipped model's replay comes within the target, 3 %
+    // of the reach, nearer the dynamic mode than the lag's, and the bucket's share of the tip error
+    // falls to under half the lag's.
     use hexopt::commands::{CompareCommand, compare};
     for cycles in ["loading_cycles", "loading_cycles_dumping"] {
-        let models = ["lag", "oil_column"]
-            .map(|take_up| format!(r#"{{ type = "lwr", tables = "tables/excavator_25t", take_up = "{take_up}" }}"#));
+        let models = [
+            r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "lag" }"#.to_string(),
+            r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string(),
+        ];
         let replays = compare(&CompareCommand {
             scenario: scenarios_dir().join("excavator_swing_dump.toml"),
             commands: vec![scenarios_dir().join(format!("commands/{cycles}.csv"))],
@@ -294,7 +297,7 @@ fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_nea
         .unwrap();
         let [lag, oil] = [&replays[0].summary, &replays[1].summary];
         assert!(
-            oil.mean_relative < lag.mean_relative && oil.mean_relative < 0.035,
+            oil.mean_relative < lag.mean_relative && oil.mean_relative < 0.03,
             "{cycles}: mean tip error {:.2} % of the reach through the oil columns, {:.2} % under the lag",
             100.0 * oil.mean_relative,
             100.0 * lag.mean_relative
