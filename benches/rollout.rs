@@ -73,9 +73,9 @@ fn least_of_five(mut work: impl FnMut()) -> f64 {
 /// direct command under the joint servos, through the learned tables, the analytic hydraulics in
 /// steady state and in dynamic mode (and the steady state with its cylinders taken up by their
 /// pumps' rising pressure, and the learned model with its cylinders following their tables with
-/// the proposal's lag instead of stepped through their oil columns). Each is timed as a search evaluates a motion, the rollout and its cost terms (the tip
-/// path, which only outputs and some cost terms ask for, is left out). Each model's speed against
-/// real time (its least time over
+/// the proposal's lag instead of stepped through their oil columns). Each is timed as a search
+/// evaluates a motion: the rollout and its cost terms (the tip path, which only outputs and some
+/// cost terms ask for, is left out). Each model's speed against real time (its least time over
 /// fifteen interleaved rounds), and the learned model's speed-up over the other two, measured in
 /// this one run.
 fn machine_models(c: &mut Criterion) {

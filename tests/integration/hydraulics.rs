@@ -205,21 +205,21 @@ fn the_direct_command_of_every_hydraulic_task_settles_under_the_joint_servos_wit
 fn released_at_the_goal_the_dynamic_modes_cylinders_come_to_rest_on_their_closed_spools() {
     // On the approach the servos' integrals carry the spools to the valves' metering edges;
     // released within the hold band, they close, and the trapped oil holds each cylinder. Left at
-    // an edge (the servos' default), the spool stays where the flow rises steeply with it, and a servo
-    // can make the arm ring on its oil there.
-    let final_spools = |name: &str, servo: Option<&str>| {
-        let overrides: Vec<String> = std::iter::once(actuator("dynamic")).chain(servo.map(str::to_string)).collect();
+    // an edge (the servos' default), the spool stays where the flow rises steeply with it, and a
+    // servo can make the arm ring on its oil there.
+    let final_spools = |name: &str, servo: &str| {
+        let overrides = [actuator("dynamic"), servo.to_string()];
         let mut evaluator = shipped_with(name, &overrides).evaluator().unwrap();
         let r = evaluator.rollout(None).unwrap().clone();
-        assert!(r.reached, "{name}, servo {servo:?}: not reached");
+        assert!(r.reached, "{name}, servo {servo}: not reached");
         let last = r.len() - 1;
         (1..4).map(|j| r.command[last * r.joints + j].abs() * 1e3).collect::<Vec<f64>>()
     };
     let mut widest_unreleased: f64 = 0.0;
     for name in ["coupling_boom_bucket", "coupling_swing_stick", "excavator_swing_dump", "excavator_truck_loading"] {
-        let released = final_spools(name, Some(HOLD_AT_THE_GOAL));
+        let released = final_spools(name, HOLD_AT_THE_GOAL);
         assert!(released.iter().all(|&mm| mm < 5.0), "{name}: the cylinders' spools at rest {released:?} mm");
-        widest_unreleased = final_spools(name, Some(NO_RELEASE)).into_iter().fold(widest_unreleased, f64::max);
+        widest_unreleased = final_spools(name, NO_RELEASE).into_iter().fold(widest_unreleased, f64::max);
     }
     assert!(widest_unreleased > 8.0, "unreleased, no spool is left at its metering edge: {widest_unreleased} mm");
 }
