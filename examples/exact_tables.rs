@@ -37,7 +37,7 @@ fn main() {
 fn write_exact(from: &Path, out: &Path) -> Result<(), String> {
     let teacher = Teacher::new()?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    for kind in TableKind::ALL.iter().chain(&TableKind::PUMPS).copied() {
+    for kind in TableKind::EVERY {
         let mut table = Table::read(&kind.path_in(from), kind)?;
         let samples = table
             .samples

@@ -199,8 +199,8 @@ fn fit_and_write(
     std::fs::create_dir_all(out).map_err(|e| HexoptError::io(out, e))?;
     let pool = thread_pool(threads)?;
     // The pumps' pressure tables where the learned model applies the teacher's power control.
-    let pumps: &[TableKind] = if provenance.pump_control.is_some() { &TableKind::PUMPS } else { &[] };
-    let kinds: Vec<TableKind> = TableKind::ALL.iter().chain(pumps).copied().collect();
+    let with_pumps = provenance.pump_control.is_some();
+    let kinds: Vec<TableKind> = TableKind::EVERY.into_iter().filter(|kind| with_pumps || !kind.is_pump()).collect();
     let fitted: Vec<Result<Table, String>> = pool.install(|| {
         kinds
             .par_iter()
@@ -225,7 +225,7 @@ fn fit_and_write(
         write_text(&kind.path_in(out), &text)?;
         tables.push(table);
     }
-    if pumps.is_empty() {
+    if !with_pumps {
         // Tables from logs carry no power control: pump tables an earlier training left in the
         // folder belong to other tables, and go with them.
         for kind in TableKind::PUMPS {

@@ -57,7 +57,7 @@ fn tables_without_their_samples_move_the_learned_machine_as_their_grids_do_and_r
     let tables = train(&one_motion_a_pair(&full, false)).unwrap();
     train(&one_motion_a_pair(&grid_only, true)).unwrap();
     for t in &tables {
-        let kind = TableKind::ALL.iter().chain(&TableKind::PUMPS).copied().find(|k| k.name() == t.table).unwrap();
+        let kind = TableKind::named(&t.table).unwrap();
         let written = hexopt::plugins::actuators::lwr::Table::read(&kind.path_in(&grid_only), kind).unwrap();
         assert_eq!(written.sample_count(), 0, "{}", t.table);
         assert_eq!(written.grid, t.grid, "{}", t.table);

@@ -75,6 +75,14 @@ impl TableKind {
     pub const ALL: [TableKind; 4] = [TableKind::Boom, TableKind::Bucket, TableKind::Stick, TableKind::Swing];
     /// The two pump pressures, pump 1's first.
     pub const PUMPS: [TableKind; 2] = [TableKind::Pump1, TableKind::Pump2];
+    /// Every table a folder may hold: the four that move the joints, then the two pumps'.
+    pub const EVERY: [TableKind; 6] =
+        [TableKind::Boom, TableKind::Bucket, TableKind::Stick, TableKind::Swing, TableKind::Pump1, TableKind::Pump2];
+
+    /// The table whose [`TableKind::name`] is `name`.
+    pub fn named(name: &str) -> Option<TableKind> {
+        TableKind::EVERY.into_iter().find(|kind| kind.name() == name)
+    }
 
     /// Its file in a folder of tables: `<name>.json`.
     pub fn path_in(self, folder: &Path) -> PathBuf {
