@@ -7,7 +7,8 @@
 //! ```
 //!
 //! reads the tables in `FROM_DIR` (default `scenarios/tables/excavator_25t`), prints how far each
-//! table's training samples lie from the teacher's steady state at their own inputs, and writes
+//! table's training samples lie from the teacher's steady state at their own inputs (for tables
+//! that keep them; the shipped ones, trained with `--grid-only`, do not), and writes
 //! the same tables into `OUT_DIR` with every grid node worked out from the default 25 t machine's
 //! circuits instead (the engine unbounded, as in training; the grids' axes, the samples and
 //! everything else kept). `hexopt compare ... --model '{ type = "lwr", tables = "OUT_DIR" }'`
@@ -39,28 +40,31 @@ fn write_exact(from: &Path, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     for kind in TableKind::EVERY {
         let mut table = Table::read(&kind.path_in(from), kind)?;
-        let samples = table
-            .samples
-            .as_ref()
-            .ok_or_else(|| format!("{}: keeps no samples (trained with --grid-only)", kind.path_in(from).display()))?;
-        let residuals: Vec<f64> = samples
-            .inputs
-            .iter()
-            .zip(&samples.outputs)
-            .filter(|(x, _)| !(kind == TableKind::Swing && x[3].abs() < 0.02))
-            .map(|(x, y)| {
-                let x: Vec<f64> = x.iter().map(|v| f64::from(*v)).collect();
-                teacher.output(kind, &x) - f64::from(*y)
-            })
-            .collect();
-        let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len().max(1) as f64).sqrt();
-        println!(
-            "{:<6} its samples from the teacher's steady state: {rms:.4} {} RMS (leave-one-out {:.4}){}",
-            kind.name(),
-            table.output.unit,
-            table.leave_one_out_rms,
-            if kind == TableKind::Swing { "; the swing turning faster than 0.02 rad/s" } else { "" }
-        );
+        match table.samples.as_ref() {
+            Some(samples) => {
+                let residuals: Vec<f64> = samples
+                    .inputs
+                    .iter()
+                    .zip(&samples.outputs)
+                    .filter(|(x, _)| !(kind == TableKind::Swing && x[3].abs() < 0.02))
+                    .map(|(x, y)| {
+                        let x: Vec<f64> = x.iter().map(|v| f64::from(*v)).collect();
+                        teacher.output(kind, &x) - f64::from(*y)
+                    })
+                    .collect();
+                let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len().max(1) as f64).sqrt();
+                println!(
+                    "{:<6} its samples from the teacher's steady state: {rms:.4} {} RMS (leave-one-out {:.4}){}",
+                    kind.name(),
+                    table.output.unit,
+                    table.leave_one_out_rms,
+                    if kind == TableKind::Swing { "; the swing turning faster than 0.02 rad/s" } else { "" }
+                );
+            }
+            // The shipped tables keep no samples (`--grid-only`): their grids are written again
+            // all the same.
+            None => println!("{:<6} keeps no samples to compare with the teacher", kind.name()),
+        }
         table.grid = Grid::tabulate(table.grid.axes.clone(), |x| teacher.output(kind, x));
         let path = kind.path_in(out);
         std::fs::write(&path, table.to_json()?).map_err(|e| format!("{}: {e}", path.display()))?;
