@@ -156,3 +156,24 @@ fn hexopt_report_rebuilds_the_same_page_and_refuses_a_changed_scenario() {
     let error = report(&empty).expect_err("not a result, no report").to_string();
     assert!(error.starts_with(&format!("{}: not a run's result", empty.join("result.json").display())), "{error}");
 }
+
+#[test]
+fn a_run_on_the_learned_model_is_reported_again_from_its_folder_which_finds_the_scenarios_tables() {
+    // The learned model's tables are named relative to the scenario; the resolved copy in the
+    // result's folder names the scenario's own folder as where its files are found, so that the
+    // report (and `--resume`) read the same tables from there.
+    let learned = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t" }"#;
+    let scenario = super::support::shipped_with("excavator_swing_dump", &[learned]);
+    let out = temp_dir("report-learned");
+    let command =
+        RunCommand { out: Some(out.clone()), budget: Some(60), quiet: true, threads: 1, ..Default::default() };
+    run(&scenario, &command).expect("the run completes");
+    let resolved: toml::Table = std::fs::read_to_string(out.join("scenario.resolved.toml")).unwrap().parse().unwrap();
+    let from = resolved["files_relative_to"].as_str().expect("the scenario's folder");
+    assert_eq!(std::fs::canonicalize(from).unwrap(), std::fs::canonicalize(super::support::scenarios_dir()).unwrap());
+    let page = out.join("report.html");
+    let written = std::fs::read(&page).unwrap();
+    std::fs::remove_file(&page).unwrap();
+    report(&out).expect("the report is rebuilt from the result's folder");
+    assert_eq!(std::fs::read(&page).unwrap(), written, "the rebuilt report is the run's, byte for byte");
+}

@@ -86,7 +86,7 @@ impl Scenario {
         if file.costs.is_empty() {
             return Err(BuildError::new("costs", "needs at least one [[costs]] table"));
         }
-        let dir = scenario_dir(path);
+        let dir = files_dir(path, &file);
         let ctx = BuildContext::new(linkage.as_ref(), file.machine.linkage.name(), &task, file.machine.time_step, &dir);
         let actuator = file.machine.actuator.build(&ctx).map_err(|e| e.within("machine.actuator"))?;
         let info = ActuatorInfo {
@@ -121,9 +121,10 @@ impl Scenario {
         self.linkage.joints()
     }
 
-    /// The directory of the scenario file, against which the files it names are found.
+    /// The folder against which the files the scenario names are found: the scenario file's,
+    /// unless its `files_relative_to` names another.
     pub fn dir(&self) -> PathBuf {
-        scenario_dir(&self.path)
+        files_dir(&self.path, &self.file)
     }
 
     /// A fresh machine model (actuator and controller keep per-rollout state).
@@ -209,6 +210,10 @@ impl Scenario {
         let mut table: toml::Table = self.resolved_toml()?.parse().map_err(|e: toml::de::Error| fail(e.to_string()))?;
         table.insert("seed".into(), toml::Value::Integer(i64::try_from(seed).map_err(|e| fail(e.to_string()))?));
         table.insert("budget".into(), toml::Value::Integer(i64::try_from(budget).map_err(|e| fail(e.to_string()))?));
+        // The copy sits in the result's folder: it finds the files the scenario names where the
+        // scenario itself found them.
+        let dir = std::path::absolute(self.dir()).map_err(|e| fail(format!("the scenario's folder: {e}")))?;
+        table.insert("files_relative_to".into(), toml::Value::String(dir.to_string_lossy().into_owned()));
         toml::to_string(&table).map_err(|e| fail(e.to_string()))
     }
 }
@@ -281,9 +286,11 @@ fn check_name(name: &str) -> Result<(), BuildError> {
     }
 }
 
-/// The folder a scenario file's relative paths start from.
-fn scenario_dir(path: &Path) -> PathBuf {
-    path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf()
+/// The folder a scenario file's relative paths start from: the file's own, or its
+/// `files_relative_to` from there.
+fn files_dir(path: &Path, file: &ScenarioFile) -> PathBuf {
+    let own = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    file.files_relative_to.as_ref().map_or_else(|| own.to_path_buf(), |dir| own.join(dir))
 }
 
 /// The scenario's weighted cost terms, each weight checked.

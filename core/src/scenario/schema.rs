@@ -28,6 +28,12 @@ pub struct ScenarioFile {
     /// Cost given to an evaluation whose simulation failed (NaN, divergence, rejected vector).
     #[serde(default = "default_failure_cost")]
     pub failure_cost: f64,
+    /// The folder the files the scenario names (such as the learned model's `tables`) are found
+    /// from, itself relative to the scenario file's folder. Default: that folder. `hexopt run`
+    /// writes the scenario's own folder here in the `scenario.resolved.toml` of a result, so that
+    /// the copy (for `hexopt report` and `--resume`) finds the same files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub files_relative_to: Option<std::path::PathBuf>,
     /// The machine model.
     pub machine: MachineSection,
     /// Start, goal and horizon.

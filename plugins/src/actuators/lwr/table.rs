@@ -210,10 +210,14 @@ impl TableKind {
     }
 
     /// Grid nodes along each input: as many along a spool as it has millimetres of stroke (one
-    /// every millimetre on average), 25 along the swing's velocity, 17 along the smooth loads.
+    /// every millimetre on average), twice as many along the swing table's two spools, 25 along
+    /// the swing's velocity, 17 along the smooth loads. The swing motor's torque at a part-open
+    /// lever is pump 2's pressure, which the closing bypass sets: at 0.1 rad/s it is 8.9 kN·m at
+    /// 9 mm, 29 at 9.8 mm and 43 at 10 mm, and a node a millimetre reads 9.8 mm a quarter high.
     pub fn grid_nodes(self, range: [f64; 2], input: usize) -> usize {
+        let per_millimetre = if self == TableKind::Swing { 2.0 } else { 1.0 };
         match input {
-            0 | 1 => (((range[1] - range[0]) * 1000.0).round() as usize + 1).clamp(2, 40),
+            0 | 1 => (((range[1] - range[0]) * 1000.0 * per_millimetre).round() as usize + 1).clamp(2, 80),
             _ if self.is_swing_velocity(input) => 25,
             _ => 17,
         }
