@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use hexopt_core::output::write_text;
 use hexopt_core::run::thread_pool;
 use hexopt_core::scenario::Override;
-use hexopt_core::traits::{LinkageModel, OilColumn};
+use hexopt_core::traits::{LinkageModel, MotorOil, OilColumn};
 use hexopt_core::{HexoptError, Scenario, rng};
 use hexopt_plugins::actuators::hydraulic::HydraulicConfig;
 use hexopt_plugins::actuators::lwr::{self, MotionPlan, Provenance, PumpControl, Sample, Table, TableKind, Trajectory};
@@ -68,11 +68,12 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
     // The scenario's name, not its path: the same scenario trained from anywhere gives the same
     // bytes.
     let scenario_name = base.name().to_string();
-    let (samples, provenance, force_limits, oil_columns) = if command.logs.is_empty() {
+    let (samples, provenance, force_limits, (oil_columns, motor_oils)) = if command.logs.is_empty() {
         let (teacher, pump_control) = teacher_table(&base, command.teacher)?;
         let mut samples = [Vec::new(), Vec::new()];
         let mut force_limits = None;
         let mut oil_columns = None;
+        let mut motor_oils = None;
         if command.motions == 0 {
             return Err(HexoptError::Input("--motions: 0 motions a spool pair; it needs at least 1".into()));
         }
@@ -89,6 +90,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             let mut machine = scenario.machine()?;
             force_limits = machine.actuator.force_limits();
             oil_columns = machine.actuator.oil_columns();
+            motor_oils = machine.actuator.motor_oils();
             let found =
                 lwr::teacher_samples(machine.actuator.as_mut(), machine.linkage.as_ref(), &plan, &mut generator)
                     .map_err(|e| HexoptError::Input(format!("{scenario_name}: the teacher failed: {e}")))?;
@@ -106,7 +108,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             motions: Some(command.motions),
             pump_control: Some(pump_control),
         };
-        (samples, provenance, force_limits, oil_columns)
+        (samples, provenance, force_limits, (oil_columns, motor_oils))
     } else {
         let mut samples = Vec::new();
         for log in &command.logs {
@@ -128,12 +130,18 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             motions: None,
             pump_control: None,
         };
-        // The logs' machine is the scenario's: its cylinders' oil columns, where its actuator
-        // model builds and states them (a table without them refuses `take_up = "oil_column"`).
-        let oil_columns = base.machine().ok().and_then(|machine| machine.actuator.oil_columns());
-        (samples, provenance, None, oil_columns)
+        // The logs' machine is the scenario's: its cylinders' oil columns and its swing motor's
+        // oil, where its actuator model builds and states them (tables without them refuse
+        // `take_up = "oil_column"`).
+        let machine = base.machine().ok();
+        let oil = machine.map(|machine| (machine.actuator.oil_columns(), machine.actuator.motor_oils()));
+        (samples, provenance, None, oil.unwrap_or_default())
     };
-    let limits = Limits { force: force_limits.as_deref(), oil_columns: oil_columns.as_deref() };
+    let limits = Limits {
+        force: force_limits.as_deref(),
+        oil_columns: oil_columns.as_deref(),
+        motor_oils: motor_oils.as_deref(),
+    };
     fit_and_write(&samples, &provenance, limits, &command.out, command.threads, command.grid_only)
 }
 
@@ -181,10 +189,12 @@ struct Limits<'a> {
     force: Option<&'a [[f64; 2]]>,
     /// The cylinders' oil columns (`ActuatorModel::oil_columns`).
     oil_columns: Option<&'a [Option<OilColumn>]>,
+    /// The motors' oil (`ActuatorModel::motor_oils`).
+    motor_oils: Option<&'a [Option<MotorOil>]>,
 }
 
 /// Fits each table to its samples (`samples[0]` the boom and bucket's, `samples[1]` the stick and
-/// swing's), with the source's force limits and oil columns `limits` where it has them, on up to
+/// swing's), with the source's force limits, oil columns and motor oil `limits` where it has them, on up to
 /// `threads` threads, one table each, and writes them in order (without their samples if
 /// `grid_only`). Returns the tables as fitted, samples and all.
 fn fit_and_write(
@@ -211,6 +221,9 @@ fn fit_and_write(
                 if kind.is_cylinder() {
                     table.oil_column =
                         limits.oil_columns.and_then(|columns| columns.get(kind.joint()).copied().flatten());
+                }
+                if kind == TableKind::Swing {
+                    table.motor_oil = limits.motor_oils.and_then(|oils| oils.get(kind.joint()).copied().flatten());
                 }
                 Ok(table)
             })

@@ -146,6 +146,13 @@ pub trait ActuatorModel: Send {
         None
     }
 
+    /// Each joint's hydraulic motor's oil, where the model drives the joint with one (`None` for
+    /// the others and for a model without motors): what a model that steps the oil in a motor's
+    /// lines needs of the machine.
+    fn motor_oils(&self) -> Option<Vec<Option<MotorOil>>> {
+        None
+    }
+
     /// Whether the simulator works out the linkage's actuator loads before each step
     /// ([`ActuatorStep::loads`]); a model that works them out itself, from the actuator geometry
     /// it keeps, says no and gets `None`.
@@ -213,6 +220,25 @@ impl OilColumn {
             }
         };
         [-limit(extension), limit(stroke - extension)]
+    }
+}
+
+/// A hydraulic motor's oil as a torsional spring between the flow its valve passes and its shaft:
+/// a turn of the shaft compresses one port's oil and lets the other's expand.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MotorOil {
+    /// The motor's displacement, m³ per radian of its shaft.
+    pub displacement: f64,
+    /// Each port's oil volume (the motor's side of the valve and its lines), m³.
+    pub port_volume: f64,
+    /// The effective bulk modulus of the oil, hoses and walls, Pa.
+    pub bulk_modulus: f64,
+}
+
+impl MotorOil {
+    /// Its torsional stiffness at the shaft, both ports' springs side by side (2·β·D²/V), N·m/rad.
+    pub fn stiffness(&self) -> f64 {
+        2.0 * self.bulk_modulus * self.displacement * self.displacement / self.port_volume
     }
 }
 

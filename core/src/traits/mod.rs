@@ -13,7 +13,7 @@ mod search;
 
 pub use actuator::{
     ActuatorChannels, ActuatorConfig, ActuatorModel, ActuatorOutput, ActuatorStep, CommandColumn, CommandKind,
-    LimitBracket, OilColumn, StepResult, TimeLimit,
+    LimitBracket, MotorOil, OilColumn, StepResult, TimeLimit,
 };
 pub use controller::{Controller, ControllerConfig};
 pub use cost::{CostContext, CostTerm, CostTermConfig, WeightedTerm};

@@ -1,11 +1,12 @@
 //! The learned swing: it gets more of its pump while the stick takes up its flow, sees the
-//! stick's spool come up as the scenario says, and responds the same turning either way.
+//! stick's spool come up as the scenario says, responds the same turning either way, and turns back
+//! on its motor's lines' oil after a brake.
 
 use hexopt::core::scenario::Override;
 
 use super::*;
 use crate::hydraulics::LEARNED_LAG;
-use crate::support::scenarios_dir;
+use crate::support::{csv_column, scenarios_dir, temp_dir};
 
 #[test]
 fn the_learned_swing_gets_more_of_its_pump_while_the_stick_takes_up_its_flow() {
@@ -138,5 +139,71 @@ fn the_shipped_swing_table_reads_a_part_open_levers_torque_as_its_teacher_does()
                 "{millimetres} mm at {speed} rad/s: the table reads {learned:.0} N·m, the teacher {teacher:.0} N·m"
             );
         }
+    }
+}
+
+#[test]
+fn braked_by_its_counter_lever_the_learned_swing_turns_back_on_its_lines_oil_as_the_dynamic_mode_does() {
+    // The dumping cycle's first return swing: braked with the opposite lever (9 mm) from 9.6 s and
+    // let back to neutral by 10.6 s. The dynamic mode's swing, once stopped, turns back on the oil
+    // its brake compressed in the motor's lines; through the oil the learned swing does too, where
+    // on its steady torque (under the lag) it all but stops where it stopped.
+    use hexopt::commands::{CompareCommand, compare};
+    let out = temp_dir("swing-turn-back");
+    let turn_back = |model: &str| {
+        let command = CompareCommand {
+            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+            commands: vec![scenarios_dir().join("commands/loading_cycles_dumping.csv")],
+            models: vec![model.to_string()],
+            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+            out: Some(out.clone()),
+            overrides: Vec::new(),
+            threads: 1,
+        };
+        compare(&command).unwrap();
+        let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
+        let t = csv_column(&csv, "t");
+        let back = |column: &str| {
+            let swing = csv_column(&csv, column);
+            let within = |from: f64, to: f64| t.iter().zip(&swing).filter(move |(t, _)| (from..to).contains(*t));
+            let stopped = within(9.6, 10.8).map(|(_, a)| *a).fold(f64::INFINITY, f64::min);
+            let settled = within(11.3, 11.5).map(|(_, a)| *a).fold(f64::NEG_INFINITY, f64::max);
+            settled - stopped
+        };
+        (back("swing_reference"), back("swing_model"))
+    };
+    let (reference, through_oil) = turn_back(r#"{ type = "lwr", tables = "tables/excavator_25t" }"#);
+    let (_, steady) = turn_back(r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "lag" }"#);
+    assert!(reference > 0.5, "the dynamic mode's swing turns back {reference}°");
+    assert!(
+        through_oil > 0.4 * reference && through_oil < 1.5 * reference,
+        "the learned swing turns back {through_oil}° through its oil, the dynamic mode's {reference}°"
+    );
+    assert!(steady < 0.2 * reference, "on its steady torque the learned swing turns back {steady}°");
+}
+
+#[test]
+fn the_swing_motors_oil_is_needed_through_the_oil_columns_and_checked_naming_the_file() {
+    let (dir, _) = copy_of_the_shipped_tables("motor-oil-refusals");
+    let swing = dir.join("swing.json");
+    let mut table: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&swing).unwrap()).unwrap();
+    let build = |take_up: &str| {
+        let path = scenarios_dir().join("excavator_swing_dump.toml");
+        let set = format!(r#"machine.actuator={{ type = "lwr", tables = {:?}{take_up} }}"#, dir.display().to_string());
+        hexopt::load_scenario_with(&path, &[Override::parse(&set).unwrap()]).map(|_| ()).map_err(|e| e.to_string())
+    };
+    // The swing's table as an older hexopt wrote it, without its motor's oil: the oil columns
+    // refuse it, the lag takes it.
+    table.as_object_mut().unwrap().remove("motor_oil");
+    std::fs::write(&swing, table.to_string()).unwrap();
+    let e = build("").unwrap_err();
+    assert!(e.contains("take_up") && e.contains("swing.json") && e.contains("motor's oil"), "{e}");
+    assert_eq!(build(r#", take_up = "lag""#), Ok(()));
+    // A motor's oil no motor has is refused on reading, under either take-up.
+    table["motor_oil"] = serde_json::json!({ "displacement": 2.37e-5, "port_volume": 0.0, "bulk_modulus": 1.0e9 });
+    std::fs::write(&swing, table.to_string()).unwrap();
+    for take_up in ["", r#", take_up = "lag""#] {
+        let e = build(take_up).unwrap_err();
+        assert!(e.contains("swing.json") && e.contains("`motor_oil`") && e.contains("above 0"), "{e}");
     }
 }

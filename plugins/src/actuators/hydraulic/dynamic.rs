@@ -374,6 +374,11 @@ impl ActuatorModel for DynamicHydraulic {
         Some(super::oil_columns(&self.circuits, &self.params))
     }
 
+    /// The swing motor's oil as this mode steps it.
+    fn motor_oils(&self) -> Option<Vec<Option<hexopt_core::traits::MotorOil>>> {
+        Some(super::motor_oils(&self.circuits, &self.params))
+    }
+
     /// Starts with the pump nodes at rest; the chambers are set at the first step to the
     /// pressures that hold the loads there (the oil trapped behind closed spools).
     fn reset(&mut self, _state: &MachineState) {

@@ -233,6 +233,23 @@ fn oil_columns(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Optio
         .collect()
 }
 
+/// Each joint's motor's oil (joint order; the cylinders' `None`): the circuits' displacement with
+/// the oil's stiffness and the lines' volume of `parameters`, as the dynamic mode steps each port.
+fn motor_oils(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Option<hexopt_core::traits::MotorOil>> {
+    let functions: Vec<&Function> = circuits.pumps.iter().flatten().collect();
+    FUNCTION_OF_JOINT
+        .iter()
+        .map(|&f| match functions[f].drive {
+            Drive::Motor { displacement, .. } => Some(hexopt_core::traits::MotorOil {
+                displacement,
+                port_volume: parameters.dead_volume,
+                bulk_modulus: parameters.bulk_modulus,
+            }),
+            Drive::Cylinder { .. } => None,
+        })
+        .collect()
+}
+
 /// Piston area of a bore, m².
 fn area(diameter: f64) -> f64 {
     std::f64::consts::PI / 4.0 * diameter * diameter

@@ -159,6 +159,11 @@ impl ActuatorModel for Hydraulic {
         Some(super::oil_columns(&self.circuits, &super::DynamicParameters::default()))
     }
 
+    /// The swing motor's oil as the dynamic mode steps it, which the steady state takes as stiff.
+    fn motor_oils(&self) -> Option<Vec<Option<hexopt_core::traits::MotorOil>>> {
+        Some(super::motor_oils(&self.circuits, &super::DynamicParameters::default()))
+    }
+
     /// The cylinders' line reliefs and the swing motor's crossover reliefs.
     fn force_limits(&self) -> Option<Vec<[f64; 2]>> {
         Some(self.force_limits.clone())

@@ -13,6 +13,7 @@ mod model;
 mod oil_column;
 mod pump_cut;
 mod regression;
+mod swing_oil;
 mod table;
 mod training;
 
@@ -26,6 +27,7 @@ pub use grid::{Axis, CornerPlan, Grid, Warp};
 use model::CylinderSettings;
 pub use model::Lwr;
 use oil_column::{Column, OilColumns};
+use swing_oil::SwingOil;
 
 use lookup::TableLookup;
 use pump_cut::PumpCut;
@@ -53,7 +55,8 @@ pub enum TakeUp {
     Lag,
     /// Each cylinder's oil is a spring between the flow its table passes and its piston, and
     /// the arm's links move under those springs through the full mass matrix (the tables'
-    /// `oil_column`s, from their teacher): the default, nearer the dynamic mode.
+    /// `oil_column`s, from their teacher); the swing motor's torque builds through its lines'
+    /// oil (the swing table's `motor_oil`): the default, nearer the dynamic mode.
     #[default]
     OilColumn,
 }
@@ -96,7 +99,7 @@ hexopt_core::plugin! {
     example: r#"type = "lwr"
 tables = "tables/excavator_25t"   # folder of boom.json, bucket.json, stick.json, swing.json, pump1.json, pump2.json (from `hexopt train`), relative to the scenario
 lookup = "grid"                   # "grid" (interpolated, fast) or "regression" (the local fit at every step)
-take_up = "oil_column"            # "oil_column" (each cylinder through its oil's compliance) or "lag" (each follows its table with its teacher's response time; then stick_take_up_for_swing = 0.06 s: how fast the swing table sees the stick's spool come up)
+take_up = "oil_column"            # "oil_column" (each cylinder and the swing motor through its oil's compliance) or "lag" (each follows its table with its teacher's response time; then stick_take_up_for_swing = 0.06 s: how fast the swing table sees the stick's spool come up)
 "#,
     impl ActuatorConfig for LwrConfig {
         fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ActuatorModel>, BuildError> {
@@ -131,6 +134,7 @@ take_up = "oil_column"            # "oil_column" (each cylinder through its oil'
                 cushions: [None; 4],
             };
             let mut trained_from = None;
+            let mut swing_oil = None;
             for kind in TableKind::ALL {
                 let table = read_table(&folder, kind)?;
                 trained_from.get_or_insert_with(|| table.trained_from.clone());
@@ -144,6 +148,9 @@ take_up = "oil_column"            # "oil_column" (each cylinder through its oil'
                 };
                 if take_up == TakeUp::OilColumn && kind.is_cylinder() {
                     columns[joint] = Some(oil_column(&folder, kind, &table, travel.get(joint).copied().flatten())?);
+                }
+                if take_up == TakeUp::OilColumn && kind == TableKind::Swing {
+                    swing_oil = Some(motor_oil(&folder, &table)?);
                 }
                 // Either take-up slows a piston in its end cushions, where the table states them.
                 if let (Some(oil), Some(Some(travel))) = (table.oil_column, travel.get(joint)) {
@@ -167,7 +174,8 @@ take_up = "oil_column"            # "oil_column" (each cylinder through its oil'
                 _ => None,
             };
             // Beyond 1.5 times the fastest swing of the training the tables know nothing.
-            let oil = (take_up == TakeUp::OilColumn).then(|| OilColumns::new(&columns));
+            // Under the oil columns the swing's table holds its motor's oil (or the build failed).
+            let oil = swing_oil.map(|swing| (OilColumns::new(&columns), swing));
             Ok(Box::new(Lwr::new(lookups, pumps, ctx.linkage.joints(), 1.5 * swing_velocity_limit, cylinders, oil)))
         }
     }
@@ -191,6 +199,22 @@ fn oil_column(folder: &Path, kind: TableKind, table: &Table, travel: Option<[f64
         BuildError::new("take_up", format!("\"oil_column\" needs the linkage's travel of the {} cylinder", kind.name()))
     })?;
     Ok(Column { oil, travel })
+}
+
+/// The swing motor's oil the swing table holds.
+fn motor_oil(folder: &Path, table: &Table) -> Result<SwingOil, BuildError> {
+    let oil = table.motor_oil.ok_or_else(|| {
+        BuildError::new(
+            "take_up",
+            format!(
+                "\"oil_column\" needs the swing motor's oil, and {} holds none (tables from logs recorded on a scenario \
+                 without the hydraulic model, or from an older hexopt): retrain the folder with `hexopt train`, or use \
+                 take_up = \"lag\"",
+                TableKind::Swing.path_in(folder).display()
+            ),
+        )
+    })?;
+    Ok(SwingOil::new(&oil))
 }
 
 /// Table `kind` read and checked from `folder`, an error naming the `tables` key and the file.

@@ -11,6 +11,7 @@ use hexopt_core::{Joint, MachineState};
 use super::lookup::TableLookup;
 use super::oil_column::{Arm, Column, Flows, OilColumns};
 use super::pump_cut::PumpCut;
+use super::swing_oil::{STEADY_BAND, SwingOil, SwingStep};
 use super::{Features, TableKind};
 use crate::actuators::line_relief::over_line_relief;
 
@@ -79,21 +80,24 @@ pub struct Lwr {
     /// The swing motor's power over the last step, W: what the oil columns leave it of the
     /// pumps' power.
     swing_power: f64,
+    /// The swing motor's line oil, where its torque builds through it (`take_up = "oil_column"`).
+    swing_oil: Option<SwingOil>,
 }
 
 impl Lwr {
     /// The model of the tables in `lookups` (by the joint each moves) and the pumps' power
     /// control `pumps`, on a linkage of `joints`: the swing failed beyond `swing_velocity_limit`
-    /// (rad/s), the cylinders as `cylinders` says, taken up through their oil columns `oil`
-    /// where given.
+    /// (rad/s), the cylinders as `cylinders` says; the cylinders taken up through their oil
+    /// columns and the swing through its motor's oil, `oil`, where given.
     pub(super) fn new(
         lookups: Vec<TableLookup>,
         pumps: Option<PumpCut>,
         joints: &[Joint],
         swing_velocity_limit: f64,
         cylinders: CylinderSettings,
-        oil: Option<OilColumns>,
+        oil: Option<(OilColumns, SwingOil)>,
     ) -> Lwr {
+        let (oil, swing_oil) = oil.unzip();
         Lwr {
             lookups,
             pumps,
@@ -111,6 +115,7 @@ impl Lwr {
             acceleration: [0.0; 4],
             oil,
             swing_power: 0.0,
+            swing_oil,
         }
     }
 
@@ -364,6 +369,9 @@ impl ActuatorModel for Lwr {
             oil.reset();
         }
         self.swing_power = 0.0;
+        if let Some(oil) = self.swing_oil.as_mut() {
+            oil.reset();
+        }
     }
 
     fn linkage_changed(&mut self) {
@@ -430,12 +438,30 @@ impl ActuatorModel for Lwr {
         self.inputs_of(TableKind::Swing, &held, &mut x);
         let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value_and_slope(&x);
         let per_inertia = 1.0 / inertia;
-        let acceleration = (torque - self.dlength[0] * loads[0]) * per_inertia;
-        let slope = torque_slope / flow_share[1] * per_inertia;
         let dt = input.dt;
         let speed = state.qd[0];
-        let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
-        state.qd[0] = speed + dt * acceleration / damping;
+        let load = self.dlength[0] * loads[0];
+        match self.swing_oil.as_mut() {
+            Some(oil) if input.commands[0].abs() >= STEADY_BAND => {
+                // Through the motor's lines' oil: the table read at the speed u of the flow its
+                // valve passes at the oil's pressure.
+                let u = oil.table_speed(held.swing_velocity);
+                x[3] = u;
+                let (torque, slope) = self.lookups[TableKind::Swing.joint()].value_and_slope(&x);
+                let step =
+                    SwingStep { torque, slope, load, inertia, ratio: self.dlength[0], flow_share: flow_share[1] };
+                state.qd[0] = oil.step(&step, speed, u, dt);
+            }
+            oil => {
+                if let Some(oil) = oil {
+                    oil.release();
+                }
+                let acceleration = (torque - load) * per_inertia;
+                let slope = torque_slope / flow_share[1] * per_inertia;
+                let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
+                state.qd[0] = speed + dt * acceleration / damping;
+            }
+        }
         let alpha = (state.qd[0] - speed) / dt;
         if state.qd[0].abs() > self.swing_velocity_limit || !state.qd[0].is_finite() {
             return Err(fail(

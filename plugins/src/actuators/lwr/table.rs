@@ -25,7 +25,7 @@
 
 use std::path::{Path, PathBuf};
 
-use hexopt_core::traits::OilColumn;
+use hexopt_core::traits::{MotorOil, OilColumn};
 use serde::{Deserialize, Serialize};
 
 use super::grid::{Grid, Warp};
@@ -365,6 +365,12 @@ pub struct Table {
     /// the pumps, and where the source states none (the learned cylinder then has no cushions).
     #[serde(default)]
     pub oil_column: Option<OilColumn>,
+    /// The swing's table: the swing motor's oil (its displacement, its ports' volume, the oil's
+    /// stiffness), from the teacher or the scenario the logs were recorded on, through which the
+    /// learned model's `take_up = "oil_column"` turns the upper structure. `None` for the
+    /// cylinders, the pumps, and where the source states none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor_oil: Option<MotorOil>,
     /// A cylinder's table: the spool band about neutral within which the learned model holds
     /// the cylinder, m ([`Table::closed_band_of_samples`]); 0 for the swing and the pumps. Tables
     /// written before hexopt stored it have none and are given it from their samples.
@@ -500,6 +506,14 @@ impl Table {
             Some(format!(
                 "`oil_column` {oil:?} is not a cylinder: its areas, dead volume and bulk modulus must be finite and above \
                  0, its friction and cushion length finite and at least 0, its cushion speed finite and above 0"
+            ))
+        } else if let Some(oil) = table
+            .motor_oil
+            .filter(|o| ![o.displacement, o.port_volume, o.bulk_modulus].iter().all(|v| v.is_finite() && *v > 0.0))
+        {
+            Some(format!(
+                "`motor_oil` {oil:?} is not a motor's oil: its displacement, port volume and bulk modulus must be finite \
+                 and above 0"
             ))
         } else if table.samples.as_ref().is_some_and(|samples| {
             samples.inputs.len() != samples.outputs.len() || samples.inputs.iter().any(|r| r.len() != expected.len())

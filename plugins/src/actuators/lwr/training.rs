@@ -384,6 +384,7 @@ pub fn fit_table(
         response_time,
         force_limits: force_limits.filter(|_| kind.is_cylinder()),
         oil_column: None,
+        motor_oil: None,
         closed_band: None,
         trained_from,
         samples: Some(Samples {
