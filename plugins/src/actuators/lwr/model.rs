@@ -436,31 +436,37 @@ impl ActuatorModel for Lwr {
         // table's own slope there, so it settles on the speed the flow allows instead of
         // chattering about it.
         self.inputs_of(TableKind::Swing, &held, &mut x);
+        // Through the motor's lines' oil the table is read at the speed u of the flow its valve
+        // passes at the oil's pressure, outside the band about neutral where the swing keeps its
+        // steady torque.
+        let oil = self.swing_oil.as_mut();
+        let through_oil = oil.filter(|_| input.commands[0].abs() >= STEADY_BAND);
+        if let Some(oil) = &through_oil {
+            x[3] = oil.table_speed(x[3]);
+        }
         let (torque, torque_slope) = self.lookups[TableKind::Swing.joint()].value_and_slope(&x);
-        let per_inertia = 1.0 / inertia;
         let dt = input.dt;
         let speed = state.qd[0];
         let load = self.dlength[0] * loads[0];
-        match self.swing_oil.as_mut() {
-            Some(oil) if input.commands[0].abs() >= STEADY_BAND => {
-                // Through the motor's lines' oil: the table read at the speed u of the flow its
-                // valve passes at the oil's pressure.
-                let u = oil.table_speed(held.swing_velocity);
-                x[3] = u;
-                let (torque, slope) = self.lookups[TableKind::Swing.joint()].value_and_slope(&x);
-                let step =
-                    SwingStep { torque, slope, load, inertia, ratio: self.dlength[0], flow_share: flow_share[1] };
-                state.qd[0] = oil.step(&step, speed, u, dt);
+        if let Some(oil) = through_oil {
+            let step = SwingStep {
+                torque,
+                slope: torque_slope,
+                load,
+                inertia,
+                ratio: self.dlength[0],
+                flow_share: flow_share[1],
+            };
+            state.qd[0] = oil.step(&step, speed, x[3], dt);
+        } else {
+            if let Some(oil) = self.swing_oil.as_mut() {
+                oil.release();
             }
-            oil => {
-                if let Some(oil) = oil {
-                    oil.release();
-                }
-                let acceleration = (torque - load) * per_inertia;
-                let slope = torque_slope / flow_share[1] * per_inertia;
-                let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
-                state.qd[0] = speed + dt * acceleration / damping;
-            }
+            let per_inertia = 1.0 / inertia;
+            let acceleration = (torque - load) * per_inertia;
+            let slope = torque_slope / flow_share[1] * per_inertia;
+            let damping = if slope < 0.0 { 1.0 - dt * slope } else { 1.0 };
+            state.qd[0] = speed + dt * acceleration / damping;
         }
         let alpha = (state.qd[0] - speed) / dt;
         if state.qd[0].abs() > self.swing_velocity_limit || !state.qd[0].is_finite() {
