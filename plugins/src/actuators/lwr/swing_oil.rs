@@ -14,7 +14,7 @@ use hexopt_core::traits::MotorOil;
 /// Within this swing spool of neutral the swing is stepped on its table's steady torque at its
 /// own speed: the valve's inlet is shut within its 1 mm dead band, where the rebound damping
 /// valve joins the ports as their oil would spring the upper structure back, and nearly shut to
-/// 2 mm, m.
+/// 2 mm, m. (Chosen on the replays against the dynamic mode: the book's learned-model chapter.)
 pub(super) const STEADY_BAND: f64 = 0.002;
 
 /// The swing motor's line oil and the speed at which the swing table reads its torque.
