@@ -211,43 +211,41 @@ pub(crate) const FUNCTION_OF_JOINT: [usize; 4] = {
     inverse
 };
 
+/// What `of` makes of each joint's drive, in joint order.
+fn per_joint<T>(circuits: &Circuits, of: impl Fn(Drive) -> Option<T>) -> Vec<Option<T>> {
+    let functions: Vec<&Function> = circuits.pumps.iter().flatten().collect();
+    FUNCTION_OF_JOINT.iter().map(|&f| of(functions[f].drive)).collect()
+}
+
 /// Each joint's cylinder as an oil column (joint order; the swing motor's `None`): the circuits'
 /// areas with the oil's stiffness, the hoses' volume, the pistons' friction and the end cushions
 /// of `parameters`.
 fn oil_columns(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Option<hexopt_core::traits::OilColumn>> {
-    let functions: Vec<&Function> = circuits.pumps.iter().flatten().collect();
-    FUNCTION_OF_JOINT
-        .iter()
-        .map(|&f| match functions[f].drive {
-            Drive::Cylinder { cap, annulus } => Some(hexopt_core::traits::OilColumn {
-                cap_area: cap,
-                annulus_area: annulus,
-                dead_volume: parameters.dead_volume,
-                bulk_modulus: parameters.bulk_modulus,
-                friction: parameters.friction,
-                cushion_length: parameters.cushion_length,
-                cushion_speed: parameters.cushion_speed,
-            }),
-            Drive::Motor { .. } => None,
-        })
-        .collect()
+    per_joint(circuits, |drive| match drive {
+        Drive::Cylinder { cap, annulus } => Some(hexopt_core::traits::OilColumn {
+            cap_area: cap,
+            annulus_area: annulus,
+            dead_volume: parameters.dead_volume,
+            bulk_modulus: parameters.bulk_modulus,
+            friction: parameters.friction,
+            cushion_length: parameters.cushion_length,
+            cushion_speed: parameters.cushion_speed,
+        }),
+        Drive::Motor { .. } => None,
+    })
 }
 
 /// Each joint's motor's oil (joint order; the cylinders' `None`): the circuits' displacement with
 /// the oil's stiffness and the lines' volume of `parameters`, as the dynamic mode steps each port.
 fn motor_oils(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Option<hexopt_core::traits::MotorOil>> {
-    let functions: Vec<&Function> = circuits.pumps.iter().flatten().collect();
-    FUNCTION_OF_JOINT
-        .iter()
-        .map(|&f| match functions[f].drive {
-            Drive::Motor { displacement, .. } => Some(hexopt_core::traits::MotorOil {
-                displacement,
-                port_volume: parameters.dead_volume,
-                bulk_modulus: parameters.bulk_modulus,
-            }),
-            Drive::Cylinder { .. } => None,
-        })
-        .collect()
+    per_joint(circuits, |drive| match drive {
+        Drive::Motor { displacement, .. } => Some(hexopt_core::traits::MotorOil {
+            displacement,
+            port_volume: parameters.dead_volume,
+            bulk_modulus: parameters.bulk_modulus,
+        }),
+        Drive::Cylinder { .. } => None,
+    })
 }
 
 /// Piston area of a bore, m².

@@ -439,8 +439,7 @@ impl ActuatorModel for Lwr {
         // Through the motor's lines' oil the table is read at the speed u of the flow its valve
         // passes at the oil's pressure, outside the band about neutral where the swing keeps its
         // steady torque.
-        let oil = self.swing_oil.as_mut();
-        let through_oil = oil.filter(|_| input.commands[0].abs() >= STEADY_BAND);
+        let through_oil = self.swing_oil.as_mut().filter(|_| input.commands[0].abs() >= STEADY_BAND);
         if let Some(oil) = &through_oil {
             x[3] = oil.table_speed(x[3]);
         }
