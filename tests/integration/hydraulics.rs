@@ -267,18 +267,10 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
     // Pushed at the steady state's own pump pressure, the loaded boom creeps up to speed at every
     // lift (1.8° behind the dynamic mode a second into the first); pushed by the pressure its
     // pump rises to while the boom takes less than its flow, it lifts with the dynamic mode.
-    use hexopt::commands::{CompareCommand, compare};
+    use crate::support::against_the_dynamic_mode;
+    use hexopt::commands::compare;
     let models = [r#"{ type = "hydraulic" }"#, r#"{ type = "hydraulic", take_up = "stalled_pressure" }"#];
-    let replays = compare(&CompareCommand {
-        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-        commands: vec![scenarios_dir().join("commands/loading_cycles.csv")],
-        models: models.map(String::from).to_vec(),
-        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-        out: Some(temp_dir("take-up")),
-        overrides: Vec::new(),
-        threads: 2,
-    })
-    .unwrap();
+    let replays = compare(&against_the_dynamic_mode("loading_cycles.csv", &models, temp_dir("take-up"))).unwrap();
     let (steady, stalled) = (replays[0].summary.mean_relative, replays[1].summary.mean_relative);
     assert!(stalled < 0.033, "rising pressure: mean tip error {:.2} % of the reach", 100.0 * stalled);
     assert!(
@@ -291,16 +283,8 @@ fn with_its_pumps_pressure_rising_the_steady_state_replays_the_loading_cycles_ne
     assert!(boom(1) < 0.5 * boom(0), "the boom's share: {:.3} m rising, {:.3} m steady", boom(1), boom(0));
     // The same levers with the load leaving at each dump and back at the next dig (the file's
     // `loaded` column): the lighter return swings keep the rising pressure nearer still.
-    let dumping = compare(&CompareCommand {
-        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-        commands: vec![scenarios_dir().join("commands/loading_cycles_dumping.csv")],
-        models: models.map(String::from).to_vec(),
-        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-        out: Some(temp_dir("take-up-dumping")),
-        overrides: Vec::new(),
-        threads: 2,
-    })
-    .unwrap();
+    let dumping =
+        compare(&against_the_dynamic_mode("loading_cycles_dumping.csv", &models, temp_dir("take-up-dumping"))).unwrap();
     let (steady, stalled) = (dumping[0].summary.mean_relative, dumping[1].summary.mean_relative);
     assert!(
         stalled < 0.03 && stalled < 0.5 * steady,

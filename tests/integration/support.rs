@@ -99,3 +99,18 @@ pub fn report_in(dir: &Path) -> Drawn {
         summary: page[summary_start..summary_end].to_string(),
     }
 }
+
+/// `hexopt compare` of `excavator_swing_dump`: the command file `commands` (under
+/// `scenarios/commands/`) replayed through `models` and through the dynamic mode, the reference,
+/// written into `out`, on two threads.
+pub fn against_the_dynamic_mode(commands: &str, models: &[&str], out: PathBuf) -> hexopt::commands::CompareCommand {
+    hexopt::commands::CompareCommand {
+        scenario: scenarios_dir().join("excavator_swing_dump.toml"),
+        commands: vec![scenarios_dir().join("commands").join(commands)],
+        models: models.iter().map(ToString::to_string).collect(),
+        reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
+        out: Some(out),
+        overrides: Vec::new(),
+        threads: 2,
+    }
+}

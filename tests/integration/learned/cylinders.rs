@@ -97,6 +97,64 @@ fn through_its_oil_column_a_closed_cylinder_gives_no_more_than_the_dynamic_modes
 }
 
 #[test]
+fn in_the_loading_cycles_a_closed_spool_stops_its_cylinder_on_its_oil_as_in_the_dynamic_mode() {
+    // Each time the operator's lever of a cylinder closes (within the valve's 1 mm dead band) in
+    // the shipped cycles, the joint goes on only as far as its trapped oil gives: over the next
+    // second the learned joint goes on no more than 1.5° beyond where the dynamic mode's goes on.
+    // The third curl ends with the boom against its stop and the bucket in its cushion: an arm's
+    // solve that held the bucket at its cushion's speed because the free boom had pushed it there
+    // let the bucket run on 2.7° with its spool closed, to its own stop, where the dynamic mode's
+    // went on 0.03°. Solved within its bounds the learned bucket goes on 1.35° as its trapped oil
+    // gives (the dynamic mode's cushion, a force, takes the bucket's momentum sooner; the learned
+    // cushion bounds its speed); every other closing goes on within 0.35° of the dynamic mode's.
+    use crate::support::{against_the_dynamic_mode, csv_column, temp_dir};
+    use hexopt::commands::compare;
+    for cycles in ["loading_cycles", "loading_cycles_dumping"] {
+        let commands = scenarios_dir().join(format!("commands/{cycles}.csv"));
+        let learned = [r#"{ type = "lwr", tables = "tables/excavator_25t" }"#];
+        let out = temp_dir(&format!("closed-spools-{cycles}"));
+        let replay = compare(&against_the_dynamic_mode(&format!("{cycles}.csv"), &learned, out)).unwrap().remove(0);
+        let compared = std::fs::read_to_string(replay.dir.join("comparison.csv")).unwrap();
+        let recorded = std::fs::read_to_string(&commands).unwrap();
+        let (t, rows) = (csv_column(&compared, "t"), csv_column(&recorded, "t"));
+        let mut closings = 0;
+        for joint in ["boom", "stick", "bucket"] {
+            let lever = csv_column(&recorded, &format!("{joint}_spool"));
+            // Each row's spools are held until the next row's time.
+            let closed = |at: f64| rows.iter().rposition(|&r| r <= at + 1e-9).is_none_or(|i| lever[i].abs() < 1.0);
+            let (reference, learned) = (
+                csv_column(&compared, &format!("{joint}_reference")),
+                csv_column(&compared, &format!("{joint}_model")),
+            );
+            for k in 1..t.len() {
+                if !closed(t[k]) || closed(t[k - 1]) {
+                    continue;
+                }
+                closings += 1;
+                let goes_on = |q: &[f64]| {
+                    let direction = if q[k] >= q[k - 1] { 1.0 } else { -1.0 };
+                    (k..t.len())
+                        .take_while(|&m| t[m] <= t[k] + 1.0)
+                        .map(|m| direction * (q[m] - q[k]))
+                        .fold(0.0, f64::max)
+                };
+                let (learned, reference) = (goes_on(&learned), goes_on(&reference));
+                assert!(
+                    learned <= reference + 1.5,
+                    "{cycles}: the {joint}'s lever closed at {:.2} s, and the learned {joint} went on {learned:.2} deg, \
+                     the dynamic mode's {reference:.2} deg",
+                    t[k]
+                );
+            }
+        }
+        assert_eq!(
+            closings, 21,
+            "{cycles}: the closings of a cylinder's lever (six of the boom's, nine of the stick's, six of the bucket's)"
+        );
+    }
+}
+
+#[test]
 fn a_learned_cylinder_driven_to_its_stroke_end_is_slowed_by_its_cushion_and_still_gets_there() {
     // Each cylinder at full lever towards either stroke end, under both take-ups, from poses over
     // the working range: over the last of its travel the piston never runs faster than its

@@ -5,7 +5,7 @@
 use hexopt::core::scenario::Override;
 
 use crate::hydraulics::LEARNED;
-use crate::support::{csv_column, report_in, scenarios_dir, shipped_with, temp_dir};
+use crate::support::{against_the_dynamic_mode, csv_column, report_in, scenarios_dir, shipped_with, temp_dir};
 
 #[test]
 fn the_learned_machine_brings_every_excavator_task_to_rest_near_the_analytic_time() {
@@ -247,17 +247,13 @@ fn the_learned_machine_replays_the_loading_cycles_near_the_dynamic_mode() {
     // strays least when its table's load holds the other links' accelerations: a bucket snapped
     // out to dump pulls on the stick that carries it (without them its share of the tip error was
     // 0.36 m, with them 0.13 m).
-    use hexopt::commands::{CompareCommand, compare};
+    use hexopt::commands::compare;
     for cycles in ["loading_cycles", "loading_cycles_dumping"] {
-        let replay = compare(&CompareCommand {
-            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: vec![scenarios_dir().join(format!("commands/{cycles}.csv"))],
-            models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
-            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-            out: Some(temp_dir(&format!("replay-dynamic-{cycles}"))),
-            overrides: Vec::new(),
-            threads: 2,
-        })
+        let replay = compare(&against_the_dynamic_mode(
+            &format!("{cycles}.csv"),
+            &[r#"{ type = "lwr", tables = "tables/excavator_25t" }"#],
+            temp_dir(&format!("replay-dynamic-{cycles}")),
+        ))
         .unwrap()
         .remove(0);
         assert!(
@@ -279,22 +275,14 @@ fn through_their_oil_columns_the_learned_cylinders_replay_the_loading_cycles_wit
     // dynamic mode's does. On both cycles the shipped model's replay comes within the target, 3 %
     // of the reach, nearer the dynamic mode than the lag's, and the bucket's share of the tip error
     // falls to under half the lag's.
-    use hexopt::commands::{CompareCommand, compare};
+    use hexopt::commands::compare;
     for cycles in ["loading_cycles", "loading_cycles_dumping"] {
         let models = [
-            r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "lag" }"#.to_string(),
-            r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string(),
+            r#"{ type = "lwr", tables = "tables/excavator_25t", take_up = "lag" }"#,
+            r#"{ type = "lwr", tables = "tables/excavator_25t" }"#,
         ];
-        let replays = compare(&CompareCommand {
-            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: vec![scenarios_dir().join(format!("commands/{cycles}.csv"))],
-            models: models.to_vec(),
-            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-            out: Some(temp_dir(&format!("replay-oil-column-{cycles}"))),
-            overrides: Vec::new(),
-            threads: 2,
-        })
-        .unwrap();
+        let out = temp_dir(&format!("replay-oil-column-{cycles}"));
+        let replays = compare(&against_the_dynamic_mode(&format!("{cycles}.csv"), &models, out)).unwrap();
         let [lag, oil] = [&replays[0].summary, &replays[1].summary];
         assert!(
             oil.mean_relative < lag.mean_relative && oil.mean_relative < 0.03,
@@ -372,7 +360,7 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
     // The chapter's elementary motions of one lever: through the learned model that joint moves
     // the way its lever says, within 15 % (and a degree) of the dynamic mode's travel, and the
     // others hold.
-    use hexopt::commands::{CompareCommand, compare};
+    use hexopt::commands::compare;
     let elementary = [
         ("swing", 0),
         ("swing_half_lever", 0),
@@ -386,16 +374,8 @@ fn each_lever_alone_moves_its_joint_about_as_far_through_the_learned_model_as_th
     let joints = ["swing", "boom", "stick", "bucket"];
     for (name, moved) in elementary {
         let out = temp_dir(&format!("elementary-{name}"));
-        compare(&CompareCommand {
-            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: vec![scenarios_dir().join(format!("commands/elementary/{name}.csv"))],
-            models: vec![r#"{ type = "lwr", tables = "tables/excavator_25t" }"#.to_string()],
-            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-            out: Some(out.clone()),
-            overrides: Vec::new(),
-            threads: 2,
-        })
-        .unwrap();
+        let learned = [r#"{ type = "lwr", tables = "tables/excavator_25t" }"#];
+        compare(&against_the_dynamic_mode(&format!("elementary/{name}.csv"), &learned, out.clone())).unwrap();
         let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
         let travel = |column: String| {
             let values = csv_column(&csv, &column);

@@ -148,19 +148,12 @@ fn braked_by_its_counter_lever_the_learned_swing_turns_back_on_its_lines_oil_as_
     // let back to neutral by 10.6 s. The dynamic mode's swing, once stopped, turns back on the oil
     // its brake compressed in the motor's lines; through the oil the learned swing does too, where
     // on its steady torque (under the lag) it all but stops where it stopped.
+    use crate::support::against_the_dynamic_mode;
     use hexopt::commands::{CompareCommand, compare};
     let out = temp_dir("swing-turn-back");
     let turn_back = |model: &str| {
-        let command = CompareCommand {
-            scenario: scenarios_dir().join("excavator_swing_dump.toml"),
-            commands: vec![scenarios_dir().join("commands/loading_cycles_dumping.csv")],
-            models: vec![model.to_string()],
-            reference: r#"{ type = "hydraulic", mode = "dynamic" }"#.to_string(),
-            out: Some(out.clone()),
-            overrides: Vec::new(),
-            threads: 1,
-        };
-        compare(&command).unwrap();
+        let command = against_the_dynamic_mode("loading_cycles_dumping.csv", &[model], out.clone());
+        compare(&CompareCommand { threads: 1, ..command }).unwrap();
         let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
         let t = csv_column(&csv, "t");
         let back = |column: &str| {

@@ -7,6 +7,7 @@
 //! tables give the pumps' pressures, from which the model cuts both pumps' flow to the engine's
 //! power as the teacher's total-horsepower control does.
 
+mod bounded_solve;
 mod grid;
 mod lookup;
 mod model;

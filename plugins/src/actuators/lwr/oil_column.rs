@@ -7,6 +7,8 @@
 
 use hexopt_core::traits::OilColumn;
 
+use super::bounded_solve::solve_within;
+
 /// The cylinder joints (boom, stick, bucket) in the order the arm's solve takes them.
 const ARM: [usize; 3] = [1, 2, 3];
 
@@ -77,11 +79,10 @@ impl OilColumns {
     /// One step of `dt` (s), backward Euler on the columns' forces and the arm's velocities
     /// together: each column's force F′ = F + dt·k·(v_flow(F′) − v′), its flow linear in F′ about
     /// F, and M·(q̇′ − q̇)/dt = D·(F′ − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over the arm's joints,
-    /// with D the cylinders' ∂C/∂θ and c their friction. A joint driven beyond its velocity
-    /// bounds (into its stop, or faster than its cushion lets it) is held at the bound and the
-    /// others solved without it. Returns the joints' new velocities (rad/s; the swing's
-    /// entry 0) and the columns' new forces, within their line reliefs; `None` where the arm's
-    /// system is singular.
+    /// with D the cylinders' ∂C/∂θ and c their friction, within the joints' velocity bounds (a
+    /// stop, a cushion's speed; [`solve_within`]: the system is the least of a convex
+    /// quadratic). Returns the joints' new velocities (rad/s; the swing's entry 0) and the
+    /// columns' new forces, within their line reliefs; `None` where the arm's system is singular.
     pub(super) fn step(&mut self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<([f64; 4], [f64; 4])> {
         let force = self.forces(arm.holding);
         // F′ = a + b·v′ for each column.
@@ -107,35 +108,10 @@ impl OilColumns {
             matrix[(r, r)] += d * d * (friction[j] - b[j]);
             rhs[r] += d * (a[j] - arm.holding[j]) - arm.mass[j][0] * arm.swing_acceleration;
         }
-        // A joint driven beyond a bound is held at it: its row becomes q̇′ = bound, its column's
-        // terms move to the others' right-hand sides, and they are solved again without it.
-        let mut held: [Option<f64>; 3] = [None; 3];
-        let mut velocity = matrix.try_inverse()? * rhs;
-        loop {
-            let mut more = false;
-            for (i, &j) in ARM.iter().enumerate() {
-                let [least, greatest] = arm.velocity_bounds[j];
-                if held[i].is_none() && !(least..=greatest).contains(&velocity[i]) {
-                    held[i] = Some(velocity[i].max(least).min(greatest));
-                    more = true;
-                }
-            }
-            if !more {
-                break;
-            }
-            let (mut m, mut r) = (matrix, rhs);
-            for (i, bound) in held.iter().enumerate() {
-                let Some(bound) = *bound else { continue };
-                for k in (0..3).filter(|&k| k != i) {
-                    r[k] -= m[(k, i)] * bound;
-                }
-                m.row_mut(i).fill(0.0);
-                m.column_mut(i).fill(0.0);
-                m[(i, i)] = 1.0;
-                r[i] = bound;
-            }
-            velocity = m.try_inverse()? * r;
-        }
+        // A joint driven beyond a bound is held at it, where the others, moving as they then
+        // would, still drive it there.
+        let bounds: [[f64; 2]; 3] = std::array::from_fn(|i| arm.velocity_bounds[ARM[i]]);
+        let velocity = solve_within(&matrix, &rhs, &bounds)?;
         let (mut qd, mut forces) = ([0.0; 4], force);
         for (i, &j) in ARM.iter().enumerate() {
             qd[j] = velocity[i];
