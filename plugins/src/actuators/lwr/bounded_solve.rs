@@ -33,6 +33,10 @@ pub(super) fn solve_within(matrix: &Matrix3<f64>, rhs: &Vector3<f64>, bounds: &[
         for &h1 in &c1 {
             for &h2 in &c2 {
                 let held = [h0, h1, h2];
+                // All free is the solve above, which left the bounds.
+                if held.iter().all(Option::is_none) {
+                    continue;
+                }
                 let Some(v) = solve_held(matrix, rhs, &held) else { continue };
                 if !inside(&v, &held) {
                     continue;
