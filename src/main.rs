@@ -161,6 +161,12 @@ enum Command {
         /// and take longer (12: about a minute on two threads; 48: three to four).
         #[arg(long, default_value_t = hexopt::plugins::actuators::lwr::DEFAULT_MOTIONS, conflicts_with = "from_log")]
         motions: usize,
+        /// Each motion loads the cylinders, beyond what holds its pose, with a constant force
+        /// drawn within this share of each one's larger line relief either way: the loads a
+        /// link's acceleration puts on its cylinder, at which the oil columns read the tables
+        /// (0: the holding loads alone).
+        #[arg(long = "load-spread", default_value_t = hexopt::plugins::actuators::lwr::DEFAULT_LOAD_SPREAD, conflicts_with = "from_log")]
+        load_spread: f64,
         /// Write each table without its samples, its grid alone (read with `lookup = "grid"`,
         /// the default): a fraction of the file, for large trainings.
         #[arg(long = "grid-only")]
@@ -376,7 +382,18 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
             };
             say!("{}: cost {:.4}, {time}; trajectory in {}", scenario.name(), evaluation.cost, dir.display());
         }
-        Command::Train { scenario, out, from_log, payloads, seed, threads, teacher, motions, grid_only } => {
+        Command::Train {
+            scenario,
+            out,
+            from_log,
+            payloads,
+            seed,
+            threads,
+            teacher,
+            motions,
+            load_spread,
+            grid_only,
+        } => {
             let command = commands::TrainCommand {
                 scenario,
                 out: out.clone(),
@@ -390,6 +407,7 @@ fn execute(command: Command, overrides: &[Override]) -> Result<(), String> {
                     Teacher::Dynamic => commands::TeacherMode::Dynamic,
                 },
                 motions,
+                load_spread,
                 grid_only,
             };
             let clock = std::time::Instant::now();

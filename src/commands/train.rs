@@ -33,6 +33,9 @@ pub struct TrainCommand {
     pub teacher: TeacherMode,
     /// The teacher's motions per spool pair and payload (at least 1).
     pub motions: usize,
+    /// The share of each cylinder's larger line relief within which a motion's extra load is
+    /// drawn either way (0 to under 1).
+    pub load_spread: f64,
     /// Write each table without its samples: its grid alone, which the learned model reads with
     /// `lookup = "grid"` (the default), in a fraction of the file.
     pub grid_only: bool,
@@ -77,7 +80,13 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
         if command.motions == 0 {
             return Err(HexoptError::Input("--motions: 0 motions a spool pair; it needs at least 1".into()));
         }
-        let plan = MotionPlan { motions: command.motions, ..MotionPlan::default() };
+        if !(0.0..1.0).contains(&command.load_spread) {
+            return Err(HexoptError::Input(format!(
+                "--load-spread: {} is not a share of the line reliefs from 0 to under 1",
+                command.load_spread
+            )));
+        }
+        let plan = MotionPlan { motions: command.motions, load_spread: command.load_spread, ..MotionPlan::default() };
         let mut generator = rng::seeded(seed);
         for &payload in &command.payloads {
             if !(payload.is_finite() && payload >= 0.0) {
@@ -106,6 +115,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             payloads: command.payloads.clone(),
             seed,
             motions: Some(command.motions),
+            load_spread: Some(command.load_spread),
             pump_control: Some(pump_control),
         };
         (samples, provenance, force_limits, (oil_columns, motor_oils))
@@ -128,6 +138,7 @@ pub fn train(command: &TrainCommand) -> Result<Vec<Table>, HexoptError> {
             payloads: Vec::new(),
             seed,
             motions: None,
+            load_spread: None,
             pump_control: None,
         };
         // The logs' machine is the scenario's: its cylinders' oil columns and its swing motor's

@@ -157,7 +157,9 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
     // one's positive F·ẋ: an open-centre machine does not return a lowered load's power to the
     // others). Through the oil columns a cylinder may also give back what its oil stored: F·ẋ =
     // F·v_flow − dE/dt with E = F²/2k its column's energy, so there the bound is the pumps'
-    // power plus the columns' release.
+    // power plus the columns' release, each step accounted as the model's backward Euler takes
+    // it (at the end of a 20 ms step the actuator map has moved enough to carry a power of 0.3 %
+    // past the bound).
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let tables = scenarios_dir().join("tables/excavator_25t");
     let table = Table::read(&tables.join("swing.json"), TableKind::Swing).unwrap();
@@ -186,21 +188,25 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
             for v in vectors(&learned) {
                 rollouts.push(evaluator.rollout(Some(&v)).unwrap().clone());
             }
+            let mut dlength = vec![0.0; learned.joints().len()];
             for r in &rollouts {
-                let mut stored = [0.0; 4];
-                for k in 0..r.len() {
-                    // (`actuator_powers` leaves the actuators' lengths at this step in `length`.)
-                    let delivered: f64 = actuator_powers(&learned, r, k, &mut length).iter().map(|p| p.max(0.0)).sum();
-                    // The columns' energy at this step, and what they released since the last.
+                for k in 1..r.len() {
+                    // Each step as the model takes it: its velocities and forces at its end, the
+                    // actuator map and the columns' stiffness at its start (sample k − 1).
+                    assert!(learned.linkage.actuator_geometry(r.q_at(k - 1), &mut length, &mut dlength));
+                    let n = r.joints;
+                    let delivered: f64 =
+                        (0..n).map(|j| (r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).max(0.0)).sum();
+                    // What the columns released over the step.
                     let mut released = 0.0;
                     for &(j, oil) in &columns {
                         let [closed, stroke] = travel[j].unwrap();
-                        let force = r.force[k * r.joints + j];
-                        let energy = force * force / (2.0 * oil.stiffness(length[j] - closed, stroke));
-                        if take_up == "oil_column" && k > 0 {
-                            released += ((stored[j] - energy) / (r.t[k] - r.t[k - 1])).max(0.0);
+                        let (before, after) = (r.force[(k - 1) * n + j], r.force[k * n + j]);
+                        let stiffness = oil.stiffness(length[j] - closed, stroke);
+                        if take_up == "oil_column" {
+                            released += ((before * before - after * after) / (2.0 * stiffness) / (r.t[k] - r.t[k - 1]))
+                                .max(0.0);
                         }
-                        stored[j] = energy;
                     }
                     assert!(
                         delivered <= pumps + released,

@@ -155,6 +155,53 @@ fn in_the_loading_cycles_a_closed_spool_stops_its_cylinder_on_its_oil_as_in_the_
 }
 
 #[test]
+fn the_shipped_boom_and_bucket_tables_read_their_teachers_velocity_at_loads_off_the_holding_ones() {
+    // The oil columns read the tables at the columns' forces, which ring about the holding loads
+    // as the links accelerate: the empty bucket's raised boom reaches 450 kN, where the poses of
+    // training hold it with a curled bucket's pull (bucket forces below 0). Over a lattice of both
+    // forces and the lever each way, each table reads its teacher's steady velocity (the pumps'
+    // power unbounded, as in training) within an RMS of 6 mm/s (the boom) and 50 mm/s (the
+    // bucket, whose speed at a full lever halves from an over-running to a resisting load, a kink
+    // the regression rounds). Tables taught at the holding loads alone read 15.6 and 84 mm/s: the
+    // boom at 11 mm and 450 kN raised at 72 mm/s against the teacher's 125.
+    use hexopt::plugins::actuators::hydraulic::{FunctionInput, HydraulicConfig};
+    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    let folder = scenarios_dir().join("tables/excavator_25t");
+    let scenario = crate::support::shipped("excavator_swing_dump");
+    let machine = scenario.machine().unwrap();
+    let q: Vec<f64> = scenario.file.task.start.iter().map(|d| d.to_radians()).collect();
+    let (mut length, mut dlength) = ([0.0; 4], [0.0; 4]);
+    assert!(machine.linkage.actuator_geometry(&q, &mut length, &mut dlength));
+    let mut circuits = HydraulicConfig::default().circuits(dlength[0]);
+    circuits.power.engine_power = hexopt::commands::UNBOUNDED_ENGINE;
+    let idle = FunctionInput { spool: 0.0, load: 0.0, speed: 0.0, blocked: false };
+    // The circuits' order: the boom and the bucket on pump 1 (0 and 1), the stick and the swing.
+    for (kind, function, joint, largest) in [(TableKind::Boom, 0, 1, 0.006), (TableKind::Bucket, 1, 3, 0.05)] {
+        let table = Table::read(&kind.path_in(&folder), kind).unwrap();
+        let mut squares = Vec::new();
+        for millimetres in [-11.0, -9.5, -8.0, -6.0, -4.0, 4.0, 6.0, 8.0, 9.5, 10.5, 11.0] {
+            for boom_force in [150e3, 250e3, 350e3, 450e3] {
+                for bucket_force in [-60e3, -20e3, 20e3, 45e3] {
+                    let spool = millimetres * 1e-3;
+                    let mut inputs = [idle; 4];
+                    inputs[0].load = boom_force;
+                    inputs[1].load = bucket_force;
+                    // The tables' spools are in joint terms, the valve's in the cylinder's.
+                    inputs[function].spool = spool * dlength[joint].signum();
+                    let teacher = circuits.steady_state(&inputs).functions[function].velocity;
+                    let mut x = [0.0, 0.0, boom_force, bucket_force];
+                    x[function] = spool;
+                    let (learned, _) = table.grid.interpolate(&x, 0);
+                    squares.push((learned - teacher).powi(2));
+                }
+            }
+        }
+        let rms = (squares.iter().sum::<f64>() / squares.len() as f64).sqrt();
+        assert!(rms < largest, "{}: RMS {rms:.4} m/s from the teacher off the holding loads", table.table);
+    }
+}
+
+#[test]
 fn a_learned_cylinder_driven_to_its_stroke_end_is_slowed_by_its_cushion_and_still_gets_there() {
     // Each cylinder at full lever towards either stroke end, under both take-ups, from poses over
     // the working range: over the last of its travel the piston never runs faster than its

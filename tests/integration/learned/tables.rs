@@ -23,12 +23,13 @@ fn command(out: &std::path::Path) -> TrainCommand {
         threads: 2,
         teacher: hexopt::commands::TeacherMode::SteadyState,
         motions: 192,
+        load_spread: hexopt::plugins::actuators::lwr::DEFAULT_LOAD_SPREAD,
         grid_only: true,
     }
 }
 
 #[test]
-fn the_teachers_motions_a_spool_pair_are_the_users_choice_recorded_in_the_tables_and_at_least_one() {
+fn the_teachers_motions_and_load_spread_are_the_users_choice_recorded_in_the_tables_and_checked() {
     // One motion for every spool pair of the 1 mm lattice (23 by 23) at one payload: a sample
     // each for the boom and bucket tables, two (with its mirror image) for the stick and swing
     // tables, but for motions a line relief ended before they settled.
@@ -36,12 +37,22 @@ fn the_teachers_motions_a_spool_pair_are_the_users_choice_recorded_in_the_tables
     let tables = train(&one_motion_a_pair(&out, false)).unwrap();
     for t in &tables {
         assert_eq!(t.trained_from.motions, Some(1), "{}", t.table);
+        assert_eq!(
+            t.trained_from.load_spread,
+            Some(hexopt::plugins::actuators::lwr::DEFAULT_LOAD_SPREAD),
+            "{}",
+            t.table
+        );
         let most = if t.table == "boom" || t.table == "bucket" || t.table == "pump1" { 529 } else { 1058 };
         let n = t.sample_count();
         assert!(n <= most && n >= most * 9 / 10, "{}: {n} samples from one motion a pair", t.table);
     }
     let e = train(&TrainCommand { motions: 0, ..command(&out) }).unwrap_err().to_string();
     assert!(e.contains("--motions") && e.contains("at least 1"), "{e}");
+    for spread in [-0.1, 1.0, f64::NAN] {
+        let e = train(&TrainCommand { load_spread: spread, ..command(&out) }).unwrap_err().to_string();
+        assert!(e.contains("--load-spread") && e.contains("from 0 to under 1"), "{spread}: {e}");
+    }
 }
 
 /// One motion a spool pair at one payload, into `out`, with or without the samples.
@@ -166,14 +177,33 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     // The table's other run-time terms are each refused by name, with what they may be.
     std::fs::copy(shipped.join("swing.json"), &swing).unwrap();
     let text = std::fs::read_to_string(&boom).unwrap();
+    // Each term as the shipped file writes it (the shortest decimal that reads back the same).
+    let shipped_boom =
+        hexopt::plugins::actuators::lwr::Table::read(&shipped.join("boom.json"), TableKind::Boom).unwrap();
+    let written = |key: &str, value: f64| format!("\"{key}\":{value}");
     for (key, from, to, told) in [
-        ("response_time", "\"response_time\":0.1,", "\"response_time\":-1.0,", "from 0 to 10 s"),
-        ("joint_speed_limit", "\"joint_speed_limit\":0.3", "\"joint_speed_limit\":-0.3", "above 0"),
-        ("trained_from.pump_control", "\"dead_band\":0.001}", "\"dead_band\":0.02}", "under the stroke"),
-        ("closed_band", "\"closed_band\":0.0010264819720759988,", "\"closed_band\":-1.0,", "at least 0 m"),
+        (
+            "response_time",
+            written("response_time", shipped_boom.response_time),
+            "\"response_time\":-1.0",
+            "from 0 to 10 s",
+        ),
+        (
+            "joint_speed_limit",
+            written("joint_speed_limit", shipped_boom.joint_speed_limit),
+            "\"joint_speed_limit\":-0.3",
+            "above 0",
+        ),
+        ("trained_from.pump_control", "\"dead_band\":0.001}".to_string(), "\"dead_band\":0.02}", "under the stroke"),
+        (
+            "closed_band",
+            written("closed_band", shipped_boom.closed_band.unwrap()),
+            "\"closed_band\":-1.0",
+            "at least 0 m",
+        ),
     ] {
-        assert!(text.contains(from), "the boom table holds {from}");
-        std::fs::write(&boom, text.replacen(from, to, 1)).unwrap();
+        assert!(text.contains(&from), "the boom table holds {from}");
+        std::fs::write(&boom, text.replacen(&from, to, 1)).unwrap();
         let e = with_tables(&dir).unwrap();
         assert!(e.contains("boom.json") && e.contains(&format!("`{key}`")) && e.contains(told), "{e}");
     }

@@ -34,7 +34,9 @@ use lookup::TableLookup;
 use pump_cut::PumpCut;
 pub use regression::{Parameters, Regression};
 pub use table::{Channel, FORMAT, Features, Provenance, PumpControl, Samples, Table, TableKind, VERSION};
-pub use training::{DEFAULT_MOTIONS, MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples};
+pub use training::{
+    DEFAULT_LOAD_SPREAD, DEFAULT_MOTIONS, MotionPlan, Sample, Trajectory, fit_table, samples_of, teacher_samples,
+};
 
 /// How a table is read at run time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

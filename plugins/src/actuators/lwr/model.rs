@@ -15,6 +15,10 @@ use super::swing_oil::{STEADY_BAND, SwingOil, SwingStep};
 use super::{Features, TableKind};
 use crate::actuators::line_relief::over_line_relief;
 
+/// The most times a step of the oil columns cuts its flows again to the power the pumps have left
+/// at the forces the step ends with.
+const MOST_POWER_CUTS: usize = 8;
+
 /// What the tables say of each cylinder joint, in joint order (the swing's entries unused).
 pub(super) struct CylinderSettings {
     /// Each cylinder joint is held within the speed its table's training stayed within, rad/s.
@@ -302,18 +306,11 @@ impl Lwr {
         // more at their forces than is left beside the swing's motor, every cylinder's flow is
         // cut alike (the pump tables know the pressures of held poses, not of links the columns
         // are accelerating).
-        if let Some(pumps) = self.pumps.as_ref() {
-            let taken: f64 = TableKind::CYLINDERS
-                .iter()
-                .map(|k| (column_force[k.joint()] * flows.velocity[k.joint()]).max(0.0))
-                .sum();
-            let left = (pumps.hydraulic_power() - self.swing_power.max(0.0)).max(0.0);
+        let left = self.pumps.as_ref().map(|pumps| (pumps.hydraulic_power() - self.swing_power.max(0.0)).max(0.0));
+        if let Some(left) = left {
+            let taken = flows.power_at(&column_force, &column_force);
             if taken > left {
-                let cut = left / taken;
-                for j in 1..4 {
-                    flows.velocity[j] *= cut;
-                    flows.slope[j] *= cut;
-                }
+                flows.cut(left / taken);
             }
         }
         let arm = Arm {
@@ -326,7 +323,22 @@ impl Lwr {
             velocity_bounds: step.velocity_bounds,
             force_limits: &self.cylinders.force_limits,
         };
-        let (velocity, forces) = self.oil.as_mut()?.step(&flows, &arm, step.input.dt)?;
+        let oil = self.oil.as_mut()?;
+        let (mut velocity, mut forces) = oil.solve(&flows, &arm, step.input.dt)?;
+        // The cut was taken at the columns' forces at the step's start, and a flow that rises as
+        // its load falls draws more at the forces the step ends with: cut again to what those
+        // draw, until they draw no more than is left (each cut leaves a fraction of the excess
+        // before it; a few suffice).
+        for _ in 0..MOST_POWER_CUTS {
+            let Some(left) = left else { break };
+            let drawn = flows.power_at(&column_force, &forces);
+            if drawn <= left {
+                break;
+            }
+            flows.cut(left / drawn);
+            (velocity, forces) = oil.solve(&flows, &arm, step.input.dt)?;
+        }
+        oil.commit(forces);
         for kind in TableKind::CYLINDERS {
             let j = kind.joint();
             state.qd[j] = velocity[j];

@@ -82,8 +82,9 @@ impl OilColumns {
     /// with D the cylinders' ∂C/∂θ and c their friction, within the joints' velocity bounds (a
     /// stop, a cushion's speed; [`solve_within`]: the system is the least of a convex
     /// quadratic). Returns the joints' new velocities (rad/s; the swing's entry 0) and the
-    /// columns' new forces, within their line reliefs; `None` where the arm's system is singular.
-    pub(super) fn step(&mut self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<([f64; 4], [f64; 4])> {
+    /// columns' new forces, within their line reliefs, which the columns take on
+    /// [`OilColumns::commit`]; `None` where the arm's system is singular.
+    pub(super) fn solve(&self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<([f64; 4], [f64; 4])> {
         let force = self.forces(arm.holding);
         // F′ = a + b·v′ for each column.
         let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
@@ -118,7 +119,28 @@ impl OilColumns {
             let [least, greatest] = arm.force_limits[j];
             forces[j] = (a[j] + b[j] * arm.dlength[j] * velocity[i]).clamp(least, greatest);
         }
-        self.force = Some(forces);
         Some((qd, forces))
+    }
+
+    /// The columns stand at `forces` (N), where a step has ended.
+    pub(super) fn commit(&mut self, forces: [f64; 4]) {
+        self.force = Some(forces);
+    }
+}
+
+impl Flows {
+    /// The power the flows draw where the columns stand at `after` (N), having stood at `before`
+    /// when the tables were read: each flow along its slope to its column's new force, at that
+    /// force; what a flow gives back (its force against it) is not drawn from the pumps, W.
+    pub(super) fn power_at(&self, before: &[f64; 4], after: &[f64; 4]) -> f64 {
+        ARM.iter().map(|&j| (after[j] * (self.velocity[j] + self.slope[j] * (after[j] - before[j]))).max(0.0)).sum()
+    }
+
+    /// Every cylinder's flow, and its slope, cut to `share` of it.
+    pub(super) fn cut(&mut self, share: f64) {
+        for j in ARM {
+            self.velocity[j] *= share;
+            self.slope[j] *= share;
+        }
     }
 }

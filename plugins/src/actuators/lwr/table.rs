@@ -256,6 +256,11 @@ pub struct Provenance {
     /// before hexopt recorded it, which had 12).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motions: Option<usize>,
+    /// The share of each cylinder's larger line relief within which a motion's extra load was
+    /// drawn (`MotionPlan::load_spread`; `None` for logs, and for tables written before hexopt
+    /// drew one, whose motions bore the holding loads alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_spread: Option<f64>,
     /// The teacher's total-horsepower control, which the learned model applies to the tables
     /// (trained at the pumps' demanded flow); `None` for tables from logs, which learned the
     /// machine with its pumps' cut as the logs ran.

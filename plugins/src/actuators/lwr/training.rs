@@ -118,10 +118,11 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
 /// the swing and stick's) on the 1 mm lattice over the stroke for `steps` steps of `dt` at a
 /// random pose, from rest (the swing already turning at a random speed for the swing–stick
 /// pairs), with the other pump's spools anywhere in `other_pump` of their stroke; `motions`
-/// motions for every spool pair. The pose is held through the motion, as if it were made
-/// infinitely slowly, so that the cylinders reach the steady velocities the tables map while
-/// the swing runs through its acceleration. The
-/// cylinder tables learn from the one step `settled`, when the cylinders have reached their
+/// motions for every spool pair, each cylinder loaded beyond what holds the pose with a constant
+/// force drawn within `load_spread` of its larger line relief. The pose is held through the
+/// motion, as if it were made infinitely slowly, so that the cylinders reach the steady
+/// velocities the tables map while the swing runs through its acceleration. The cylinder tables
+/// learn from the one step `settled`, when the cylinders have reached their
 /// steady velocities, the swing table from one step drawn from `swing_window` (one sample per
 /// motion and table: more from one motion would be near-duplicates, which leave-one-out
 /// cross-validation rewards with a kernel too narrow to generalise: with three a motion, the
@@ -145,10 +146,17 @@ pub struct MotionPlan {
     pub swing_speed: f64,
     /// How far the other pump's spools move in a motion, as a share of the stroke.
     pub other_pump: f64,
+    /// Each motion's cylinders carry, beyond the loads that hold the pose, a constant load drawn
+    /// within this share of their larger line relief either way.
+    pub load_spread: f64,
 }
 
 /// The teacher's motions per spool pair and payload unless `hexopt train --motions` says.
 pub const DEFAULT_MOTIONS: usize = 12;
+
+/// The share of each cylinder's larger line relief within which a motion's extra load is drawn
+/// unless `hexopt train --load-spread` says.
+pub const DEFAULT_LOAD_SPREAD: f64 = 0.2;
 
 impl Default for MotionPlan {
     fn default() -> Self {
@@ -161,6 +169,7 @@ impl Default for MotionPlan {
             settled: 59,
             swing_speed: 1.2,
             other_pump: 1.0,
+            load_spread: DEFAULT_LOAD_SPREAD,
         }
     }
 }
@@ -178,6 +187,7 @@ pub fn teacher_samples(
     let joints = linkage.joints();
     let millimetres = (plan.stroke * 1000.0).round() as i64;
     let mut by_pair = [Vec::new(), Vec::new()];
+    let limits = teacher.force_limits();
     for (pair, samples) in [[1, 3], [0, 2]].into_iter().zip(&mut by_pair) {
         for a in -millimetres..=millimetres {
             for (b, _) in (-millimetres..=millimetres).flat_map(|b| (0..plan.motions).map(move |m| (b, m))) {
@@ -208,7 +218,19 @@ pub fn teacher_samples(
                     state.qd[0] = plan.swing_speed * (2.0 * rng.random::<f64>() - 1.0);
                     swing_step = Some(rng.random_range(plan.swing_window[0]..=plan.swing_window[1]));
                 }
-                let trajectory = drive(teacher, linkage, state, spool, plan)?;
+                // The cylinders' loads off the holding ones: the oil columns read the tables at
+                // their forces, which ring about the holding loads as the links accelerate (on
+                // the boom by ±150 to ±250 kN in the shipped loading cycles), and a table taught
+                // at the holding loads alone knew nothing there (the empty bucket's boom at 360 kN
+                // raised a quarter slower than its teacher). The cylinders only: joint 0 is the
+                // swing's motor, whose load the tables do not read.
+                let extra: [f64; 4] = std::array::from_fn(|j| match limits.as_ref().and_then(|l| l.get(j)) {
+                    Some(&[least, greatest]) if j > 0 && plan.load_spread > 0.0 => {
+                        plan.load_spread * least.abs().max(greatest.abs()) * (2.0 * rng.random::<f64>() - 1.0)
+                    }
+                    _ => 0.0,
+                });
+                let trajectory = drive(teacher, linkage, state, spool, extra, plan)?;
                 let mut kept = samples_of(&trajectory, linkage, 0.0);
                 if let Some(last) = kept.get_mut(plan.settled) {
                     last.response_time = response_times(&trajectory.qd, plan.settled, plan.dt);
@@ -244,7 +266,8 @@ fn response_times(qd: &[[f64; 4]], settled: usize, dt: f64) -> [Option<f64>; 4] 
 }
 
 /// The proposal's serial scheme (Sec 6.2.2) with the teacher as the actuator model: `spool`
-/// held for `plan.steps` steps from `state`, the pose held. The motion ends early where a
+/// held for `plan.steps` steps from `state`, the pose held, each actuator loaded with `extra`
+/// (N) beyond the loads that hold it there. The motion ends early where a
 /// cylinder's load passes what its trapped oil holds (the teacher's force limits): the line relief
 /// gives way there and the held pose has no steady state to learn (its samples would teach a
 /// closed spool that moves, and a yielding link held at its pose speeds up without end).
@@ -253,6 +276,7 @@ fn drive(
     linkage: &dyn LinkageModel,
     mut state: MachineState,
     spool: [f64; 4],
+    extra: [f64; 4],
     plan: &MotionPlan,
 ) -> Result<Trajectory, String> {
     let n = linkage.joints().len();
@@ -263,7 +287,13 @@ fn drive(
     let (p1, p2) = (channel("pump1_pressure_MPa")?, channel("pump2_pressure_MPa")?);
     let mut extras = vec![0.0; channels.len()];
     teacher.reset(&state);
-    linkage.actuator_loads(&state, &mut loads);
+    let loads_at = |state: &MachineState, loads: &mut Vec<f64>| {
+        linkage.actuator_loads(state, loads);
+        for (load, extra) in loads.iter_mut().zip(extra) {
+            *load += extra;
+        }
+    };
+    loads_at(&state, &mut loads);
     let pose = state.q.clone();
     let mut trajectory = Trajectory::default();
     let record = |t: &mut Trajectory, s: &MachineState, f: &[f64], e: &[f64]| {
@@ -279,7 +309,7 @@ fn drive(
     let holdable =
         |loads: &[f64]| limits.as_ref().is_none_or(|l| (1..n).all(|j| (l[j][0]..=l[j][1]).contains(&loads[j])));
     for k in 0..plan.steps {
-        linkage.actuator_loads(&state, &mut loads);
+        loads_at(&state, &mut loads);
         if !holdable(&loads) {
             break;
         }
