@@ -329,14 +329,15 @@ impl Lwr {
         // its load falls draws more at the forces the step ends with: cut again to what those
         // draw, until they draw no more than is left (each cut leaves a fraction of the excess
         // before it; a few suffice).
-        for _ in 0..MOST_POWER_CUTS {
-            let Some(left) = left else { break };
-            let drawn = flows.power_at(&column_force, &forces);
-            if drawn <= left {
-                break;
+        if let Some(left) = left {
+            for _ in 0..MOST_POWER_CUTS {
+                let drawn = flows.power_at(&column_force, &forces);
+                if drawn <= left {
+                    break;
+                }
+                flows.cut(left / drawn);
+                (velocity, forces) = oil.solve(&flows, &arm, step.input.dt)?;
             }
-            flows.cut(left / drawn);
-            (velocity, forces) = oil.solve(&flows, &arm, step.input.dt)?;
         }
         oil.commit(forces);
         for kind in TableKind::CYLINDERS {
