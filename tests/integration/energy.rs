@@ -48,7 +48,7 @@ fn check_pairs(scenario: &Scenario, r: &Rollout, label: &str) {
     let mut length = vec![0.0; n];
     let power_channel = r.extra_names.iter().position(|c| c == "actuator_power_kW");
     for k in 0..r.len() {
-        let powers = actuator_powers(scenario, r, k, &mut length);
+        let powers = actuator_powers(scenario, r, k, k, &mut length);
         for (j, (x, l)) in r.displacement[k * n..(k + 1) * n].iter().zip(&length).enumerate() {
             assert!((x - l).abs() <= 1e-9 * l.abs().max(1.0), "{label}: sample {k} joint {j}: {x}");
         }
@@ -63,12 +63,13 @@ fn check_pairs(scenario: &Scenario, r: &Rollout, label: &str) {
     }
 }
 
-/// Each actuator's power at sample `k` of `r`, F·(∂C/∂θ)·q̇ (W), with the actuator map's
-/// displacements at that sample's joint positions left in `length`.
-fn actuator_powers(scenario: &Scenario, r: &Rollout, k: usize, length: &mut [f64]) -> Vec<f64> {
+/// Each actuator's power at sample `k` of `r`, F·(∂C/∂θ)·q̇ (W), with the actuator map taken at
+/// sample `at`'s joint positions (`k` itself, or the step's start) and its displacements there
+/// left in `length`.
+fn actuator_powers(scenario: &Scenario, r: &Rollout, k: usize, at: usize, length: &mut [f64]) -> Vec<f64> {
     let n = r.joints;
     let mut dlength = vec![0.0; n];
-    assert!(scenario.linkage.actuator_geometry(r.q_at(k), length, &mut dlength));
+    assert!(scenario.linkage.actuator_geometry(r.q_at(at), length, &mut dlength));
     (0..n).map(|j| r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).collect()
 }
 
@@ -188,15 +189,13 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
             for v in vectors(&learned) {
                 rollouts.push(evaluator.rollout(Some(&v)).unwrap().clone());
             }
-            let mut dlength = vec![0.0; learned.joints().len()];
             for r in &rollouts {
+                let n = r.joints;
                 for k in 1..r.len() {
                     // Each step as the model takes it: its velocities and forces at its end, the
                     // actuator map and the columns' stiffness at its start (sample k − 1).
-                    assert!(learned.linkage.actuator_geometry(r.q_at(k - 1), &mut length, &mut dlength));
-                    let n = r.joints;
                     let delivered: f64 =
-                        (0..n).map(|j| (r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).max(0.0)).sum();
+                        actuator_powers(&learned, r, k, k - 1, &mut length).iter().map(|p| p.max(0.0)).sum();
                     // What the columns released over the step.
                     let mut released = 0.0;
                     for &(j, oil) in &columns {

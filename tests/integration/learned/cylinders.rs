@@ -164,16 +164,10 @@ fn the_shipped_boom_and_bucket_tables_read_their_teachers_velocity_at_loads_off_
     // bucket, whose speed at a full lever halves from an over-running to a resisting load, a kink
     // the regression rounds). Tables taught at the holding loads alone read 15.6 and 84 mm/s: the
     // boom at 11 mm and 450 kN raised at 72 mm/s against the teacher's 125.
-    use hexopt::plugins::actuators::hydraulic::{FunctionInput, HydraulicConfig};
+    use hexopt::plugins::actuators::hydraulic::FunctionInput;
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let folder = scenarios_dir().join("tables/excavator_25t");
-    let scenario = crate::support::shipped("excavator_swing_dump");
-    let machine = scenario.machine().unwrap();
-    let q: Vec<f64> = scenario.file.task.start.iter().map(|d| d.to_radians()).collect();
-    let (mut length, mut dlength) = ([0.0; 4], [0.0; 4]);
-    assert!(machine.linkage.actuator_geometry(&q, &mut length, &mut dlength));
-    let mut circuits = HydraulicConfig::default().circuits(dlength[0]);
-    circuits.power.engine_power = hexopt::commands::UNBOUNDED_ENGINE;
+    let (circuits, dlength) = teachers_circuits();
     let idle = FunctionInput { spool: 0.0, load: 0.0, speed: 0.0, blocked: false };
     // The circuits' order: the boom and the bucket on pump 1 (0 and 1), the stick and the swing.
     for (kind, function, joint, largest) in [(TableKind::Boom, 0, 1, 0.006), (TableKind::Bucket, 1, 3, 0.05)] {

@@ -89,6 +89,20 @@ fn steps_from_rest(
         .collect()
 }
 
+/// The teacher's circuits as training runs them (the default hydraulics, the engine's power
+/// unbounded) and the actuator map's ∂C/∂θ at the swing-to-dump task's start: the swing's is the
+/// gear ratio, the cylinders' signs turn the tables' joint-term spools into the valves'.
+fn teachers_circuits() -> (hexopt::plugins::actuators::hydraulic::Circuits, [f64; 4]) {
+    let scenario = crate::support::shipped("excavator_swing_dump");
+    let machine = scenario.machine().unwrap();
+    let q: Vec<f64> = scenario.file.task.start.iter().map(|d| d.to_radians()).collect();
+    let (mut length, mut dlength) = ([0.0; 4], [0.0; 4]);
+    assert!(machine.linkage.actuator_geometry(&q, &mut length, &mut dlength));
+    let mut circuits = hexopt::plugins::actuators::hydraulic::HydraulicConfig::default().circuits(dlength[0]);
+    circuits.power.engine_power = hexopt::commands::UNBOUNDED_ENGINE;
+    (circuits, dlength)
+}
+
 /// Poses over the working range (rad): swing 0, boom, stick and bucket on a lattice within their
 /// stops.
 fn working_poses() -> Vec<Vec<f64>> {

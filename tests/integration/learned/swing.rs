@@ -115,18 +115,12 @@ fn the_shipped_swing_table_reads_a_part_open_levers_torque_as_its_teacher_does()
     // swing table's grid, two nodes a millimetre along its spools, reads that rise within a tenth
     // of the teacher's torque and 2 kN·m; with a node a millimetre it read 9.8 mm at 36.4 kN·m
     // against the teacher's 29.0.
-    use hexopt::plugins::actuators::hydraulic::{FunctionInput, HydraulicConfig};
+    use hexopt::plugins::actuators::hydraulic::FunctionInput;
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let folder = scenarios_dir().join("tables/excavator_25t");
     let table = Table::read(&TableKind::Swing.path_in(&folder), TableKind::Swing).unwrap();
-    let scenario = crate::support::shipped("excavator_swing_dump");
-    let machine = scenario.machine().unwrap();
-    let q: Vec<f64> = scenario.file.task.start.iter().map(|d| d.to_radians()).collect();
-    let (mut length, mut dlength) = ([0.0; 4], [0.0; 4]);
-    assert!(machine.linkage.actuator_geometry(&q, &mut length, &mut dlength));
+    let (circuits, dlength) = teachers_circuits();
     let gear = dlength[0];
-    let mut circuits = HydraulicConfig::default().circuits(gear);
-    circuits.power.engine_power = hexopt::commands::UNBOUNDED_ENGINE;
     let idle = FunctionInput { spool: 0.0, load: 0.0, speed: 0.0, blocked: false };
     for millimetres in [9.0, 9.2, 9.4, 9.6, 9.8, 10.0] {
         for speed in [0.05, 0.1, 0.2] {
