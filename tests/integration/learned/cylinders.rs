@@ -67,10 +67,10 @@ fn a_learned_cylinder_whose_spool_is_closed_holds_whatever_its_pump_partner_does
 #[test]
 fn through_its_oil_column_a_closed_cylinder_gives_no_more_than_the_dynamic_modes_oil() {
     // The same motions through the oil columns: the cylinder whose spool is closed rides on the
-    // oil it traps, and gives under its partner's pull (up to 4 degrees of a full bucket when the
-    // lowering boom lands on its stop) about as far as the dynamic mode's oil gives: within twice
-    // as far and half a degree (the learned boom lands on its stop at once, the dynamic mode's on
-    // its cushion), never creeping on as a leaking column would.
+    // oil it traps, and gives under its partner's pull no more than the dynamic mode's oil gives:
+    // within twice as far and half a degree, never creeping on as a leaking column would (the
+    // full bucket under the boom at full lever gives up to 4.4 degrees in the dynamic mode, 1.1
+    // through the columns).
     let oil = r#"machine.actuator={ type = "lwr", tables = "tables/excavator_25t", take_up = "oil_column" }"#;
     let dynamic = r#"machine.actuator={ type = "hydraulic", mode = "dynamic" }"#;
     let margin = 0.5f64.to_radians();
@@ -100,13 +100,13 @@ fn through_its_oil_column_a_closed_cylinder_gives_no_more_than_the_dynamic_modes
 fn in_the_loading_cycles_a_closed_spool_stops_its_cylinder_on_its_oil_as_in_the_dynamic_mode() {
     // Each time the operator's lever of a cylinder closes (within the valve's 1 mm dead band) in
     // the shipped cycles, the joint goes on only as far as its trapped oil gives: over the next
-    // second the learned joint goes on no more than 1.5° beyond where the dynamic mode's goes on.
+    // second the learned joint goes on no more than 0.5° beyond where the dynamic mode's goes on.
     // The third curl ends with the boom against its stop and the bucket in its cushion: an arm's
     // solve that held the bucket at its cushion's speed because the free boom had pushed it there
     // let the bucket run on 2.7° with its spool closed, to its own stop, where the dynamic mode's
-    // went on 0.03°. Solved within its bounds the learned bucket goes on 1.35° as its trapped oil
-    // gives (the dynamic mode's cushion, a force, takes the bucket's momentum sooner; the learned
-    // cushion bounds its speed); every other closing goes on within 0.35° of the dynamic mode's.
+    // went on 0.03°. Solved within its bounds and held to its cushion's speed the learned bucket
+    // went on 1.35°; pushed back by its cushion's oil, as the dynamic mode's is, it goes on 0.35°,
+    // the most beyond the dynamic mode's of every closing.
     use crate::support::{against_the_dynamic_mode, csv_column, temp_dir};
     use hexopt::commands::compare;
     for cycles in ["loading_cycles", "loading_cycles_dumping"] {
@@ -140,7 +140,7 @@ fn in_the_loading_cycles_a_closed_spool_stops_its_cylinder_on_its_oil_as_in_the_
                 };
                 let (learned, reference) = (goes_on(&learned), goes_on(&reference));
                 assert!(
-                    learned <= reference + 1.5,
+                    learned <= reference + 0.5,
                     "{cycles}: the {joint}'s lever closed at {:.2} s, and the learned {joint} went on {learned:.2} deg, \
                      the dynamic mode's {reference:.2} deg",
                     t[k]
@@ -198,9 +198,13 @@ fn the_shipped_boom_and_bucket_tables_read_their_teachers_velocity_at_loads_off_
 #[test]
 fn a_learned_cylinder_driven_to_its_stroke_end_is_slowed_by_its_cushion_and_still_gets_there() {
     // Each cylinder at full lever towards either stroke end, under both take-ups, from poses over
-    // the working range: over the last of its travel the piston never runs faster than its
-    // cushion's groove lets the oil out at the line relief's pressure, and the cushion still lets
-    // it through to its end where the dynamic mode's piston gets there.
+    // the working range. Under the lag, over the last of its travel the piston never runs faster
+    // than its cushion's groove lets the oil out at the line relief's pressure. Through the oil
+    // columns the cushion is a force, the groove's drop at the piston's rate, as in the dynamic
+    // mode: at every travel left within the cushion the piston runs no faster than the dynamic
+    // mode's does at that travel left and 0.1 m/s (the groove passes 0.05 m/s at the end; a
+    // cushion that bounded the columns' speed instead let the bucket in at 0.45 m/s more). Either
+    // way the cushion still lets the piston through to its end where the dynamic mode's gets there.
     use hexopt::core::traits::OilColumn;
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let folder = scenarios_dir().join("tables/excavator_25t");
@@ -222,49 +226,87 @@ fn a_learned_cylinder_driven_to_its_stroke_end_is_slowed_by_its_cushion_and_stil
                     for lever in [0.011, -0.011] {
                         let mut commands = [0.0; 4];
                         commands[j] = lever;
-                        let (mut length, mut dlength) = (vec![0.0; 4], vec![0.0; 4]);
-                        let mut cushioned = 0;
-                        // Each step's velocity against the cushion's bound where the step began.
-                        let mut at_end = |states: &[hexopt::core::MachineState], check: bool| {
-                            let mut before = pose.clone();
-                            states
-                                .iter()
-                                .position(|s| {
-                                    assert!(linkage.actuator_geometry(&before, &mut length, &mut dlength));
-                                    let [least, greatest] = oil.cushioned_rates(length[j] - closed, stroke);
-                                    assert!(linkage.actuator_geometry(&s.q, &mut length, &mut dlength));
-                                    let rate = dlength[j] * s.qd[j];
-                                    if check && (least.is_finite() || greatest.is_finite()) {
-                                        cushioned += 1;
-                                        assert!(
-                                            rate >= least - 1e-3 * least.abs().min(1.0)
-                                                && rate <= greatest + 1e-3 * greatest.min(1.0),
-                                            "{take_up}, {payload} kg, {} at {:.1} deg, lever {lever}: the piston ran at \
-                                             {rate:.3} m/s, its cushion lets [{least:.3}, {greatest:.3}] through",
-                                            kind.name(),
-                                            s.q[j].to_degrees()
-                                        );
-                                    }
-                                    before.clone_from(&s.q);
-                                    let extension = length[j] - closed;
-                                    extension.min(stroke - extension) < 0.002
-                                })
-                                .unwrap_or(states.len())
+                        let profile = |states: &[hexopt::core::MachineState]| {
+                            cushion_profile(&*linkage, &oil, [closed, stroke], j, lever, &pose, states)
                         };
-                        let learned_end = at_end(&learned_steps(&mut learned, &pose, commands, 150), true);
-                        let reference_end = at_end(&steps_from_rest(&mut reference, &pose, commands, 150), false);
+                        let learned_profile = profile(&learned_steps(&mut learned, &pose, commands, 150));
+                        let reference_profile = profile(&steps_from_rest(&mut reference, &pose, commands, 150));
+                        let case = format!("{take_up}, {payload} kg, {} from {pose:?}, lever {lever}", kind.name());
+                        for &(left, rate, bound) in learned_profile.iter().filter(|s| s.2.is_finite()) {
+                            if take_up == "lag" {
+                                assert!(
+                                    rate <= bound + 1e-3 * bound.min(1.0),
+                                    "{case}: {:.1} mm from the end the piston ran at {rate:.3} m/s, its cushion \
+                                     lets {bound:.3} through",
+                                    left * 1e3
+                                );
+                            } else if let Some(reference) = rate_at(&reference_profile, left) {
+                                assert!(
+                                    rate <= reference + 0.1,
+                                    "{case}: {:.1} mm from the end the piston ran at {rate:.3} m/s, the dynamic \
+                                     mode's at {reference:.3}",
+                                    left * 1e3
+                                );
+                            }
+                        }
+                        let ends = |p: &[(f64, f64, f64)]| p.last().is_some_and(|s| s.0 < 0.002);
                         assert!(
-                            reference_end >= 100 || learned_end < 150,
-                            "{take_up}, {payload} kg, {} from {pose:?}, lever {lever}: the dynamic mode's piston came \
-                             within 2 mm of its end after {reference_end} steps, the learned one not in 150",
-                            kind.name()
+                            !ends(&reference_profile) || reference_profile.len() > 100 || ends(&learned_profile),
+                            "{case}: the dynamic mode's piston came within 2 mm of its end after {} steps, the \
+                             learned one not in 150",
+                            reference_profile.len()
                         );
-                        assert!(cushioned > 0 || learned_end == 150, "{}: never in a cushion", kind.name());
+                        assert!(
+                            !ends(&learned_profile) || learned_profile.iter().any(|s| s.2.is_finite()),
+                            "{case}: got to its end and never in a cushion"
+                        );
                     }
                 }
             }
         }
     }
+}
+
+/// Each step of a cylinder's drive towards a stroke end, until 2 mm from it: the travel left to
+/// that end (m), the piston's rate towards it (m/s), and the rate the cushion's groove lets
+/// through at the line relief's pressure where the step began (m/s; infinite outside the
+/// cushion). `j` is the joint, `lever` its spool, `travel` its cylinder's closed length and stroke.
+fn cushion_profile(
+    linkage: &dyn hexopt::core::traits::LinkageModel,
+    oil: &hexopt::core::traits::OilColumn,
+    [closed, stroke]: [f64; 2],
+    j: usize,
+    lever: f64,
+    pose: &[f64],
+    states: &[hexopt::core::MachineState],
+) -> Vec<(f64, f64, f64)> {
+    let (mut length, mut dlength) = (vec![0.0; 4], vec![0.0; 4]);
+    let mut before = pose.to_vec();
+    let mut samples = Vec::new();
+    for s in states {
+        assert!(linkage.actuator_geometry(&before, &mut length, &mut dlength));
+        let [least, greatest] = oil.cushioned_rates(length[j] - closed, stroke);
+        assert!(linkage.actuator_geometry(&s.q, &mut length, &mut dlength));
+        let (extension, rate) = (length[j] - closed, dlength[j] * s.qd[j]);
+        // The lever drives the piston in along a negative ∂C/∂θ's sign.
+        let sample =
+            if lever * dlength[j] < 0.0 { (extension, -rate, -least) } else { (stroke - extension, rate, greatest) };
+        samples.push(sample);
+        before.clone_from(&s.q);
+        if sample.0 < 0.002 {
+            break;
+        }
+    }
+    samples
+}
+
+/// The rate of `profile` ([`cushion_profile`]) at travel `left` (m), between its samples on
+/// either side; `None` where it never got there.
+fn rate_at(profile: &[(f64, f64, f64)], left: f64) -> Option<f64> {
+    profile.windows(2).find(|w| w[0].0 >= left && w[1].0 <= left).map(|w| {
+        let share = (w[0].0 - left) / (w[0].0 - w[1].0).max(1e-12);
+        w[0].1 + share * (w[1].1 - w[0].1)
+    })
 }
 
 /// Spool commands with one cylinder's spool closed (inside the valve's 1 mm dead band) while the

@@ -1,5 +1,5 @@
 //! The arm's new velocities within their bounds: the least of the step's convex quadratic over a
-//! box, found exactly. A joint against its stop or in its cushion is held at its bound only where
+//! box, found exactly. A joint against its stop is held at its bound only where
 //! the others, moving as they then would, still drive it there: one that was pushed out only by
 //! a neighbour that is itself held stays free.
 

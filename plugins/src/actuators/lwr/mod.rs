@@ -155,8 +155,9 @@ take_up = "oil_column"            # "oil_column" (each cylinder and the swing mo
                 if take_up == TakeUp::OilColumn && kind == TableKind::Swing {
                     swing_oil = Some(motor_oil(&folder, &table)?);
                 }
-                // Either take-up slows a piston in its end cushions, where the table states them.
-                if let (Some(oil), Some(Some(travel))) = (table.oil_column, travel.get(joint)) {
+                // Under the lag a piston's end cushions bound its speed, where the table states
+                // them (the oil columns push it with their oil instead).
+                if let (TakeUp::Lag, Some(oil), Some(Some(travel))) = (take_up, table.oil_column, travel.get(joint)) {
                     cylinders.cushions[joint] = Some(Column { oil, travel: *travel });
                 }
                 cylinders.closed_band[joint] = table.closed_band(kind);

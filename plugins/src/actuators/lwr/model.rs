@@ -35,8 +35,9 @@ pub(super) struct CylinderSettings {
     /// The least and the greatest force each cylinder exerts, N (`Table::force_limits`; ±∞
     /// where its table holds none): beyond them it yields over its line relief.
     pub force_limits: [[f64; 2]; 4],
-    /// Each cylinder's oil column and travel, whose end cushions slow its piston near its stroke
-    /// ends (`None` where its table holds no oil column).
+    /// Each cylinder's oil column and travel, whose end cushions bound its piston's speed near its
+    /// stroke ends under the lag (`None` where its table holds no oil column, and through the oil
+    /// columns, which push the piston with the cushions' oil).
     pub cushions: [Option<Column>; 4],
 }
 
@@ -167,8 +168,9 @@ impl Lwr {
     }
 
     /// The least and the greatest velocity each cylinder joint may take at `state`, rad/s (the
-    /// swing's unbounded): none towards a stop it is against, and near a stroke end no more than
-    /// the end's cushion lets its piston through (from the actuator map at `state`).
+    /// swing's unbounded): none towards a stop it is against, and, under the lag, near a stroke
+    /// end no more than the end's cushion lets its piston through (from the actuator map at
+    /// `state`).
     fn velocity_bounds(&self, state: &MachineState) -> [[f64; 2]; 4] {
         let mut bounds = [[f64::NEG_INFINITY, f64::INFINITY]; 4];
         for kind in TableKind::CYLINDERS {
@@ -272,9 +274,10 @@ impl Lwr {
     }
 
     /// Step #3 for the cylinders through their oil columns: each table gives the flow its valve
-    /// passes at its column's force, and the columns and the arm's links are stepped together
-    /// ([`OilColumns::step`]). Each column's force goes into `force`; `None` where the arm's
-    /// solve has none.
+    /// passes at its column's force, and the columns, their cushions and the arm's links are
+    /// stepped together ([`OilColumns::solve`]). Each column's force goes into `force` (what
+    /// the line reliefs bound; a cushion's push, like a stop's, is the cylinder's own structure
+    /// taking its piston's momentum); `None` where the arm's solve has none.
     fn through_oil_columns(
         &mut self,
         step: &CylinderStep<'_>,
@@ -324,26 +327,26 @@ impl Lwr {
             force_limits: &self.cylinders.force_limits,
         };
         let oil = self.oil.as_mut()?;
-        let (mut velocity, mut forces) = oil.solve(&flows, &arm, step.input.dt)?;
+        let mut solved = oil.solve(&flows, &arm, step.input.dt)?;
         // The cut was taken at the columns' forces at the step's start, and a flow that rises as
         // its load falls draws more at the forces the step ends with: cut again to what those
         // draw, until they draw no more than is left (each cut leaves a fraction of the excess
         // before it; a few suffice).
         if let Some(left) = left {
             for _ in 0..MOST_POWER_CUTS {
-                let drawn = flows.power_at(&column_force, &forces);
+                let drawn = flows.power_at(&column_force, &solved.force);
                 if drawn <= left {
                     break;
                 }
                 flows.cut(left / drawn);
-                (velocity, forces) = oil.solve(&flows, &arm, step.input.dt)?;
+                solved = oil.solve(&flows, &arm, step.input.dt)?;
             }
         }
-        oil.commit(forces);
+        oil.commit(solved.force);
         for kind in TableKind::CYLINDERS {
             let j = kind.joint();
-            state.qd[j] = velocity[j];
-            force[j] = forces[j];
+            state.qd[j] = solved.velocity[j];
+            force[j] = solved.force[j];
         }
         Some(())
     }

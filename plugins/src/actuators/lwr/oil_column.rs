@@ -3,7 +3,8 @@
 //! forces through the full mass matrix. A cylinder comes up to speed as its oil compresses and
 //! its link's inertia gives way, a closed spool holds its link on trapped oil, and a link that
 //! loads another (a full bucket snapped in at the end of a stick) moves it as far as that one's
-//! oil gives, as in the dynamic mode.
+//! oil gives, and a piston running into an end cushion meets the drop of the oil its groove lets
+//! out, as in the dynamic mode.
 
 use hexopt_core::traits::OilColumn;
 
@@ -12,6 +13,35 @@ use super::bounded_solve::solve_within;
 /// The cylinder joints (boom, stick, bucket) in the order the arm's solve takes them.
 const ARM: [usize; 3] = [1, 2, 3];
 
+/// The most Newton steps on the line reliefs and the cushions in a step, and the change in the
+/// joints' velocities (rad/s) within which they stand.
+const NEWTON_ITERATIONS: usize = 8;
+const NEWTON_TOLERANCE: f64 = 1e-9;
+
+/// A column's force over a step as a line in its piston's rate: `at_rest + along_rate · rate`
+/// (N, N·s/m).
+#[derive(Debug, Clone, Copy, Default)]
+struct ColumnLine {
+    at_rest: f64,
+    along_rate: f64,
+}
+
+impl ColumnLine {
+    /// The force at a piston `rate` (m/s), N.
+    fn at(&self, rate: f64) -> f64 {
+        self.at_rest + self.along_rate * rate
+    }
+}
+
+/// What a step of the oil columns finds (joint order; the swing's entries 0).
+pub(super) struct ArmStep {
+    /// The joints' new velocities, rad/s.
+    pub velocity: [f64; 4],
+    /// The columns' new forces, within their line reliefs, which the columns take on
+    /// [`OilColumns::commit`], N.
+    pub force: [f64; 4],
+}
+
 /// One cylinder joint's oil column and its travel.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Column {
@@ -19,6 +49,39 @@ pub(super) struct Column {
     pub oil: OilColumn,
     /// The cylinder's closed pin-to-pin length and its stroke, m.
     pub travel: [f64; 2],
+}
+
+impl Column {
+    /// The force of its end cushions on its piston over a step of `dt` (s) at the piston's
+    /// `rate` (m/s, positive extending) from extension `extension` (m), N, and its slope along
+    /// the rate, N·s/m. A cushion's groove is sized to pass `cushion_speed` at the line relief's
+    /// pressure at the end and widens back to the cushion's length; its oil's drop rises with the
+    /// square of its flow, so a piston moving towards that end meets the end's relief force
+    /// (`relief`, the least and the greatest force) times (rate / groove rate)², the groove taken
+    /// where the step ends (backward Euler, as the columns: the piston may cross most of a cushion
+    /// in a step).
+    fn cushion_push(&self, extension: f64, rate: f64, dt: f64, relief: &[f64; 2]) -> (f64, f64) {
+        let oil = &self.oil;
+        let [_, stroke] = self.travel;
+        let length = oil.cushion_length;
+        // The travel left to the end the piston heads for, its speed towards it, that end's
+        // relief force and the force's sign.
+        let (left, speed, force, sign) =
+            if rate < 0.0 { (extension, -rate, relief[1], 1.0) } else { (stroke - extension, rate, -relief[0], -1.0) };
+        let left_after = left - dt * speed;
+        if length <= 0.0 || left_after >= length || speed == 0.0 {
+            return (0.0, 0.0);
+        }
+        // The groove's rate at the step's end is cushion_speed / narrowing.
+        let narrowing = 1.0 - left_after.max(0.0) / length;
+        let scale = force / (oil.cushion_speed * oil.cushion_speed);
+        let push = scale * speed * speed * narrowing * narrowing;
+        let narrowing_slope = if left_after > 0.0 { dt / length } else { 0.0 };
+        let along_speed =
+            scale * (2.0 * speed * narrowing * narrowing + 2.0 * speed * speed * narrowing * narrowing_slope);
+        // Along the rate: d(speed)/d(rate) is −sign.
+        (sign * push, -along_speed)
+    }
 }
 
 /// What the tables say the oil does at each column's present force (cylinder terms; the swing's
@@ -46,7 +109,7 @@ pub(super) struct Arm<'a> {
     /// The swing's acceleration over the last step, rad/s²: its reaction on the arm.
     pub swing_acceleration: f64,
     /// The least and the greatest velocity each joint may take, rad/s: 0 towards a stop it is
-    /// against, the cushion's speed near a stroke end, unbounded elsewhere.
+    /// against, unbounded elsewhere.
     pub velocity_bounds: &'a [[f64; 2]; 4],
     /// Each cylinder's line reliefs, N: its column's force stays within them.
     pub force_limits: &'a [[f64; 2]; 4],
@@ -78,48 +141,108 @@ impl OilColumns {
 
     /// One step of `dt` (s), backward Euler on the columns' forces and the arm's velocities
     /// together: each column's force F′ = F + dt·k·(v_flow(F′) − v′), its flow linear in F′ about
-    /// F, and M·(q̇′ − q̇)/dt = D·(F′ − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over the arm's joints,
-    /// with D the cylinders' ∂C/∂θ and c their friction, within the joints' velocity bounds (a
-    /// stop, a cushion's speed; [`solve_within`]: the system is the least of a convex
-    /// quadratic). Returns the joints' new velocities (rad/s; the swing's entry 0) and the
-    /// columns' new forces, within their line reliefs, which the columns take on
-    /// [`OilColumns::commit`]; `None` where the arm's system is singular.
-    pub(super) fn solve(&self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<([f64; 4], [f64; 4])> {
+    /// F and the force within its line reliefs (which pass the rest of the flow), and
+    /// M·(q̇′ − q̇)/dt = D·(F′ + F_cushion − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over the arm's
+    /// joints, with D the cylinders' ∂C/∂θ, c their friction and F_cushion the end cushions'
+    /// push ([`Column::cushion_push`]), within the joints' velocity bounds (a stop;
+    /// [`solve_within`]: each linear system is the least of a convex quadratic). The reliefs and
+    /// the cushions make the system piecewise smooth; Newton's method takes it from the velocities
+    /// without them. `None` where the arm's system is singular.
+    pub(super) fn solve(&self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<ArmStep> {
         let force = self.forces(arm.holding);
-        // F′ = a + b·v′ for each column.
-        let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+        // F′ = a + b·v′ for each column, short of its reliefs.
+        let mut lines = [ColumnLine::default(); 4];
         let mut friction = [0.0; 4];
         for j in ARM {
             let column = self.columns[j]?;
             let [closed, stroke] = column.travel;
             let k = column.oil.stiffness(arm.length[j] - closed, stroke);
             let implicit = 1.0 - dt * k * flows.slope[j];
-            a[j] = (force[j] + dt * k * (flows.velocity[j] - flows.slope[j] * force[j])) / implicit;
-            b[j] = -dt * k / implicit;
+            lines[j] = ColumnLine {
+                at_rest: (force[j] + dt * k * (flows.velocity[j] - flows.slope[j] * force[j])) / implicit,
+                along_rate: -dt * k / implicit,
+            };
             friction[j] = column.oil.friction;
         }
-        let mut matrix = nalgebra::Matrix3::<f64>::zeros();
-        let mut rhs = nalgebra::Vector3::<f64>::zeros();
+        // The links' inertia and friction, which every linearisation shares.
+        let mut inertia = nalgebra::Matrix3::<f64>::zeros();
+        let mut momentum = nalgebra::Vector3::<f64>::zeros();
         for (r, &j) in ARM.iter().enumerate() {
             let d = arm.dlength[j];
             for (c, &k) in ARM.iter().enumerate() {
-                matrix[(r, c)] = arm.mass[j][k] / dt;
-                rhs[r] += arm.mass[j][k] * arm.velocity[k] / dt;
+                inertia[(r, c)] = arm.mass[j][k] / dt;
+                momentum[r] += arm.mass[j][k] * arm.velocity[k] / dt;
             }
-            matrix[(r, r)] += d * d * (friction[j] - b[j]);
-            rhs[r] += d * (a[j] - arm.holding[j]) - arm.mass[j][0] * arm.swing_acceleration;
+            inertia[(r, r)] += d * d * friction[j];
+            momentum[r] -= d * arm.holding[j] + arm.mass[j][0] * arm.swing_acceleration;
         }
         // A joint driven beyond a bound is held at it, where the others, moving as they then
         // would, still drive it there.
         let bounds: [[f64; 2]; 3] = std::array::from_fn(|i| arm.velocity_bounds[ARM[i]]);
-        let velocity = solve_within(&matrix, &rhs, &bounds)?;
-        let (mut qd, mut forces) = ([0.0; 4], force);
-        for (i, &j) in ARM.iter().enumerate() {
-            qd[j] = velocity[i];
-            let [least, greatest] = arm.force_limits[j];
-            forces[j] = (a[j] + b[j] * arm.dlength[j] * velocity[i]).clamp(least, greatest);
+        let solve_on = |pieces: &[ColumnLine; 3]| {
+            let (mut matrix, mut rhs) = (inertia, momentum);
+            for (i, &j) in ARM.iter().enumerate() {
+                let d = arm.dlength[j];
+                matrix[(i, i)] -= d * d * pieces[i].along_rate;
+                rhs[i] += d * pieces[i].at_rest;
+            }
+            solve_within(&matrix, &rhs, &bounds)
+        };
+        let free = [lines[1], lines[2], lines[3]];
+        let mut velocity = solve_on(&free)?;
+        for _ in 0..NEWTON_ITERATIONS {
+            let (pieces, off_the_line) = self.linearised(&lines, arm, dt, &velocity)?;
+            if !off_the_line {
+                break;
+            }
+            let next = solve_on(&pieces)?;
+            let converged = (next - velocity).amax() < NEWTON_TOLERANCE;
+            velocity = next;
+            if converged {
+                break;
+            }
         }
-        Some((qd, forces))
+        let mut step = ArmStep { velocity: [0.0; 4], force };
+        for (i, &j) in ARM.iter().enumerate() {
+            let [least, greatest] = arm.force_limits[j];
+            step.velocity[j] = velocity[i];
+            step.force[j] = lines[j].at(arm.dlength[j] * velocity[i]).clamp(least, greatest);
+        }
+        Some(step)
+    }
+
+    /// Each arm joint's column force and cushion push as one line in its piston's rate about the
+    /// joints' velocities `at` (rad/s): its column's `lines`, or the relief's constant force where
+    /// the line passes a relief, plus the push's tangent where the piston is in a cushion; and
+    /// whether any joint is off its column's line there.
+    fn linearised(
+        &self,
+        lines: &[ColumnLine; 4],
+        arm: &Arm<'_>,
+        dt: f64,
+        at: &nalgebra::Vector3<f64>,
+    ) -> Option<([ColumnLine; 3], bool)> {
+        let mut pieces = [ColumnLine::default(); 3];
+        let mut off_the_line = false;
+        for (i, &j) in ARM.iter().enumerate() {
+            let rate = arm.dlength[j] * at[i];
+            let [least, greatest] = arm.force_limits[j];
+            let f = lines[j].at(rate);
+            let mut piece = lines[j];
+            if !(least..=greatest).contains(&f) {
+                piece = ColumnLine { at_rest: f.clamp(least, greatest), along_rate: 0.0 };
+                off_the_line = true;
+            }
+            let column = self.columns[j]?;
+            let (push, slope) = column.cushion_push(arm.length[j] - column.travel[0], rate, dt, &arm.force_limits[j]);
+            if push != 0.0 {
+                piece.at_rest += push - slope * rate;
+                piece.along_rate += slope;
+                off_the_line = true;
+            }
+            pieces[i] = piece;
+        }
+        Some((pieces, off_the_line))
     }
 
     /// The columns stand at `forces` (N), where a step has ended.
@@ -141,6 +264,123 @@ impl Flows {
         for j in ARM {
             self.velocity[j] *= share;
             self.slope[j] *= share;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    /// The shipped machine's bucket cylinder: its oil, its closed length and stroke, and its line
+    /// reliefs (N).
+    fn bucket() -> (Column, [f64; 2]) {
+        let oil = OilColumn {
+            cap_area: 0.0133,
+            annulus_area: 0.0092,
+            dead_volume: 0.002,
+            bulk_modulus: 1.0e9,
+            friction: 5.0e3,
+            cushion_length: 0.03,
+            cushion_speed: 0.05,
+        };
+        let relief = 34.3e6;
+        (Column { oil, travel: [1.5, 1.2] }, [-oil.annulus_area * relief, oil.cap_area * relief])
+    }
+
+    proptest! {
+        #[test]
+        fn a_cushion_pushes_against_the_piston_as_its_grooves_drop_at_the_steps_end(
+            extension in 0.0f64..1.2,
+            rate in -0.8f64..0.8,
+            dt in 0.001f64..0.04,
+        ) {
+            let (column, relief) = bucket();
+            let (push, slope) = column.cushion_push(extension, rate, dt, &relief);
+            // Against the motion, never driving it; harder the faster (a damper's slope).
+            prop_assert!(push * rate <= 0.0 && slope <= 0.0);
+            // Only where the step ends within a cushion of the end the piston heads for.
+            let left = if rate < 0.0 { extension } else { 1.2 - extension };
+            let after = left - dt * rate.abs();
+            prop_assert_eq!(push != 0.0, after < 0.03 && rate != 0.0, "left {} after {}", left, after);
+            if push != 0.0 {
+                // The groove's quadratic drop: the end's relief force at the groove's rate there.
+                let groove = 0.05 / (1.0 - after.max(0.0) / 0.03);
+                let end = if rate < 0.0 { relief[1] } else { relief[0] };
+                prop_assert!((push - end * (rate / groove).powi(2)).abs() <= 1e-9 * push.abs());
+                // Its slope is the push's own along the rate (a central difference).
+                let h = 1e-7;
+                let (up, _) = column.cushion_push(extension, rate + h, dt, &relief);
+                let (down, _) = column.cushion_push(extension, rate - h, dt, &relief);
+                if after - h * dt > 0.0 && after + h * dt < 0.03 && rate.abs() > 2.0 * h {
+                    let numeric = (up - down) / (2.0 * h);
+                    prop_assert!((slope - numeric).abs() <= 1e-4 * slope.abs().max(1.0), "{} against {}", slope, numeric);
+                }
+            }
+        }
+    }
+
+    /// The bucket alone (the boom and the stick held at a stop each way) through its column, with
+    /// its cushions or without, at extension `extension`, its column's flow `flow` (m/s) and force
+    /// `force` (N), from rest.
+    fn bucket_step(cushioned: bool, extension: f64, flow: f64, force: f64) -> ArmStep {
+        let (mut column, relief) = bucket();
+        if !cushioned {
+            column.oil.cushion_length = 0.0;
+        }
+        let columns = [None, Some(column), Some(column), Some(column)];
+        let mut oil = OilColumns::new(&columns);
+        oil.commit([0.0, 0.0, 0.0, force]);
+        let mass = [[1.0e5, 0.0, 0.0, 0.0], [0.0, 4.0e5, 0.0, 0.0], [0.0, 0.0, 1.0e5, 0.0], [0.0, 0.0, 0.0, 3.0e3]];
+        let length = [0.0, 2.0, 2.0, 1.5 + extension];
+        let dlength = [1.0, 0.3, 0.3, 0.3];
+        let holding = [0.0; 4];
+        let held = [0.0, 0.0];
+        let bounds = [[f64::NEG_INFINITY, f64::INFINITY], held, held, [f64::NEG_INFINITY, f64::INFINITY]];
+        let limits = [relief; 4];
+        let arm = Arm {
+            mass: &mass,
+            length: &length,
+            dlength: &dlength,
+            holding: &holding,
+            velocity: [0.0; 4],
+            swing_acceleration: 0.0,
+            velocity_bounds: &bounds,
+            force_limits: &limits,
+        };
+        let flows = Flows { velocity: [0.0, 0.0, 0.0, flow], slope: [0.0; 4] };
+        oil.solve(&flows, &arm, 0.02).unwrap()
+    }
+
+    proptest! {
+        #[test]
+        fn a_column_stands_within_its_reliefs_and_a_cushion_only_slows_its_piston(
+            extension in 0.0f64..1.2,
+            flow in -0.6f64..0.6,
+            share in -0.99f64..0.99,
+        ) {
+            let (_, relief) = bucket();
+            let force = if share < 0.0 { -share * relief[0] } else { share * relief[1] };
+            let step = bucket_step(true, extension, flow, force);
+            prop_assert!(relief[0] <= step.force[3] && step.force[3] <= relief[1]);
+            // The bucket's momentum over the step is what the force its column stands at, within
+            // the reliefs, and its cushion's push give it: M·v/dt = D·(F + push) − c·D²·v.
+            let (column, _) = bucket();
+            let (d, v) = (0.3, step.velocity[3]);
+            let (push, _) = column.cushion_push(extension, d * v, 0.02, &relief);
+            let residual = 3.0e3 * v / 0.02 - d * (step.force[3] + push) + 5.0e3 * d * d * v;
+            prop_assert!(residual.abs() <= 1e-6 * (d * step.force[3].abs() + d * push.abs() + 1.0), "{}", residual);
+            // Without its cushions the piston runs at least as fast towards the nearer end, and
+            // as fast away from it.
+            let free = bucket_step(false, extension, flow, force);
+            let towards = |v: f64| if extension < 0.6 { -v } else { v };
+            let (with, without) = (towards(step.velocity[3]), towards(free.velocity[3]));
+            prop_assert!(with <= without.max(0.0) + 1e-12, "{} against {}", with, without);
+            if without <= 0.0 {
+                prop_assert!((with - without).abs() <= 1e-12);
+            }
         }
     }
 }
