@@ -33,12 +33,12 @@ impl ColumnLine {
     }
 }
 
-/// What a step of the oil columns finds (joint order; the swing's entries 0).
+/// What a step of the oil columns finds (joint order).
 pub(super) struct ArmStep {
-    /// The joints' new velocities, rad/s.
+    /// The joints' new velocities, rad/s (the swing's 0).
     pub velocity: [f64; 4],
     /// The columns' new forces, within their line reliefs, which the columns take on
-    /// [`OilColumns::commit`], N.
+    /// [`OilColumns::commit`], N (the swing's entry as the columns stood, unused).
     pub force: [f64; 4],
 }
 
@@ -150,19 +150,19 @@ impl OilColumns {
     /// without them. `None` where the arm's system is singular.
     pub(super) fn solve(&self, flows: &Flows, arm: &Arm<'_>, dt: f64) -> Option<ArmStep> {
         let force = self.forces(arm.holding);
-        // F′ = a + b·v′ for each column, short of its reliefs.
-        let mut lines = [ColumnLine::default(); 4];
-        let mut friction = [0.0; 4];
-        for j in ARM {
+        // F′ = a + b·v′ for each column, short of its reliefs (the arm's order).
+        let mut lines = [ColumnLine::default(); 3];
+        let mut friction = [0.0; 3];
+        for (i, &j) in ARM.iter().enumerate() {
             let column = self.columns[j]?;
             let [closed, stroke] = column.travel;
             let k = column.oil.stiffness(arm.length[j] - closed, stroke);
             let implicit = 1.0 - dt * k * flows.slope[j];
-            lines[j] = ColumnLine {
+            lines[i] = ColumnLine {
                 at_rest: (force[j] + dt * k * (flows.velocity[j] - flows.slope[j] * force[j])) / implicit,
                 along_rate: -dt * k / implicit,
             };
-            friction[j] = column.oil.friction;
+            friction[i] = column.oil.friction;
         }
         // The links' inertia and friction, which every linearisation shares.
         let mut inertia = nalgebra::Matrix3::<f64>::zeros();
@@ -173,7 +173,7 @@ impl OilColumns {
                 inertia[(r, c)] = arm.mass[j][k] / dt;
                 momentum[r] += arm.mass[j][k] * arm.velocity[k] / dt;
             }
-            inertia[(r, r)] += d * d * friction[j];
+            inertia[(r, r)] += d * d * friction[r];
             momentum[r] -= d * arm.holding[j] + arm.mass[j][0] * arm.swing_acceleration;
         }
         // A joint driven beyond a bound is held at it, where the others, moving as they then
@@ -188,8 +188,7 @@ impl OilColumns {
             }
             solve_within(&matrix, &rhs, &bounds)
         };
-        let free = [lines[1], lines[2], lines[3]];
-        let mut velocity = solve_on(&free)?;
+        let mut velocity = solve_on(&lines)?;
         for _ in 0..NEWTON_ITERATIONS {
             let (pieces, off_the_line) = self.linearised(&lines, arm, dt, &velocity)?;
             if !off_the_line {
@@ -206,18 +205,18 @@ impl OilColumns {
         for (i, &j) in ARM.iter().enumerate() {
             let [least, greatest] = arm.force_limits[j];
             step.velocity[j] = velocity[i];
-            step.force[j] = lines[j].at(arm.dlength[j] * velocity[i]).clamp(least, greatest);
+            step.force[j] = lines[i].at(arm.dlength[j] * velocity[i]).clamp(least, greatest);
         }
         Some(step)
     }
 
     /// Each arm joint's column force and cushion push as one line in its piston's rate about the
-    /// joints' velocities `at` (rad/s): its column's `lines`, or the relief's constant force where
+    /// joints' velocities `at` (rad/s): its column's `lines` (the arm's order), or the relief's constant force where
     /// the line passes a relief, plus the push's tangent where the piston is in a cushion; and
     /// whether any joint is off its column's line there.
     fn linearised(
         &self,
-        lines: &[ColumnLine; 4],
+        lines: &[ColumnLine; 3],
         arm: &Arm<'_>,
         dt: f64,
         at: &nalgebra::Vector3<f64>,
@@ -227,8 +226,8 @@ impl OilColumns {
         for (i, &j) in ARM.iter().enumerate() {
             let rate = arm.dlength[j] * at[i];
             let [least, greatest] = arm.force_limits[j];
-            let f = lines[j].at(rate);
-            let mut piece = lines[j];
+            let f = lines[i].at(rate);
+            let mut piece = lines[i];
             if !(least..=greatest).contains(&f) {
                 piece = ColumnLine { at_rest: f.clamp(least, greatest), along_rate: 0.0 };
                 off_the_line = true;
