@@ -160,17 +160,19 @@ fn the_shipped_boom_and_bucket_tables_read_their_teachers_velocity_at_loads_off_
     // as the links accelerate: the empty bucket's raised boom reaches 450 kN, where the poses of
     // training hold it with a curled bucket's pull (bucket forces below 0). Over a lattice of both
     // forces and the lever each way, each table reads its teacher's steady velocity (the pumps'
-    // power unbounded, as in training) within an RMS of 6 mm/s (the boom) and 50 mm/s (the
-    // bucket, whose speed at a full lever halves from an over-running to a resisting load, a kink
-    // the regression rounds). Tables taught at the holding loads alone read 15.6 and 84 mm/s: the
-    // boom at 11 mm and 450 kN raised at 72 mm/s against the teacher's 125.
+    // power unbounded, as in training) within an RMS of 3 mm/s (the boom; 1.7 as shipped) and
+    // 15 mm/s (the bucket, 8.7, whose speed at a full lever halves from an over-running to a
+    // resisting load, a kink the regression rounds). Tables taught at the holding loads alone read
+    // 15.6 and 84 mm/s: the boom at 11 mm and 450 kN raised at 72 mm/s against the teacher's 125;
+    // taught off them from motions a fixed 1.2 s, before their cylinders had settled, 2.7 and
+    // 27 mm/s.
     use hexopt::plugins::actuators::hydraulic::FunctionInput;
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let folder = scenarios_dir().join("tables/excavator_25t");
     let (circuits, dlength) = teachers_circuits();
     let idle = FunctionInput { spool: 0.0, load: 0.0, speed: 0.0, blocked: false };
     // The circuits' order: the boom and the bucket on pump 1 (0 and 1), the stick and the swing.
-    for (kind, function, joint, largest) in [(TableKind::Boom, 0, 1, 0.006), (TableKind::Bucket, 1, 3, 0.05)] {
+    for (kind, function, joint, largest) in [(TableKind::Boom, 0, 1, 0.003), (TableKind::Bucket, 1, 3, 0.015)] {
         let table = Table::read(&kind.path_in(&folder), kind).unwrap();
         let mut squares = Vec::new();
         for millimetres in [-11.0, -9.5, -8.0, -6.0, -4.0, 4.0, 6.0, 8.0, 9.5, 10.5, 11.0] {

@@ -115,33 +115,40 @@ pub fn samples_of(trajectory: &Trajectory, linkage: &dyn LinkageModel, margin: f
 }
 
 /// How the teacher is driven: each motion holds one pair of spools (the boom and bucket's, or
-/// the swing and stick's) on the 1 mm lattice over the stroke for `steps` steps of `dt` at a
-/// random pose, from rest (the swing already turning at a random speed for the swing–stick
-/// pairs), with the other pump's spools anywhere in `other_pump` of their stroke; `motions`
-/// motions for every spool pair, each cylinder loaded beyond what holds the pose with a constant
-/// force drawn within `load_spread` of its larger line relief. The pose is held through the
-/// motion, as if it were made infinitely slowly, so that the cylinders reach the steady
-/// velocities the tables map while the swing runs through its acceleration. The cylinder tables
-/// learn from the one step `settled`, when the cylinders have reached their
-/// steady velocities, the swing table from one step drawn from `swing_window` (one sample per
-/// motion and table: more from one motion would be near-duplicates, which leave-one-out
-/// cross-validation rewards with a kernel too narrow to generalise: with three a motion, the
-/// swing table's search all but dropped the stick's spool).
+/// the swing and stick's) on the 1 mm lattice over the stroke at a random pose, from rest (the
+/// swing already turning at a random speed for the swing–stick pairs), with the other pump's
+/// spools anywhere in `other_pump` of their stroke; `motions` motions for every spool pair, each
+/// cylinder loaded beyond what holds the pose with a constant force drawn within `load_spread` of
+/// its larger line relief. The pose is held through the motion, as if it were made infinitely
+/// slowly, so that the cylinders reach the steady velocities the tables map while the swing runs
+/// through its acceleration. A motion runs `steps` steps of `dt`, a boom–bucket motion on until
+/// both cylinders have settled (their velocities change by less than `settle_tolerance` in a
+/// step), at most `most_steps`: the cylinder tables learn from its last step. A swing–stick
+/// motion stops at `steps`: its stick's steady velocity moves with the swing's speed, and held on
+/// it would learn the stick at the swing's final speeds alone, not at those a swing braking or
+/// coming up to speed meets (the shipped full cycle replayed 2.9 % of the reach from the dynamic
+/// mode so, 2.2 % without). The swing table learns from one step drawn from `swing_window` (one
+/// sample per motion and table: more from one motion would be near-duplicates, which
+/// leave-one-out cross-validation rewards with a kernel too narrow to generalise: with three a
+/// motion, the swing table's search all but dropped the stick's spool).
 #[derive(Debug, Clone)]
 pub struct MotionPlan {
     /// Spool stroke each way, m.
     pub stroke: f64,
     /// Motions per spool pair and payload, each from its own pose.
     pub motions: usize,
-    /// Steps per motion.
+    /// The least steps a motion runs.
     pub steps: usize,
+    /// The most steps a boom–bucket motion runs while its cylinders settle.
+    pub most_steps: usize,
+    /// A boom–bucket motion's cylinders have settled when neither velocity changes by more than
+    /// this in a step, m/s.
+    pub settle_tolerance: f64,
     /// Step length, s.
     pub dt: f64,
     /// The swing table learns from one step of each swing–stick motion, drawn from these
     /// (first and last).
     pub swing_window: [usize; 2],
-    /// The step whose sample the cylinder tables learn from.
-    pub settled: usize,
     /// The fastest the swing turns at the start of a swing–stick motion, rad/s.
     pub swing_speed: f64,
     /// How far the other pump's spools move in a motion, as a share of the stroke.
@@ -164,9 +171,10 @@ impl Default for MotionPlan {
             stroke: 0.011,
             motions: DEFAULT_MOTIONS,
             steps: 60,
+            most_steps: 250,
+            settle_tolerance: 1e-5,
             dt: 0.02,
             swing_window: [10, 59],
-            settled: 59,
             swing_speed: 1.2,
             other_pump: 1.0,
             load_spread: DEFAULT_LOAD_SPREAD,
@@ -230,16 +238,16 @@ pub fn teacher_samples(
                     }
                     _ => 0.0,
                 });
-                let trajectory = drive(teacher, linkage, state, spool, extra, plan)?;
+                let (trajectory, settled) = drive(teacher, linkage, state, spool, extra, pair, plan)?;
                 let mut kept = samples_of(&trajectory, linkage, 0.0);
-                if let Some(last) = kept.get_mut(plan.settled) {
-                    last.response_time = response_times(&trajectory.qd, plan.settled, plan.dt);
+                if let Some(last) = settled.and_then(|k| kept.get_mut(k)) {
+                    last.response_time = response_times(&trajectory.qd, last_step(&trajectory), plan.dt);
                 }
                 samples.extend(
                     kept.into_iter()
                         .enumerate()
-                        .filter(|(i, _)| swing_step == Some(*i) || *i == plan.settled)
-                        .map(|(i, s)| Sample { settled: i == plan.settled, swing: swing_step == Some(i), ..s }),
+                        .filter(|(i, _)| swing_step == Some(*i) || settled == Some(*i))
+                        .map(|(i, s)| Sample { settled: settled == Some(i), swing: swing_step == Some(i), ..s }),
                 );
             }
         }
@@ -250,6 +258,11 @@ pub fn teacher_samples(
     let mirrored: Vec<Sample> = by_pair[1].iter().map(Sample::swing_mirrored).collect();
     by_pair[1].extend(mirrored);
     Ok(by_pair)
+}
+
+/// The index of a trajectory's last step (its last sample in [`samples_of`]).
+fn last_step(trajectory: &Trajectory) -> usize {
+    trajectory.t.len().saturating_sub(2)
 }
 
 /// The time each joint's velocity took to reach 63 % of its velocity at row `settled` + 1 (one
@@ -266,19 +279,27 @@ fn response_times(qd: &[[f64; 4]], settled: usize, dt: f64) -> [Option<f64>; 4] 
 }
 
 /// The proposal's serial scheme (Sec 6.2.2) with the teacher as the actuator model: `spool`
-/// held for `plan.steps` steps from `state`, the pose held, each actuator loaded with `extra`
-/// (N) beyond the loads that hold it there. The motion ends early where a
-/// cylinder's load passes what its trapped oil holds (the teacher's force limits): the line relief
-/// gives way there and the held pose has no steady state to learn (its samples would teach a
-/// closed spool that moves, and a yielding link held at its pose speeds up without end).
+/// held from `state` for `plan.steps` steps, the pose held, each actuator loaded with `extra` (N)
+/// beyond the loads that hold it there; a motion of the boom and bucket (`pair`) on until both
+/// have settled, at most `plan.most_steps` (where the other pump swings the upper structure, the
+/// cylinders' loads keep changing with its speed). Returns the motion and, unless a relief cut it
+/// short, the index of its last step, whose sample the cylinder tables learn. A loaded link comes
+/// up to its steady speed through its inertia against its valve's orifices, a heavy one at a
+/// wide-open valve over a second or more: at a fixed 1.2 s the boom's samples at full lever fell
+/// 4 % short of their teacher's steady state, and the tables learned a slow full-lever raise.
+/// The motion ends early, without a sample for the cylinder tables, where a cylinder's load
+/// passes what its trapped oil holds (the teacher's force limits): the line relief gives way
+/// there and the held pose has no steady state to learn (its samples would teach a closed spool
+/// that moves, and a yielding link held at its pose speeds up without end).
 fn drive(
     teacher: &mut dyn ActuatorModel,
     linkage: &dyn LinkageModel,
     mut state: MachineState,
     spool: [f64; 4],
     extra: [f64; 4],
+    pair: [usize; 2],
     plan: &MotionPlan,
-) -> Result<Trajectory, String> {
+) -> Result<(Trajectory, Option<usize>), String> {
     let n = linkage.joints().len();
     let (mut loads, mut force, mut displacement) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let channels = teacher.extra_channels();
@@ -308,11 +329,19 @@ fn drive(
     let limits = teacher.force_limits();
     let holdable =
         |loads: &[f64]| limits.as_ref().is_none_or(|l| (1..n).all(|j| (l[j][0]..=l[j][1]).contains(&loads[j])));
-    for k in 0..plan.steps {
+    // The pair's ∂C/∂θ at the held pose, to measure its cylinders' settling in cylinder terms.
+    let (mut length, mut dlength) = ([0.0; 4], [0.0; 4]);
+    if !linkage.actuator_geometry(&pose, &mut length, &mut dlength) {
+        return Err("the linkage has no actuator map at a training pose".into());
+    }
+    let settles = !pair.contains(&0);
+    let most = if settles { plan.most_steps.max(plan.steps) } else { plan.steps };
+    for k in 0..most {
         loads_at(&state, &mut loads);
         if !holdable(&loads) {
-            break;
+            return Ok((trajectory, None));
         }
+        let before: [f64; 4] = std::array::from_fn(|j| state.qd[j]);
         let input = ActuatorStep { commands: &spool, loads: Some(&loads), linkage, dt: plan.dt };
         let mut out = ActuatorOutput { force: &mut force, displacement: &mut displacement };
         teacher.step(&input, &mut state, &mut out).map_err(|e| e.to_string())?;
@@ -322,8 +351,13 @@ fn drive(
         loads[0] = force[0];
         teacher.extras(&mut extras);
         record(&mut trajectory, &state, &loads, &extras);
+        let settled = pair.iter().all(|&j| (dlength[j] * (state.qd[j] - before[j])).abs() < plan.settle_tolerance);
+        if k + 1 >= plan.steps && (!settles || settled) {
+            break;
+        }
     }
-    Ok(trajectory)
+    let last = last_step(&trajectory);
+    Ok((trajectory, Some(last)))
 }
 
 /// The values of input `d` at fractions `at` of the sorted data.
