@@ -166,27 +166,19 @@ fn the_shipped_boom_and_bucket_tables_read_their_teachers_velocity_at_loads_off_
     // 15.6 and 84 mm/s: the boom at 11 mm and 450 kN raised at 72 mm/s against the teacher's 125;
     // taught off them from motions a fixed 1.2 s, before their cylinders had settled, 2.7 and
     // 27 mm/s.
-    use hexopt::plugins::actuators::hydraulic::FunctionInput;
     use hexopt::plugins::actuators::lwr::{Table, TableKind};
     let folder = scenarios_dir().join("tables/excavator_25t");
     let (circuits, dlength) = teachers_circuits();
-    let idle = FunctionInput { spool: 0.0, load: 0.0, speed: 0.0, blocked: false };
-    // The circuits' order: the boom and the bucket on pump 1 (0 and 1), the stick and the swing.
-    for (kind, function, joint, largest) in [(TableKind::Boom, 0, 1, 0.003), (TableKind::Bucket, 1, 3, 0.015)] {
+    // Each table's own spool is its first input or its second.
+    for (kind, own_spool, largest) in [(TableKind::Boom, 0, 0.003), (TableKind::Bucket, 1, 0.015)] {
         let table = Table::read(&kind.path_in(&folder), kind).unwrap();
         let mut squares = Vec::new();
         for millimetres in [-11.0, -9.5, -8.0, -6.0, -4.0, 4.0, 6.0, 8.0, 9.5, 10.5, 11.0] {
             for boom_force in [150e3, 250e3, 350e3, 450e3] {
                 for bucket_force in [-60e3, -20e3, 20e3, 45e3] {
-                    let spool = millimetres * 1e-3;
-                    let mut inputs = [idle; 4];
-                    inputs[0].load = boom_force;
-                    inputs[1].load = bucket_force;
-                    // The tables' spools are in joint terms, the valve's in the cylinder's.
-                    inputs[function].spool = spool * dlength[joint].signum();
-                    let teacher = circuits.steady_state(&inputs).functions[function].velocity;
                     let mut x = [0.0, 0.0, boom_force, bucket_force];
-                    x[function] = spool;
+                    x[own_spool] = millimetres * 1e-3;
+                    let teacher = teachers_cylinder_velocity(&circuits, &dlength, kind, &x);
                     let (learned, _) = table.grid.interpolate(&x, 0);
                     squares.push((learned - teacher).powi(2));
                 }

@@ -103,6 +103,39 @@ fn teachers_circuits() -> (hexopt::plugins::actuators::hydraulic::Circuits, [f64
     (circuits, dlength)
 }
 
+/// The teacher's steady velocity for cylinder table `kind` at the table's inputs `x` (joint-term
+/// spools, cylinder forces, and for the stick the swing's speed, rad/s), on `circuits` with the
+/// other pump idle, the valves' signs from `dlength` ([`teachers_circuits`]), m/s.
+fn teachers_cylinder_velocity(
+    circuits: &hexopt::plugins::actuators::hydraulic::Circuits,
+    dlength: &[f64; 4],
+    kind: hexopt::plugins::actuators::lwr::TableKind,
+    x: &[f64],
+) -> f64 {
+    use hexopt::plugins::actuators::hydraulic::FunctionInput;
+    use hexopt::plugins::actuators::lwr::TableKind;
+    let idle = FunctionInput { spool: 0.0, load: 0.0, speed: 0.0, blocked: false };
+    // The tables' spools are in joint terms, the valves' in the cylinders'.
+    let cylinder =
+        |joint: usize, spool: f64, load: f64| FunctionInput { spool: spool * dlength[joint].signum(), load, ..idle };
+    // The circuits' order: the boom and the bucket on pump 1, the stick and the swing motor on
+    // pump 2.
+    let mut inputs = [idle; 4];
+    if kind == TableKind::Stick {
+        inputs[2] = cylinder(2, x[1], x[2]);
+        inputs[3] = FunctionInput { spool: x[0], speed: dlength[0] * x[3], ..idle };
+    } else {
+        inputs[0] = cylinder(1, x[0], x[2]);
+        inputs[1] = cylinder(3, x[1], x[3]);
+    }
+    let function = match kind {
+        TableKind::Boom => 0,
+        TableKind::Bucket => 1,
+        _ => 2,
+    };
+    circuits.steady_state(&inputs).functions[function].velocity
+}
+
 /// Poses over the working range (rad): swing 0, boom, stick and bucket on a lattice within their
 /// stops.
 fn working_poses() -> Vec<Vec<f64>> {

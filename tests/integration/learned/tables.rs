@@ -66,46 +66,20 @@ fn the_teachers_cylinder_samples_are_its_steady_state_at_their_inputs() {
     // speed through its inertia against its valve's orifices, a heavy one at a wide-open valve
     // over a second or more. Held a fixed 1.2 s, the boom's samples lay 2.3 mm/s RMS from their
     // teacher's steady state at their own inputs (1.8 in this training, 0.3 settled), and 4 to
-    // 7 mm/s short of it on average at full
-    // lever (a 125 mm/s raise), which the tables learned as a slow full-lever raise; the bucket's
-    // 27 mm/s RMS. A swing–stick motion still stops at 1.2 s (its stick's steady velocity moves
+    // 7 mm/s short of it on average at full lever (a 125 mm/s raise), which the tables learned as
+    // a slow full-lever raise; the bucket's 27 mm/s RMS. A swing–stick motion still stops at 1.2 s (its stick's steady velocity moves
     // with the swing's speed), and its stick's samples lie about 6 mm/s from their teacher.
-    use hexopt::plugins::actuators::hydraulic::FunctionInput;
     use hexopt::plugins::actuators::lwr::Table;
     let out = temp_dir("train-settled");
     train(&one_motion_a_pair(&out, false)).unwrap();
     let (circuits, dlength) = teachers_circuits();
-    let idle = FunctionInput { spool: 0.0, load: 0.0, speed: 0.0, blocked: false };
-    // The circuits' order: the boom and the bucket on pump 1, the stick and the swing motor on
-    // pump 2; the tables' spools are in joint terms, the valves' in the cylinders'.
-    let teacher = |kind: TableKind, x: &[f64]| {
-        let mut inputs = [idle; 4];
-        let cylinder = |joint: usize, spool: f64, load: f64| FunctionInput {
-            spool: spool * dlength[joint].signum(),
-            load,
-            ..idle
-        };
-        if kind == TableKind::Stick {
-            inputs[2] = cylinder(2, x[1], x[2]);
-            inputs[3] = FunctionInput { spool: x[0], speed: dlength[0] * x[3], ..idle };
-        } else {
-            inputs[0] = cylinder(1, x[0], x[2]);
-            inputs[1] = cylinder(3, x[1], x[3]);
-        }
-        let function = match kind {
-            TableKind::Boom => 0,
-            TableKind::Bucket => 1,
-            _ => 2,
-        };
-        circuits.steady_state(&inputs).functions[function].velocity
-    };
     for (kind, largest_rms) in [(TableKind::Boom, 0.0012), (TableKind::Bucket, 0.015), (TableKind::Stick, 0.008)] {
         let table = Table::read(&kind.path_in(&out), kind).unwrap();
         let samples = table.samples.as_ref().unwrap();
         let (mut squares, mut full_lever) = (Vec::new(), Vec::new());
         for (x, y) in samples.inputs.iter().zip(&samples.outputs) {
             let x: Vec<f64> = x.iter().map(|v| f64::from(*v)).collect();
-            let residual = f64::from(*y) - teacher(kind, &x);
+            let residual = f64::from(*y) - teachers_cylinder_velocity(&circuits, &dlength, kind, &x);
             squares.push(residual * residual);
             // The boom raised at full lever, the bucket's closed: the flow of a whole pump.
             if kind == TableKind::Boom && x[0] >= 0.0105 && x[1].abs() < 0.001 {

@@ -211,9 +211,9 @@ impl OilColumns {
     }
 
     /// Each arm joint's column force and cushion push as one line in its piston's rate about the
-    /// joints' velocities `at` (rad/s): its column's `lines` (the arm's order), or the relief's constant force where
-    /// the line passes a relief, plus the push's tangent where the piston is in a cushion; and
-    /// whether any joint is off its column's line there.
+    /// joints' velocities `at` (rad/s): its column's `lines` (the arm's order), or the relief's
+    /// constant force where the line passes a relief, plus the push's tangent where the piston is
+    /// in a cushion; and whether any joint is off its column's line there.
     fn linearised(
         &self,
         lines: &[ColumnLine; 3],

@@ -240,8 +240,8 @@ pub fn teacher_samples(
                 });
                 let (trajectory, settled) = drive(teacher, linkage, state, spool, extra, pair, plan)?;
                 let mut kept = samples_of(&trajectory, linkage, 0.0);
-                if let Some(last) = settled.and_then(|k| kept.get_mut(k)) {
-                    last.response_time = response_times(&trajectory.qd, last_step(&trajectory), plan.dt);
+                if let Some((k, last)) = settled.and_then(|k| Some((k, kept.get_mut(k)?))) {
+                    last.response_time = response_times(&trajectory.qd, k, plan.dt);
                 }
                 samples.extend(
                     kept.into_iter()
