@@ -206,6 +206,20 @@ impl OilColumn {
         self.bulk_modulus * (self.cap_area * self.cap_area / cap + self.annulus_area * self.annulus_area / annulus)
     }
 
+    /// Its stiffness while its load overruns it, a force `force` (N, positive pushing the piston
+    /// out) against its oil's flow: the chamber the oil fills runs at its make-up valve's floor,
+    /// the tank's pressure, and no longer springs, so the column is the loaded chamber's spring
+    /// alone, the cap side's where the force pushes and the rod side's where it pulls, N/m.
+    pub fn overrun_stiffness(&self, extension: f64, stroke: f64, force: f64) -> f64 {
+        let x = extension.clamp(0.0, stroke);
+        let (area, volume) = if force > 0.0 {
+            (self.cap_area, self.dead_volume + self.cap_area * x)
+        } else {
+            (self.annulus_area, self.dead_volume + self.annulus_area * (stroke - x))
+        };
+        self.bulk_modulus * area * area / volume
+    }
+
     /// The least and the greatest piston rate (m/s, positive extending) its cushions let through at
     /// a piston `extension` (m) of `stroke` (m): within `cushion_length` of an end, the speed the
     /// narrowing groove passes at the line relief's pressure, `cushion_speed / (1 − left / length)`

@@ -105,8 +105,10 @@ fn in_the_loading_cycles_a_closed_spool_stops_its_cylinder_on_its_oil_as_in_the_
     // solve that held the bucket at its cushion's speed because the free boom had pushed it there
     // let the bucket run on 2.7° with its spool closed, to its own stop, where the dynamic mode's
     // went on 0.03°. Solved within its bounds and held to its cushion's speed the learned bucket
-    // went on 1.35°; pushed back by its cushion's oil, as the dynamic mode's is, it goes on 0.35°,
-    // the most beyond the dynamic mode's of every closing.
+    // went on 1.35°; pushed back by its cushion's oil, as the dynamic mode's is, it goes on 0.35°.
+    // "On" is the way the lever drove the joint: a joint already falling back on its oil when the
+    // lever closes (the learned bucket at that third curl's end, from its end 0.06 s sooner than
+    // the dynamic mode's, falls 0.7° more, where the dynamic mode's then falls 3.3°) has not run on.
     use crate::support::{against_the_dynamic_mode, csv_column, temp_dir};
     use hexopt::commands::compare;
     for cycles in ["loading_cycles", "loading_cycles_dumping"] {
@@ -121,7 +123,8 @@ fn in_the_loading_cycles_a_closed_spool_stops_its_cylinder_on_its_oil_as_in_the_
         for joint in ["boom", "stick", "bucket"] {
             let lever = csv_column(&recorded, &format!("{joint}_spool"));
             // Each row's spools are held until the next row's time.
-            let closed = |at: f64| rows.iter().rposition(|&r| r <= at + 1e-9).is_none_or(|i| lever[i].abs() < 1.0);
+            let row = |at: f64| rows.iter().rposition(|&r| r <= at + 1e-9);
+            let closed = |at: f64| row(at).is_none_or(|i| lever[i].abs() < 1.0);
             let (reference, learned) = (
                 csv_column(&compared, &format!("{joint}_reference")),
                 csv_column(&compared, &format!("{joint}_model")),
@@ -131,8 +134,9 @@ fn in_the_loading_cycles_a_closed_spool_stops_its_cylinder_on_its_oil_as_in_the_
                     continue;
                 }
                 closings += 1;
+                // The way the lever drove the joint before it closed (a spool in joint terms).
+                let direction = row(t[k - 1]).map_or(1.0, |i| lever[i].signum());
                 let goes_on = |q: &[f64]| {
-                    let direction = if q[k] >= q[k - 1] { 1.0 } else { -1.0 };
                     (k..t.len())
                         .take_while(|&m| t[m] <= t[k] + 1.0)
                         .map(|m| direction * (q[m] - q[k]))

@@ -162,9 +162,10 @@ impl Grid {
         let dims = self.axes.len();
         let slope_axis = slope_axis.min(dims - 1);
         // The axes in reduction order: every other axis, then the slope's.
-        let mut order = [0usize; MAX_AXES];
+        let (mut order, mut rank) = ([0usize; MAX_AXES], [0usize; MAX_AXES]);
         for (n, d) in (0..dims).filter(|&d| d != slope_axis).chain(std::iter::once(slope_axis)).enumerate() {
             order[n] = d;
+            rank[d] = n;
         }
         let mut stride = [0usize; MAX_AXES];
         let mut step = 1;
@@ -185,8 +186,8 @@ impl Grid {
         }
         let axis = &self.axes[slope_axis];
         let slope_span = [axis.node(0), axis.node(axis.nodes - 1)];
-        let slope_widths = (0..axis.nodes - 1).map(|i| axis.node(i + 1) - axis.node(i)).collect();
-        CornerPlan { slope_axis, order, stride, offsets, axes, slope_span, slope_widths }
+        let inverse_widths = (0..axis.nodes - 1).map(|i| 1.0 / (axis.node(i + 1) - axis.node(i))).collect();
+        CornerPlan { slope_axis, rank, stride, offsets, axes, slope_span, inverse_widths }
     }
 
     /// [`Grid::interpolate`] along the plan's slope axis. The cell's 2^d corner values are
@@ -196,7 +197,7 @@ impl Grid {
         let (v0, v1, fraction, cell) = self.reduce(plan, x);
         let [first, last] = plan.slope_span;
         let inside = x.get(plan.slope_axis).is_some_and(|&s| s >= first && s <= last);
-        (v0 + fraction * (v1 - v0), if inside { (v1 - v0) / plan.slope_widths[cell] } else { 0.0 })
+        (v0 + fraction * (v1 - v0), if inside { (v1 - v0) * plan.inverse_widths[cell] } else { 0.0 })
     }
 
     /// The interpolated value at `x` (clamped into the grid), without the slope.
@@ -219,26 +220,42 @@ impl Grid {
 
     /// [`Grid::reduce`] on a grid of `D` axes and `C` = 2^D cell corners.
     fn reduce_in<const D: usize, const C: usize>(&self, plan: &CornerPlan, x: &[f64]) -> (f64, f64, f64, usize) {
+        // Each axis's fraction goes where the reduction takes it (`plan.rank`), so that the levels
+        // below read theirs at a constant index.
         let (mut base, mut fraction, mut slope_cell) = (0usize, [0.0; D], 0);
         for d in 0..D {
             let (cell, f) = self.axes[d].locate(x[d], &plan.axes[d]);
             base += cell * plan.stride[d];
-            fraction[d] = f;
+            fraction[plan.rank[d]] = f;
             if d == plan.slope_axis {
                 slope_cell = cell;
             }
         }
-        let cell = &self.values[base..];
-        let mut corners: [f64; C] = std::array::from_fn(|c| f64::from(cell[plan.offsets[c]]));
+        let mut corners: [f64; C] = cell_corners(&self.values, base, &plan.offsets);
         // Level by level, each level's corner count a constant, so that every loop unrolls.
-        for level in 0..D - 1 {
-            let f = fraction[plan.order[level]];
+        for (level, &f) in fraction.iter().enumerate().take(D - 1) {
             for k in 0..C >> (level + 1) {
                 corners[k] = corners[2 * k] + f * (corners[2 * k + 1] - corners[2 * k]);
             }
         }
-        (corners[0], corners[1], fraction[plan.slope_axis], slope_cell)
+        (corners[0], corners[1], fraction[D - 1], slope_cell)
     }
+}
+
+/// The `C` corner values of the cell whose first node is `values[base]`, each at its offset
+/// `offsets[c]` from it (a [`CornerPlan`]'s), after one bounds check, of the farthest corner:
+/// every other corner lies inside it.
+#[inline]
+fn cell_corners<const C: usize>(values: &[f32], base: usize, offsets: &[usize; 1 << MAX_AXES]) -> [f64; C] {
+    let cell = &values[base..=base + offsets[C - 1]];
+    std::array::from_fn(|c| {
+        let offset = offsets[c];
+        debug_assert!(offset < cell.len());
+        // SAFETY: `offsets[c]` sums the strides of the axes whose bits `c` sets (`Grid::plan`,
+        // which alone builds a plan). Every `c` below `C` sets only bits that `C − 1` sets too,
+        // so `offsets[c] ≤ offsets[C − 1]`, the slice's last index.
+        f64::from(unsafe { *cell.get_unchecked(offset) })
+    })
 }
 
 /// The most axes a grid interpolates over (every table has four).
@@ -248,14 +265,15 @@ pub const MAX_AXES: usize = 4;
 #[derive(Debug, Clone, PartialEq)]
 pub struct CornerPlan {
     slope_axis: usize,
-    order: [usize; MAX_AXES],
+    /// Each axis's place in the order of reduction: every other axis, then the slope's.
+    rank: [usize; MAX_AXES],
     stride: [usize; MAX_AXES],
     offsets: [usize; 1 << MAX_AXES],
     axes: [AxisPlan; MAX_AXES],
     /// The slope axis's first and last nodes, in its input's own terms (not its warp's).
     slope_span: [f64; 2],
-    /// The width of each of the slope axis's cells, in its input's terms.
-    slope_widths: Vec<f64>,
+    /// 1 / the width of each of the slope axis's cells, in its input's terms.
+    inverse_widths: Vec<f64>,
 }
 
 /// One axis's terms of a [`CornerPlan`].
@@ -327,6 +345,17 @@ mod tests {
             prop_assert!((warp.inverse(warp.forward(x)) - x).abs() < 1e-9 * stroke);
             prop_assert!(warp.forward(x) * x >= 0.0);
         }
+    }
+
+    #[test]
+    fn a_plan_read_on_a_grid_it_was_not_made_for_stops_at_the_grids_end() {
+        // The corners are gathered after one bounds check of the cell's farthest corner: a plan
+        // whose strides reach past another grid's values must stop there, not read beyond it.
+        let large = Grid::tabulate(vec![Axis::spanning(0.0, 1.0, 9), Axis::spanning(0.0, 1.0, 9)], |p| p[0] + p[1]);
+        let small = Grid::tabulate(vec![Axis::spanning(0.0, 1.0, 2), Axis::spanning(0.0, 1.0, 2)], |p| p[0] + p[1]);
+        let plan = large.plan(1);
+        let read = std::panic::catch_unwind(|| small.interpolate_with(&plan, &[1.0, 1.0]));
+        assert!(read.is_err(), "the small grid's 4 values read through the large grid's strides");
     }
 
     #[test]

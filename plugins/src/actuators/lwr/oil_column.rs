@@ -140,7 +140,8 @@ impl OilColumns {
     }
 
     /// One step of `dt` (s), backward Euler on the columns' forces and the arm's velocities
-    /// together: each column's force F′ = F + dt·k·(v_flow(F′) − v′), its flow linear in F′ about
+    /// together: each column's force F′ = F + dt·k·(v_flow(F′) − v′) (k both chambers' springs, or
+    /// the loaded chamber's alone where the load overruns the flow), its flow linear in F′ about
     /// F and the force within its line reliefs (which pass the rest of the flow), and
     /// M·(q̇′ − q̇)/dt = D·(F′ + F_cushion − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over the arm's
     /// joints, with D the cylinders' ∂C/∂θ, c their friction and F_cushion the end cushions'
@@ -156,7 +157,14 @@ impl OilColumns {
         for (i, &j) in ARM.iter().enumerate() {
             let column = self.columns[j]?;
             let [closed, stroke] = column.travel;
-            let k = column.oil.stiffness(arm.length[j] - closed, stroke);
+            // A load that overruns its column (its force against the flow) leaves the chamber
+            // the flow fills at the make-up valve's floor: only the loaded chamber springs.
+            let extension = arm.length[j] - closed;
+            let k = if force[j] * flows.velocity[j] < 0.0 {
+                column.oil.overrun_stiffness(extension, stroke, force[j])
+            } else {
+                column.oil.stiffness(extension, stroke)
+            };
             let implicit = 1.0 - dt * k * flows.slope[j];
             lines[i] = ColumnLine {
                 at_rest: (force[j] + dt * k * (flows.velocity[j] - flows.slope[j] * force[j])) / implicit,
@@ -351,6 +359,37 @@ mod tests {
         };
         let flows = Flows { velocity: [0.0, 0.0, 0.0, flow], slope: [0.0; 4] };
         oil.solve(&flows, &arm, 0.02).unwrap()
+    }
+
+    proptest! {
+        #[test]
+        fn a_column_springs_on_both_chambers_unless_its_load_overruns_the_flow(
+            extension in 0.05f64..1.15,
+            flow in 0.01f64..0.6,
+            share in 0.01f64..0.5,
+            pulls in proptest::bool::ANY,
+        ) {
+            // The bucket extending on its flow, pushed out by its load (overrunning: the column
+            // pulls against the flow) or held back by it (the flow drives the load). Its force
+            // moves over the step by dt·k·(flow − piston rate), k the rod side's spring alone
+            // while the load overruns (the cap side, filling, stands at the make-up valve's
+            // floor), both chambers' springs while the flow drives.
+            let (column, relief) = bucket();
+            let force = share * if pulls { relief[0] } else { relief[1] };
+            let step = bucket_step(false, extension, flow, force);
+            let oil = &column.oil;
+            let k = if pulls { oil.overrun_stiffness(extension, 1.2, force) } else { oil.stiffness(extension, 1.2) };
+            let moved = 0.02 * k * (flow - 0.3 * step.velocity[3]);
+            let within = relief[0] < step.force[3] && step.force[3] < relief[1];
+            prop_assume!(within);
+            prop_assert!(
+                (step.force[3] - force - moved).abs() <= 1e-9 * (force.abs() + moved.abs() + 1.0),
+                "moved {} against {}", step.force[3] - force, moved
+            );
+            // The two chambers' springs make up the column's.
+            let both = oil.overrun_stiffness(extension, 1.2, 1.0) + oil.overrun_stiffness(extension, 1.2, -1.0);
+            prop_assert!((both - oil.stiffness(extension, 1.2)).abs() <= 1e-9 * both);
+        }
     }
 
     proptest! {
