@@ -200,10 +200,8 @@ impl OilColumn {
     /// Its stiffness at a piston `extension` (m) of `stroke` (m): both chambers' springs
     /// (β·A²/V) side by side, N/m.
     pub fn stiffness(&self, extension: f64, stroke: f64) -> f64 {
-        let x = extension.clamp(0.0, stroke);
-        let cap = self.dead_volume + self.cap_area * x;
-        let annulus = self.dead_volume + self.annulus_area * (stroke - x);
-        self.bulk_modulus * (self.cap_area * self.cap_area / cap + self.annulus_area * self.annulus_area / annulus)
+        let [(cap_area, cap), (annulus_area, annulus)] = self.chambers(extension, stroke);
+        self.bulk_modulus * (cap_area * cap_area / cap + annulus_area * annulus_area / annulus)
     }
 
     /// Its stiffness while its load overruns it, a force `force` (N, positive pushing the piston
@@ -211,13 +209,19 @@ impl OilColumn {
     /// the tank's pressure, and no longer springs, so the column is the loaded chamber's spring
     /// alone, the cap side's where the force pushes and the rod side's where it pulls, N/m.
     pub fn overrun_stiffness(&self, extension: f64, stroke: f64, force: f64) -> f64 {
-        let x = extension.clamp(0.0, stroke);
-        let (area, volume) = if force > 0.0 {
-            (self.cap_area, self.dead_volume + self.cap_area * x)
-        } else {
-            (self.annulus_area, self.dead_volume + self.annulus_area * (stroke - x))
-        };
+        let [cap, annulus] = self.chambers(extension, stroke);
+        let (area, volume) = if force > 0.0 { cap } else { annulus };
         self.bulk_modulus * area * area / volume
+    }
+
+    /// The cap side's and the rod side's area (m²) and oil volume (m³) at a piston `extension`
+    /// (m, held within its `stroke`): each chamber's swept part and its dead volume.
+    fn chambers(&self, extension: f64, stroke: f64) -> [(f64, f64); 2] {
+        let x = extension.clamp(0.0, stroke);
+        [
+            (self.cap_area, self.dead_volume + self.cap_area * x),
+            (self.annulus_area, self.dead_volume + self.annulus_area * (stroke - x)),
+        ]
     }
 
     /// The least and the greatest piston rate (m/s, positive extending) its cushions let through at

@@ -67,8 +67,9 @@ fn the_teachers_cylinder_samples_are_its_steady_state_at_their_inputs() {
     // over a second or more. Held a fixed 1.2 s, the boom's samples lay 2.3 mm/s RMS from their
     // teacher's steady state at their own inputs (1.8 in this training, 0.3 settled), and 4 to
     // 7 mm/s short of it on average at full lever (a 125 mm/s raise), which the tables learned as
-    // a slow full-lever raise; the bucket's 27 mm/s RMS. A swing–stick motion still stops at 1.2 s (its stick's steady velocity moves
-    // with the swing's speed), and its stick's samples lie about 6 mm/s from their teacher.
+    // a slow full-lever raise; the bucket's 27 mm/s RMS. A swing–stick motion still stops at
+    // 1.2 s (its stick's steady velocity moves with the swing's speed), and its stick's samples lie
+    // about 6 mm/s from their teacher.
     use hexopt::plugins::actuators::lwr::Table;
     let out = temp_dir("train-settled");
     train(&one_motion_a_pair(&out, false)).unwrap();
