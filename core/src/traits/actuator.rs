@@ -242,13 +242,19 @@ impl OilColumn {
 }
 
 /// A hydraulic motor's oil as a torsional spring between the flow its valve passes and its shaft:
-/// a turn of the shaft compresses one port's oil and lets the other's expand.
+/// a turn of the shaft compresses one port's oil and lets the other's expand. With its spool open
+/// the inlet port joins the pump's own oil, which the pump's flow must compress before the motor's
+/// torque can build.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MotorOil {
     /// The motor's displacement, m³ per radian of its shaft.
     pub displacement: f64,
     /// Each port's oil volume (the motor's side of the valve and its lines), m³.
     pub port_volume: f64,
+    /// The oil volume of the pump that feeds it (the pump and its hoses to the valve), m³.
+    pub pump_volume: f64,
+    /// The most flow that pump gives, m³/s.
+    pub pump_flow: f64,
     /// The effective bulk modulus of the oil, hoses and walls, Pa.
     pub bulk_modulus: f64,
 }
@@ -257,6 +263,18 @@ impl MotorOil {
     /// Its torsional stiffness at the shaft, both ports' springs side by side (2·β·D²/V), N·m/rad.
     pub fn stiffness(&self) -> f64 {
         2.0 * self.bulk_modulus * self.displacement * self.displacement / self.port_volume
+    }
+
+    /// The torsional stiffness at the shaft of the oil its pump's flow compresses to drive it,
+    /// with the spool open: the inlet port's and the pump's volume together, β·D²/(V + V_pump),
+    /// N·m/rad.
+    pub fn inlet_stiffness(&self) -> f64 {
+        self.bulk_modulus * self.displacement * self.displacement / (self.port_volume + self.pump_volume)
+    }
+
+    /// The shaft's speed at which the motor swallows its pump's whole flow, Q/D, rad/s.
+    pub fn full_flow_speed(&self) -> f64 {
+        self.pump_flow / self.displacement
     }
 }
 

@@ -189,7 +189,7 @@ fn the_swing_motors_oil_is_needed_through_the_oil_columns_and_checked_naming_the
     assert!(e.contains("take_up") && e.contains("swing.json") && e.contains("motor's oil"), "{e}");
     assert_eq!(build(r#", take_up = "lag""#), Ok(()));
     // A motor's oil no motor has is refused on reading, under either take-up.
-    table["motor_oil"] = serde_json::json!({ "displacement": 2.37e-5, "port_volume": 0.0, "bulk_modulus": 1.0e9 });
+    table["motor_oil"] = serde_json::json!({ "displacement": 2.37e-5, "port_volume": 0.0, "pump_volume": 0.005, "pump_flow": 3.575e-3, "bulk_modulus": 1.0e9 });
     std::fs::write(&swing, table.to_string()).unwrap();
     for take_up in ["", r#", take_up = "lag""#] {
         let e = build(take_up).unwrap_err();

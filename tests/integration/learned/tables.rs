@@ -178,21 +178,22 @@ fn a_table_file_of_another_version_or_table_is_refused_naming_the_file() {
     assert_eq!(with_tables(&dir), None, "a copy of the shipped tables loads");
     let swing = dir.join("swing.json");
     let text = std::fs::read_to_string(&swing).unwrap();
-    std::fs::write(&swing, text.replacen("\"version\":6", "\"version\":99", 1)).unwrap();
+    std::fs::write(&swing, text.replacen("\"version\":7", "\"version\":99", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("machine.actuator.tables") && e.contains("swing.json") && e.contains("version 99"), "{e}");
-    // A table of the version before, whose grid spaces its spools evenly and whose file this
-    // build could still parse, is told its version and to retrain: its grid is not this build's.
+    // A table of the version before, whose file this build could still parse (a boom table's
+    // format did not change), is told its version and to retrain: its swing motor's oil held no
+    // pump.
     let boom = dir.join("boom.json");
     let text = std::fs::read_to_string(&boom).unwrap();
-    std::fs::write(&boom, text.replacen("\"version\":6", "\"version\":5", 1)).unwrap();
+    std::fs::write(&boom, text.replacen("\"version\":7", "\"version\":6", 1)).unwrap();
     let e = with_tables(&dir).unwrap();
-    assert!(e.contains("boom.json") && e.contains("version 5") && e.contains("retrain"), "{e}");
+    assert!(e.contains("boom.json") && e.contains("version 6") && e.contains("retrain"), "{e}");
     // One of version 4, whose oil column has no cushions, is told its version too, not which
     // field it lacks.
     let at = text.find(",\"cushion_length\"").unwrap();
     let end = at + text[at..].find('}').unwrap();
-    std::fs::write(&boom, format!("{}{}", &text[..at], &text[end..]).replacen("\"version\":6", "\"version\":4", 1))
+    std::fs::write(&boom, format!("{}{}", &text[..at], &text[end..]).replacen("\"version\":7", "\"version\":4", 1))
         .unwrap();
     let e = with_tables(&dir).unwrap();
     assert!(e.contains("boom.json") && e.contains("version 4") && e.contains("retrain"), "{e}");

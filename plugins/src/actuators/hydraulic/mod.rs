@@ -235,13 +235,16 @@ fn oil_columns(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Optio
     })
 }
 
-/// Each joint's motor's oil (joint order; the cylinders' `None`): the circuits' displacement with
-/// the oil's stiffness and the lines' volume of `parameters`, as the dynamic mode steps each port.
+/// Each joint's motor's oil (joint order; the cylinders' `None`): the circuits' displacement and
+/// pump flow with the oil's stiffness, the lines' and the pump node's volume of `parameters`, as
+/// the dynamic mode steps each port and pump.
 fn motor_oils(circuits: &Circuits, parameters: &DynamicParameters) -> Vec<Option<hexopt_core::traits::MotorOil>> {
     per_joint(circuits, |drive| match drive {
         Drive::Motor { displacement, .. } => Some(hexopt_core::traits::MotorOil {
             displacement,
             port_volume: parameters.dead_volume,
+            pump_volume: parameters.pump_volume,
+            pump_flow: circuits.power.max_flow,
             bulk_modulus: parameters.bulk_modulus,
         }),
         Drive::Cylinder { .. } => None,

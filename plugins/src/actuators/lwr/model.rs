@@ -464,7 +464,7 @@ impl ActuatorModel for Lwr {
         let speed = state.qd[0];
         let load = self.dlength[0] * loads[0];
         if let Some(oil) = through_oil {
-            let step = SwingStep {
+            let mut step = SwingStep {
                 torque,
                 slope: torque_slope,
                 load,
@@ -472,10 +472,14 @@ impl ActuatorModel for Lwr {
                 ratio: self.dlength[0],
                 flow_share: flow_share[1],
             };
+            // The table's torque as far as the pump's flow has built it through the inlet's oil.
+            step.torque = oil.built(torque, input.commands[0].signum(), &step, speed, dt);
+            oil.deliver(step.torque);
             state.qd[0] = oil.step(&step, speed, x[3], dt);
         } else {
             if let Some(oil) = self.swing_oil.as_mut() {
                 oil.release();
+                oil.deliver(torque);
             }
             let per_inertia = 1.0 / inertia;
             let acceleration = (torque - load) * per_inertia;

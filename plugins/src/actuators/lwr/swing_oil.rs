@@ -8,6 +8,14 @@
 //! steeply (a closing meter-out, a motor that swallows all its pump gives it) the oil delays the
 //! torque by c/k, and after a brake the oil it compressed turns the swing back, as the dynamic
 //! mode's does. Stiff oil (k → ∞) is the steady-state table read at ω.
+//!
+//! The table's torque is a steady state, which the motor reaches only once the pump's flow has
+//! compressed the oil between them: with the spool open the inlet port joins the pump's own oil,
+//! so a torque that drives the swing builds at most at k_in·(s·u_full − ω) a second, with k_in the
+//! inlet's and the pump's oil's stiffness and u_full the speed at which the motor swallows the
+//! pump's whole flow. On a relief's plateau, where the table's torque does not depend on the speed,
+//! that is what delays the swing's start, as the dynamic mode's pump pressure rises over about
+//! 0.06 s.
 
 use hexopt_core::traits::MotorOil;
 
@@ -22,9 +30,16 @@ pub(super) const STEADY_BAND: f64 = 0.002;
 pub(super) struct SwingOil {
     /// The oil's torsional stiffness at the motor's shaft, N·m/rad.
     stiffness: f64,
+    /// The inlet's and the pump's oil's torsional stiffness at the motor's shaft, N·m/rad.
+    inlet_stiffness: f64,
+    /// The motor's speed at which it swallows its pump's whole flow, rad/s at its shaft.
+    full_flow_speed: f64,
     /// The speed u the table is read at (the table's swing speed, rad/s at the joint); `None`
     /// while the swing is stepped on its steady torque.
     table_speed: Option<f64>,
+    /// The torque the swing was stepped on last, N·m at the joint; `None` before a rollout's first
+    /// step.
+    delivered: Option<f64>,
 }
 
 /// What the swing's step of the oil starts from: the table's torque and its slope along its
@@ -47,12 +62,38 @@ pub(super) struct SwingStep {
 impl SwingOil {
     /// The swing motor's oil `oil`, the swing at rest.
     pub(super) fn new(oil: &MotorOil) -> SwingOil {
-        SwingOil { stiffness: oil.stiffness(), table_speed: None }
+        SwingOil {
+            stiffness: oil.stiffness(),
+            inlet_stiffness: oil.inlet_stiffness(),
+            full_flow_speed: oil.full_flow_speed(),
+            table_speed: None,
+            delivered: None,
+        }
     }
 
     /// A new rollout: the swing at rest, its oil at the holding torque.
     pub(super) fn reset(&mut self) {
         self.table_speed = None;
+        self.delivered = None;
+    }
+
+    /// The table's `torque` (N·m at the joint) as far as the pump's flow can have built it over a
+    /// step of `dt` (s) from the torque of the step before: a torque driving the swing the way its
+    /// spool turns it (`direction`, the spool's sign) rises at most by
+    /// dt·k_in·(s·u_full − ω), ω the swing's `speed` (rad/s), with k_in and u_full taken to the
+    /// joint through `step`'s gear ratio and s its flow share. Elsewhere, and at a rollout's first
+    /// step, the table's torque.
+    pub(super) fn built(&self, torque: f64, direction: f64, step: &SwingStep, speed: f64, dt: f64) -> f64 {
+        let Some(before) = self.delivered else { return torque };
+        let k = self.inlet_stiffness * step.ratio * step.ratio;
+        let full_flow_speed = self.full_flow_speed / step.ratio;
+        let rise = (dt * k * (step.flow_share * full_flow_speed - direction * speed)).max(0.0);
+        if (torque - before) * direction > rise { before + direction * rise } else { torque }
+    }
+
+    /// Records the torque the swing was stepped on, N·m at the joint.
+    pub(super) fn deliver(&mut self, torque: f64) {
+        self.delivered = Some(torque);
     }
 
     /// The speed the swing table is to be read at: u, or `steady` (the swing's own, in the
@@ -90,7 +131,13 @@ mod tests {
     use super::*;
 
     fn oil() -> SwingOil {
-        SwingOil::new(&MotorOil { displacement: 74.0e3 / 106.0 / 29.4e6, port_volume: 0.002, bulk_modulus: 1.0e9 })
+        SwingOil::new(&MotorOil {
+            displacement: 74.0e3 / 106.0 / 29.4e6,
+            port_volume: 0.002,
+            pump_volume: 0.005,
+            pump_flow: 3.575e-3,
+            bulk_modulus: 1.0e9,
+        })
     }
 
     /// The shipped machine's swing, at a steady torque that falls with the speed.
@@ -101,7 +148,7 @@ mod tests {
 
     #[test]
     fn stiff_oil_is_the_steady_tables_backward_euler() {
-        let mut stiff = SwingOil { stiffness: 1e30, table_speed: None };
+        let mut stiff = SwingOil { stiffness: 1e30, ..oil() };
         let (speed, dt) = (0.1, 0.01);
         let step = swing(speed);
         let new = stiff.step(&step, speed, speed, dt);
@@ -138,6 +185,45 @@ mod tests {
         let speed = oil.step(&step, 0.2, 0.5, 0.01);
         assert!((speed - (0.2 + 0.01 * step.torque / step.inertia)).abs() < 1e-12);
         assert!((oil.table_speed(0.0) - speed).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_relief_torque_builds_as_the_pumps_flow_compresses_the_inlets_oil() {
+        // From rest, the spool thrown open on the relief's 74 kN·m plateau: the shipped machine's
+        // pump (214.5 L/min into 5 L of its own oil and 2 L of the port's) takes about 0.06 s to
+        // raise it, as the dynamic mode's pump pressure does.
+        let mut oil = oil();
+        let (dt, relief, inertia) = (0.001, 74.0e3, 2.5e5);
+        let step = SwingStep { torque: relief, slope: 0.0, inertia, ..swing(0.0) };
+        let (mut speed, mut torque) = (0.0, 0.0);
+        oil.deliver(torque);
+        let mut reached = None;
+        for i in 1..=200 {
+            let built = oil.built(relief, 1.0, &step, speed, dt);
+            let k = oil.inlet_stiffness * 106.0 * 106.0;
+            let most = dt * k * (oil.full_flow_speed / 106.0 - speed);
+            assert!(built - torque <= most * (1.0 + 1e-12), "rose {} in a step, at most {most}", built - torque);
+            assert!(built <= relief);
+            torque = built;
+            oil.deliver(torque);
+            speed += dt * torque / inertia;
+            if reached.is_none() && torque >= relief {
+                reached = Some(f64::from(i) * dt);
+            }
+        }
+        let reached = reached.expect("the torque reaches the relief's");
+        assert!((0.04..0.08).contains(&reached), "the relief's torque reached after {reached} s");
+    }
+
+    #[test]
+    fn a_torque_that_falls_or_brakes_is_given_at_once() {
+        let mut oil = oil();
+        let step = swing(0.0);
+        let given = |oil: &SwingOil, torque: f64, speed: f64| oil.built(torque, 1.0, &step, speed, 0.02).to_bits();
+        assert_eq!(given(&oil, 5.0e4, 0.0), 5.0e4f64.to_bits(), "a rollout's first step");
+        oil.deliver(6.0e4);
+        assert_eq!(given(&oil, 2.0e4, 0.3), 2.0e4f64.to_bits(), "a torque falling from the last");
+        assert_eq!(given(&oil, -4.0e4, 0.3), (-4.0e4f64).to_bits(), "a torque against the spool's way");
     }
 
     proptest! {

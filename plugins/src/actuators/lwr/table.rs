@@ -38,8 +38,9 @@ pub const FORMAT: &str = "hexopt-lwr-table";
 /// map the circuits at the pumps' demanded flow, with the two pump pressure tables and the
 /// teacher's power control beside them; 4: each cylinder's table holds the force its line reliefs
 /// allow; 5: each cylinder's oil column holds its end cushions; 6: the grids' nodes along the
-/// spools crowd towards the stroke's ends).
-pub const VERSION: u32 = 6;
+/// spools crowd towards the stroke's ends; 7: the swing motor's oil holds its pump's volume and
+/// flow).
+pub const VERSION: u32 = 7;
 
 /// What a table predicts from, per time sample: spools and forces in joint order (swing, boom,
 /// stick, bucket).
@@ -512,13 +513,14 @@ impl Table {
                 "`oil_column` {oil:?} is not a cylinder: its areas, dead volume and bulk modulus must be finite and above \
                  0, its friction and cushion length finite and at least 0, its cushion speed finite and above 0"
             ))
-        } else if let Some(oil) = table
-            .motor_oil
-            .filter(|o| ![o.displacement, o.port_volume, o.bulk_modulus].iter().all(|v| v.is_finite() && *v > 0.0))
-        {
+        } else if let Some(oil) = table.motor_oil.filter(|o| {
+            let positive =
+                [o.displacement, o.port_volume, o.pump_flow, o.bulk_modulus].iter().all(|v| v.is_finite() && *v > 0.0);
+            !(positive && o.pump_volume.is_finite() && o.pump_volume >= 0.0)
+        }) {
             Some(format!(
-                "`motor_oil` {oil:?} is not a motor's oil: its displacement, port volume and bulk modulus must be finite \
-                 and above 0"
+                "`motor_oil` {oil:?} is not a motor's oil: its displacement, port volume, pump flow and bulk modulus must \
+                 be finite and above 0, its pump volume finite and at least 0"
             ))
         } else if table.samples.as_ref().is_some_and(|samples| {
             samples.inputs.len() != samples.outputs.len() || samples.inputs.iter().any(|r| r.len() != expected.len())
