@@ -18,6 +18,18 @@ const ARM: [usize; 3] = [1, 2, 3];
 const NEWTON_ITERATIONS: usize = 8;
 const NEWTON_TOLERANCE: f64 = 1e-9;
 
+/// The θ of the θ-method the columns are stepped with: the step's new piston rate's share of
+/// the rate that compresses a column, and the column's new force's share of the force that moves
+/// its link (1 would be backward Euler). At a 20 ms step backward Euler takes 61 % off a 2.5 Hz
+/// oil spring's swing every period, where the dynamic mode's rings on: a held full bucket sprung
+/// by the swing's stop swung ±25 kN against the dynamic mode's ±50 kN, and fell open at the dump
+/// 0.05 s early. At 0.8 the spring loses 44 % a period, and one too stiff for the step is still
+/// damped by three quarters a step ((1 − θ)/θ). Below about 0.7 a bucket held by its servo on the
+/// edge of its valve's dead band rings on its oil (at 0.65, ±8°/s at 8 Hz through Test #1's boom
+/// raise, which then settles 2.2 s late). (Chosen on the replays against the dynamic mode and the
+/// direct commands: the book's learned-model chapter.)
+const THETA: f64 = 0.8;
+
 /// A column's force over a step as a line in its piston's rate: `at_rest + along_rate · rate`
 /// (N, N·s/m).
 #[derive(Debug, Clone, Copy, Default)]
@@ -30,6 +42,12 @@ impl ColumnLine {
     /// The force at a piston `rate` (m/s), N.
     fn at(&self, rate: f64) -> f64 {
         self.at_rest + self.along_rate * rate
+    }
+
+    /// The force that moves the link over the step, the column having stood at `before` (N):
+    /// θ·F′ + (1 − θ)·F.
+    fn on_the_link(&self, before: f64) -> ColumnLine {
+        ColumnLine { at_rest: THETA * self.at_rest + (1.0 - THETA) * before, along_rate: THETA * self.along_rate }
     }
 }
 
@@ -58,7 +76,7 @@ impl Column {
     /// pressure at the end and widens back to the cushion's length; its oil's drop rises with the
     /// square of its flow, so a piston moving towards that end meets the end's relief force
     /// (`relief`, the least and the greatest force) times (rate / groove rate)², the groove taken
-    /// where the step ends (backward Euler, as the columns: the piston may cross most of a cushion
+    /// where the step ends (backward Euler: the piston may cross most of a cushion
     /// in a step).
     fn cushion_push(&self, extension: f64, rate: f64, dt: f64, relief: &[f64; 2]) -> (f64, f64) {
         let oil = &self.oil;
@@ -139,13 +157,15 @@ impl OilColumns {
         self.force.unwrap_or(*holding)
     }
 
-    /// One step of `dt` (s), backward Euler on the columns' forces and the arm's velocities
-    /// together: each column's force F′ = F + dt·k·(v_flow(F′) − v′) (k both chambers' springs, or
-    /// the loaded chamber's alone where the load overruns the flow), its flow linear in F′ about
-    /// F and the force within its line reliefs (which pass the rest of the flow), and
-    /// M·(q̇′ − q̇)/dt = D·(F′ + F_cushion − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over the arm's
-    /// joints, with D the cylinders' ∂C/∂θ, c their friction and F_cushion the end cushions'
-    /// push ([`Column::cushion_push`]), within the joints' velocity bounds (a stop;
+    /// One step of `dt` (s), the θ-method ([`THETA`]) on the columns' forces and the arm's
+    /// velocities together: each column's force F′ = F + dt·k·(v_flow(F′) − θ·v′ − (1 − θ)·v)
+    /// (k both chambers' springs, or the loaded chamber's alone where the load overruns the flow,
+    /// v the piston's rate), its flow linear in F′ about F and the force within its line reliefs
+    /// (which pass the rest of the flow), and
+    /// M·(q̇′ − q̇)/dt = D·(θ·F′ + (1 − θ)·F + F_cushion − F_hold) − c·D²·q̇′ − M_swing·q̈_swing over
+    /// the arm's joints, with D the cylinders' ∂C/∂θ, c their friction and F_cushion the end
+    /// cushions' push at the step's end ([`Column::cushion_push`]), within the joints' velocity
+    /// bounds (a stop;
     /// [`solve_within`]: each linear system is the least of a convex quadratic). The reliefs and
     /// the cushions make the system piecewise smooth; Newton's method takes it from the velocities
     /// without them. `None` where the arm's system is singular.
@@ -166,9 +186,11 @@ impl OilColumns {
                 column.oil.stiffness(extension, stroke)
             };
             let implicit = 1.0 - dt * k * flows.slope[j];
+            let rate = arm.dlength[j] * arm.velocity[j];
+            let compressing = flows.velocity[j] - flows.slope[j] * force[j] - (1.0 - THETA) * rate;
             lines[i] = ColumnLine {
-                at_rest: (force[j] + dt * k * (flows.velocity[j] - flows.slope[j] * force[j])) / implicit,
-                along_rate: -dt * k / implicit,
+                at_rest: (force[j] + dt * k * compressing) / implicit,
+                along_rate: -dt * k * THETA / implicit,
             };
             friction[i] = column.oil.friction;
         }
@@ -196,9 +218,9 @@ impl OilColumns {
             }
             solve_within(&matrix, &rhs, &bounds)
         };
-        let mut velocity = solve_on(&lines)?;
+        let mut velocity = solve_on(&std::array::from_fn(|i| lines[i].on_the_link(force[ARM[i]])))?;
         for _ in 0..NEWTON_ITERATIONS {
-            let (pieces, off_the_line) = self.linearised(&lines, arm, dt, &velocity)?;
+            let (pieces, off_the_line) = self.linearised(&lines, &force, arm, dt, &velocity)?;
             if !off_the_line {
                 break;
             }
@@ -218,13 +240,15 @@ impl OilColumns {
         Some(step)
     }
 
-    /// Each arm joint's column force and cushion push as one line in its piston's rate about the
-    /// joints' velocities `at` (rad/s): its column's `lines` (the arm's order), or the relief's
-    /// constant force where the line passes a relief, plus the push's tangent where the piston is
-    /// in a cushion; and whether any joint is off its column's line there.
+    /// The force that moves each arm joint's link, as one line in its piston's rate about the
+    /// joints' velocities `at` (rad/s): its column's new force on its `lines` (the arm's order),
+    /// or the relief's constant force where the line passes a relief, taken with the force it
+    /// stood at `before` ([`ColumnLine::on_the_link`]), plus the cushion push's tangent where the
+    /// piston is in a cushion; and whether any joint is off its column's line there.
     fn linearised(
         &self,
         lines: &[ColumnLine; 3],
+        before: &[f64; 4],
         arm: &Arm<'_>,
         dt: f64,
         at: &nalgebra::Vector3<f64>,
@@ -240,6 +264,7 @@ impl OilColumns {
                 piece = ColumnLine { at_rest: f.clamp(least, greatest), along_rate: 0.0 };
                 off_the_line = true;
             }
+            piece = piece.on_the_link(before[j]);
             let column = self.columns[j]?;
             let (push, slope) = column.cushion_push(arm.length[j] - column.travel[0], rate, dt, &arm.force_limits[j]);
             if push != 0.0 {
@@ -369,9 +394,9 @@ mod tests {
             share in 0.01f64..0.5,
             pulls in proptest::bool::ANY,
         ) {
-            // The bucket extending on its flow, pushed out by its load (overrunning: the column
-            // pulls against the flow) or held back by it (the flow drives the load). Its force
-            // moves over the step by dt·k·(flow − piston rate), k the rod side's spring alone
+            // The bucket extending on its flow from rest, pushed out by its load (overrunning: the
+            // column pulls against the flow) or held back by it (the flow drives the load). Its
+            // force moves over the step by dt·k·(flow − θ·piston rate), k the rod side's spring alone
             // while the load overruns (the cap side, filling, stands at the make-up valve's
             // floor), both chambers' springs while the flow drives.
             let (column, relief) = bucket();
@@ -379,7 +404,7 @@ mod tests {
             let step = bucket_step(false, extension, flow, force);
             let oil = &column.oil;
             let k = if pulls { oil.overrun_stiffness(extension, 1.2, force) } else { oil.stiffness(extension, 1.2) };
-            let moved = 0.02 * k * (flow - 0.3 * step.velocity[3]);
+            let moved = 0.02 * k * (flow - THETA * 0.3 * step.velocity[3]);
             let within = relief[0] < step.force[3] && step.force[3] < relief[1];
             prop_assume!(within);
             prop_assert!(
@@ -403,13 +428,15 @@ mod tests {
             let force = if share < 0.0 { -share * relief[0] } else { share * relief[1] };
             let step = bucket_step(true, extension, flow, force);
             prop_assert!(relief[0] <= step.force[3] && step.force[3] <= relief[1]);
-            // The bucket's momentum over the step is what the force its column stands at, within
-            // the reliefs, and its cushion's push give it: M·v/dt = D·(F + push) − c·D²·v.
+            // The bucket's momentum over the step is what its column's force, θ of where it comes
+            // to stand within the reliefs and the rest of where it stood, and its cushion's push
+            // give it: M·v/dt = D·(θ·F′ + (1 − θ)·F + push) − c·D²·v.
             let (column, _) = bucket();
             let (d, v) = (0.3, step.velocity[3]);
             let (push, _) = column.cushion_push(extension, d * v, 0.02, &relief);
-            let residual = 3.0e3 * v / 0.02 - d * (step.force[3] + push) + 5.0e3 * d * d * v;
-            prop_assert!(residual.abs() <= 1e-6 * (d * step.force[3].abs() + d * push.abs() + 1.0), "{}", residual);
+            let moving = THETA * step.force[3] + (1.0 - THETA) * force;
+            let residual = 3.0e3 * v / 0.02 - d * (moving + push) + 5.0e3 * d * d * v;
+            prop_assert!(residual.abs() <= 1e-6 * (d * moving.abs() + d * push.abs() + 1.0), "{}", residual);
             // Without its cushions the piston runs at least as fast towards the nearer end, and
             // as fast away from it.
             let free = bucket_step(false, extension, flow, force);
