@@ -73,6 +73,15 @@ fn actuator_powers(scenario: &Scenario, r: &Rollout, k: usize, at: usize, length
     (0..n).map(|j| r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).collect()
 }
 
+/// Each actuator's force at sample `k` times its rate at the step's start, sample k − 1, with the
+/// actuator map there, W.
+fn start_rate_powers(scenario: &Scenario, r: &Rollout, k: usize, length: &mut [f64]) -> Vec<f64> {
+    let n = r.joints;
+    let mut dlength = vec![0.0; n];
+    assert!(scenario.linkage.actuator_geometry(r.q_at(k - 1), length, &mut dlength));
+    (0..n).map(|j| r.force[k * n + j] * dlength[j] * r.qd[(k - 1) * n + j]).collect()
+}
+
 /// Positive actuator work ≤ the engine's energy, as the two energy terms compute them.
 fn check_work_within_engine_energy(terms: &std::collections::BTreeMap<String, f64>, label: &str) {
     let (work, engine) = (terms["energy"], terms["energy#2"]);
@@ -158,10 +167,13 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
     // one's positive F·ẋ: an open-centre machine does not return a lowered load's power to the
     // others). Through the oil columns a cylinder may also give back what its oil stored: F·ẋ =
     // F·v_flow − dE/dt with E = F²/2k its column's energy, so there the bound is the pumps'
-    // power plus the columns' release, each step accounted as the model's backward Euler takes
-    // it (at the end of a 20 ms step the actuator map has moved enough to carry a power of 0.3 %
+    // power plus the columns' release, each step accounted as the model's θ-method takes it: a
+    // column's new force F′ with the rate that compressed it, θ·v′ + (1 − θ)·v, for which the
+    // pumps' power and the release exceed it by (F′ − F)²/(2k·dt), the scheme's own dissipation
+    // (F′ with v′ alone would differ by F′·(1 − θ)·(v′ − v), a step's acceleration), and the
+    // actuator map at the step's start (at its end it has moved enough to carry a power of 0.3 %
     // past the bound).
-    use hexopt::plugins::actuators::lwr::{Table, TableKind};
+    use hexopt::plugins::actuators::lwr::{OIL_COLUMN_THETA, Table, TableKind};
     let tables = scenarios_dir().join("tables/excavator_25t");
     let table = Table::read(&tables.join("swing.json"), TableKind::Swing).unwrap();
     // What the engine's pumps can give the oil, W: the engine's power times their efficiency, as
@@ -192,10 +204,18 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
             for r in &rollouts {
                 let n = r.joints;
                 for k in 1..r.len() {
-                    // Each step as the model takes it: its velocities and forces at its end, the
-                    // actuator map and the columns' stiffness at its start (sample k − 1).
-                    let delivered: f64 =
-                        actuator_powers(&learned, r, k, k - 1, &mut length).iter().map(|p| p.max(0.0)).sum();
+                    // Each step as the model takes it: its forces at its end, the actuator map and
+                    // the columns' stiffness at its start (sample k − 1), the swing at its new
+                    // speed and each column at the rate that compressed it.
+                    let mut powers = actuator_powers(&learned, r, k, k - 1, &mut length);
+                    if take_up == "oil_column" {
+                        let at_the_starts_rates = start_rate_powers(&learned, r, k, &mut length);
+                        for &(j, _) in &columns {
+                            powers[j] =
+                                OIL_COLUMN_THETA * powers[j] + (1.0 - OIL_COLUMN_THETA) * at_the_starts_rates[j];
+                        }
+                    }
+                    let delivered: f64 = powers.iter().map(|p| p.max(0.0)).sum();
                     // What the columns released over the step.
                     let mut released = 0.0;
                     for &(j, oil) in &columns {

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 pub use grid::{Axis, CornerPlan, Grid, Warp};
 use model::CylinderSettings;
 pub use model::Lwr;
+pub use oil_column::OIL_COLUMN_THETA;
 use oil_column::{Column, OilColumns};
 use swing_oil::SwingOil;
 

@@ -28,7 +28,7 @@ const NEWTON_TOLERANCE: f64 = 1e-9;
 /// edge of its valve's dead band rings on its oil (at 0.65, ±8°/s at 8 Hz through Test #1's boom
 /// raise, which then settles 2.2 s late). (Chosen on the replays against the dynamic mode and the
 /// direct commands: the book's learned-model chapter.)
-const THETA: f64 = 0.8;
+pub const OIL_COLUMN_THETA: f64 = 0.8;
 
 /// A column's force over a step as a line in its piston's rate: `at_rest + along_rate · rate`
 /// (N, N·s/m).
@@ -47,7 +47,10 @@ impl ColumnLine {
     /// The force that moves the link over the step, the column having stood at `before` (N):
     /// θ·F′ + (1 − θ)·F.
     fn on_the_link(&self, before: f64) -> ColumnLine {
-        ColumnLine { at_rest: THETA * self.at_rest + (1.0 - THETA) * before, along_rate: THETA * self.along_rate }
+        ColumnLine {
+            at_rest: OIL_COLUMN_THETA * self.at_rest + (1.0 - OIL_COLUMN_THETA) * before,
+            along_rate: OIL_COLUMN_THETA * self.along_rate,
+        }
     }
 }
 
@@ -157,7 +160,7 @@ impl OilColumns {
         self.force.unwrap_or(*holding)
     }
 
-    /// One step of `dt` (s), the θ-method ([`THETA`]) on the columns' forces and the arm's
+    /// One step of `dt` (s), the θ-method ([`OIL_COLUMN_THETA`]) on the columns' forces and the arm's
     /// velocities together: each column's force F′ = F + dt·k·(v_flow(F′) − θ·v′ − (1 − θ)·v)
     /// (k both chambers' springs, or the loaded chamber's alone where the load overruns the flow,
     /// v the piston's rate), its flow linear in F′ about F and the force within its line reliefs
@@ -187,10 +190,10 @@ impl OilColumns {
             };
             let implicit = 1.0 - dt * k * flows.slope[j];
             let rate = arm.dlength[j] * arm.velocity[j];
-            let compressing = flows.velocity[j] - flows.slope[j] * force[j] - (1.0 - THETA) * rate;
+            let compressing = flows.velocity[j] - flows.slope[j] * force[j] - (1.0 - OIL_COLUMN_THETA) * rate;
             lines[i] = ColumnLine {
                 at_rest: (force[j] + dt * k * compressing) / implicit,
-                along_rate: -dt * k * THETA / implicit,
+                along_rate: -dt * k * OIL_COLUMN_THETA / implicit,
             };
             friction[i] = column.oil.friction;
         }
@@ -404,7 +407,7 @@ mod tests {
             let step = bucket_step(false, extension, flow, force);
             let oil = &column.oil;
             let k = if pulls { oil.overrun_stiffness(extension, 1.2, force) } else { oil.stiffness(extension, 1.2) };
-            let moved = 0.02 * k * (flow - THETA * 0.3 * step.velocity[3]);
+            let moved = 0.02 * k * (flow - OIL_COLUMN_THETA * 0.3 * step.velocity[3]);
             let within = relief[0] < step.force[3] && step.force[3] < relief[1];
             prop_assume!(within);
             prop_assert!(
@@ -434,7 +437,7 @@ mod tests {
             let (column, _) = bucket();
             let (d, v) = (0.3, step.velocity[3]);
             let (push, _) = column.cushion_push(extension, d * v, 0.02, &relief);
-            let moving = THETA * step.force[3] + (1.0 - THETA) * force;
+            let moving = OIL_COLUMN_THETA * step.force[3] + (1.0 - OIL_COLUMN_THETA) * force;
             let residual = 3.0e3 * v / 0.02 - d * (moving + push) + 5.0e3 * d * d * v;
             prop_assert!(residual.abs() <= 1e-6 * (d * moving.abs() + d * push.abs() + 1.0), "{}", residual);
             // Without its cushions the piston runs at least as fast towards the nearer end, and
