@@ -67,19 +67,23 @@ fn check_pairs(scenario: &Scenario, r: &Rollout, label: &str) {
 /// sample `at`'s joint positions (`k` itself, or the step's start) and its displacements there
 /// left in `length`.
 fn actuator_powers(scenario: &Scenario, r: &Rollout, k: usize, at: usize, length: &mut [f64]) -> Vec<f64> {
+    powers_at_rates(scenario, r, k, at, |j| r.qd[k * r.joints + j], length)
+}
+
+/// As [`actuator_powers`], each joint `j` at the velocity `rate(j)` (rad/s) instead of its own at
+/// sample `k`.
+fn powers_at_rates(
+    scenario: &Scenario,
+    r: &Rollout,
+    k: usize,
+    at: usize,
+    rate: impl Fn(usize) -> f64,
+    length: &mut [f64],
+) -> Vec<f64> {
     let n = r.joints;
     let mut dlength = vec![0.0; n];
     assert!(scenario.linkage.actuator_geometry(r.q_at(at), length, &mut dlength));
-    (0..n).map(|j| r.force[k * n + j] * dlength[j] * r.qd[k * n + j]).collect()
-}
-
-/// Each actuator's force at sample `k` times its rate at the step's start, sample k − 1, with the
-/// actuator map there, W.
-fn start_rate_powers(scenario: &Scenario, r: &Rollout, k: usize, length: &mut [f64]) -> Vec<f64> {
-    let n = r.joints;
-    let mut dlength = vec![0.0; n];
-    assert!(scenario.linkage.actuator_geometry(r.q_at(k - 1), length, &mut dlength));
-    (0..n).map(|j| r.force[k * n + j] * dlength[j] * r.qd[(k - 1) * n + j]).collect()
+    (0..n).map(|j| r.force[k * n + j] * dlength[j] * rate(j)).collect()
 }
 
 /// Positive actuator work ≤ the engine's energy, as the two energy terms compute them.
@@ -207,15 +211,13 @@ fn the_learned_machine_never_delivers_more_power_than_its_teachers_engine() {
                     // Each step as the model takes it: its forces at its end, the actuator map and
                     // the columns' stiffness at its start (sample k − 1), the swing at its new
                     // speed and each column at the rate that compressed it.
-                    let mut powers = actuator_powers(&learned, r, k, k - 1, &mut length);
-                    if take_up == "oil_column" {
-                        let at_the_starts_rates = start_rate_powers(&learned, r, k, &mut length);
-                        for &(j, _) in &columns {
-                            powers[j] =
-                                OIL_COLUMN_THETA * powers[j] + (1.0 - OIL_COLUMN_THETA) * at_the_starts_rates[j];
-                        }
-                    }
-                    let delivered: f64 = powers.iter().map(|p| p.max(0.0)).sum();
+                    let rate = |j: usize| {
+                        let (end, start) = (r.qd[k * n + j], r.qd[(k - 1) * n + j]);
+                        let column = take_up == "oil_column" && columns.iter().any(|&(c, _)| c == j);
+                        if column { OIL_COLUMN_THETA * end + (1.0 - OIL_COLUMN_THETA) * start } else { end }
+                    };
+                    let delivered: f64 =
+                        powers_at_rates(&learned, r, k, k - 1, rate, &mut length).iter().map(|p| p.max(0.0)).sum();
                     // What the columns released over the step.
                     let mut released = 0.0;
                     for &(j, oil) in &columns {

@@ -474,12 +474,10 @@ impl ActuatorModel for Lwr {
             };
             // The table's torque as far as the pump's flow has built it through the inlet's oil.
             step.torque = oil.built(torque, input.commands[0].signum(), &step, speed, dt);
-            oil.deliver(step.torque);
             state.qd[0] = oil.step(&step, speed, x[3], dt);
         } else {
             if let Some(oil) = self.swing_oil.as_mut() {
-                oil.release();
-                oil.deliver(torque);
+                oil.release(torque);
             }
             let per_inertia = 1.0 / inertia;
             let acceleration = (torque - load) * per_inertia;

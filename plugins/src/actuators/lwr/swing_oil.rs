@@ -91,26 +91,25 @@ impl SwingOil {
         if (torque - before) * direction > rise { before + direction * rise } else { torque }
     }
 
-    /// Records the torque the swing was stepped on, N·m at the joint.
-    pub(super) fn deliver(&mut self, torque: f64) {
-        self.delivered = Some(torque);
-    }
-
     /// The speed the swing table is to be read at: u, or `steady` (the swing's own, in the
     /// table's terms) where the oil has none yet.
     pub(super) fn table_speed(&self, steady: f64) -> f64 {
         self.table_speed.unwrap_or(steady)
     }
 
-    /// The swing on its steady torque (its spool within [`STEADY_BAND`]): u is dropped, and taken
-    /// up again from the swing's speed once the spool opens.
-    pub(super) fn release(&mut self) {
+    /// The swing stepped on its steady `torque` (N·m at the joint; its spool within
+    /// [`STEADY_BAND`]): u is dropped, and taken up again from the swing's speed once the spool
+    /// opens, and the torque is where the oil's next torque builds from.
+    pub(super) fn release(&mut self, torque: f64) {
         self.table_speed = None;
+        self.delivered = Some(torque);
     }
 
     /// One step of `dt` (s) from the swing's speed `speed` (rad/s) at u = `table_speed`, backward
     /// Euler on ω and u together, the torque linear in u about it: returns the swing's new speed.
+    /// `step`'s torque is where the oil's next torque builds from ([`SwingOil::built`]).
     pub(super) fn step(&mut self, step: &SwingStep, speed: f64, table_speed: f64, dt: f64) -> f64 {
+        self.delivered = Some(step.torque);
         let k = self.stiffness * step.ratio * step.ratio;
         let c = (-step.slope).max(0.0);
         let s = step.flow_share;
@@ -196,7 +195,8 @@ mod tests {
         let (dt, relief, inertia) = (0.001, 74.0e3, 2.5e5);
         let step = SwingStep { torque: relief, slope: 0.0, inertia, ..swing(0.0) };
         let (mut speed, mut torque) = (0.0, 0.0);
-        oil.deliver(torque);
+        // At rest on its steady torque before the spool opens.
+        oil.release(torque);
         let mut reached = None;
         for i in 1..=200 {
             let built = oil.built(relief, 1.0, &step, speed, dt);
@@ -205,8 +205,8 @@ mod tests {
             assert!(built - torque <= most * (1.0 + 1e-12), "rose {} in a step, at most {most}", built - torque);
             assert!(built <= relief);
             torque = built;
-            oil.deliver(torque);
-            speed += dt * torque / inertia;
+            // On the plateau the oil's step is the built torque's push on the swing's inertia.
+            speed = oil.step(&SwingStep { torque, ..step }, speed, speed, dt);
             if reached.is_none() && torque >= relief {
                 reached = Some(f64::from(i) * dt);
             }
@@ -221,7 +221,7 @@ mod tests {
         let step = swing(0.0);
         let given = |oil: &SwingOil, torque: f64, speed: f64| oil.built(torque, 1.0, &step, speed, 0.02).to_bits();
         assert_eq!(given(&oil, 5.0e4, 0.0), 5.0e4f64.to_bits(), "a rollout's first step");
-        oil.deliver(6.0e4);
+        oil.release(6.0e4);
         assert_eq!(given(&oil, 2.0e4, 0.3), 2.0e4f64.to_bits(), "a torque falling from the last");
         assert_eq!(given(&oil, -4.0e4, 0.3), (-4.0e4f64).to_bits(), "a torque against the spool's way");
     }
